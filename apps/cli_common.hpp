@@ -1,0 +1,29 @@
+#pragma once
+/// Helpers shared by the subcommands: progress on a terminal, option checks.
+#include <chrono>
+#include <string>
+#include <string_view>
+
+namespace sfrida::app {
+
+/// True when progress should be drawn: stderr is a terminal and not --quiet.
+bool progress_wanted(bool quiet);
+
+/// A one-line progress bar on stderr: `label [=====     ] k/N  ETA 12 s  extra`.
+/// Draws nothing when disabled; redraws at most 10 times a second.
+class ProgressBar {
+ public:
+  ProgressBar(std::string label, long total, bool enabled);
+  ~ProgressBar();
+  void update(long done, std::string_view extra = {});
+  void finish();
+
+ private:
+  std::string label_;
+  long total_;
+  bool enabled_;
+  bool finished_{false};
+  std::chrono::steady_clock::time_point start_, last_draw_;
+};
+
+}  // namespace sfrida::app

@@ -1,0 +1,16 @@
+#pragma once
+/// Each subcommand of `sfrida` lives in its own cmd_*.cpp and registers itself here.
+#include <CLI/CLI.hpp>
+
+namespace sfrida::app {
+
+void add_plan_command(CLI::App& app);        // cmd_plan.cpp
+void add_render_command(CLI::App& app);      // cmd_render.cpp
+void add_kin_command(CLI::App& app);         // cmd_kin.cpp
+void add_otg_command(CLI::App& app);         // cmd_otg.cpp
+void add_trajectory_command(CLI::App& app);  // cmd_trajectory.cpp
+void add_execute_command(CLI::App& app);     // cmd_execute.cpp (execute and paint)
+void add_calibrate_command(CLI::App& app);   // cmd_calibrate.cpp (calibrate and sweep)
+void add_encode_command(CLI::App& app);      // cmd_encode.cpp
+
+}  // namespace sfrida::app

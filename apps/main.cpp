@@ -1,0 +1,47 @@
+// sfrida: the command-line program. It only wires the libraries together;
+// every error of input is caught here, once, and ends with exit status 2.
+#include <cstdio>
+#include <exception>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "commands.hpp"
+#include "sfrida/planner/error.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "sfrida: a GPU-free digital twin of a sound- and emotion-guided robot painter (S-FRIDA).\n"
+      "Plans brush strokes from images, sound, speech, emotion and text, executes them on a\n"
+      "MuJoCo-simulated xArm with a compliant brush, renders the run off-screen, and calibrates\n"
+      "the planner's stroke model from what the twin painted.\n"
+      "Exit status: 0 success, 2 bad input (the message names it), 1 a failure of the run."};
+  app.set_version_flag("--version", std::string("sfrida ") + SFRIDA_VERSION);
+  app.require_subcommand(1);
+  sfrida::app::add_plan_command(app);
+  sfrida::app::add_render_command(app);
+  sfrida::app::add_kin_command(app);
+  sfrida::app::add_otg_command(app);
+  sfrida::app::add_trajectory_command(app);
+  sfrida::app::add_execute_command(app);
+  sfrida::app::add_calibrate_command(app);
+  sfrida::app::add_encode_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  } catch (const sfrida::InputError& e) {
+    std::cerr << "sfrida: error: " << e.what() << "\n";
+    return 2;
+  } catch (const sfrida::RuntimeFailure& e) {
+    std::cerr << "sfrida: failure: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "sfrida: internal error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,36 @@
+# Every dependency comes from Debian's packages (scripts/setup.sh installs them).
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio objdetect aruco)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+pkg_check_modules(SAMPLERATE REQUIRED IMPORTED_TARGET samplerate)
+pkg_check_modules(POCKETSPHINX REQUIRED pocketsphinx)
+# Debian's pocketsphinx.pc names /usr/include/sphinxbase, which does not exist
+# (the headers are in the multiarch folder): keep only the folders that do.
+add_library(sfrida_pocketsphinx INTERFACE)
+foreach(dir IN LISTS POCKETSPHINX_INCLUDE_DIRS)
+  if(EXISTS "${dir}")
+    target_include_directories(sfrida_pocketsphinx SYSTEM INTERFACE "${dir}")
+  endif()
+endforeach()
+find_path(SPHINXBASE_INCLUDE_DIR sphinxbase/cmd_ln.h PATH_SUFFIXES ${CMAKE_LIBRARY_ARCHITECTURE} REQUIRED)
+target_include_directories(sfrida_pocketsphinx SYSTEM INTERFACE "${SPHINXBASE_INCLUDE_DIR}" "${SPHINXBASE_INCLUDE_DIR}/sphinxbase")
+target_link_libraries(sfrida_pocketsphinx INTERFACE ${POCKETSPHINX_LINK_LIBRARIES})
+target_compile_definitions(sfrida_pocketsphinx INTERFACE
+  SFRIDA_POCKETSPHINX_MODELDIR="${POCKETSPHINX_PREFIX}/share/pocketsphinx/model")
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(urdfdom REQUIRED)
+
+# Debian's libmujoco-dev ships a CMake package (target mujoco::mujoco).
+find_package(mujoco 2.2 REQUIRED)
+
+if(SFRIDA_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(SFRIDA_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()

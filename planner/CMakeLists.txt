@@ -1,0 +1,26 @@
+# sfrida_planner: strokes, the differentiable stroke model, objectives, guidance,
+# the optimiser, trajectories and file formats. Never MuJoCo, never GL.
+add_library(sfrida_planner
+  # core
+  src/error.cpp
+  src/json_io.cpp
+  src/atomic_file.cpp
+  src/color.cpp
+  src/canvas.cpp
+  src/stroke.cpp
+  src/brush_model.cpp
+  src/plan.cpp
+  src/image.cpp
+  # render
+  # objective
+  # optimize
+  # guidance
+  # trajectory
+)
+add_library(sfrida::planner ALIAS sfrida_planner)
+target_include_directories(sfrida_planner PUBLIC include PRIVATE src)
+target_compile_definitions(sfrida_planner PUBLIC SFRIDA_VERSION="${PROJECT_VERSION}")
+target_link_libraries(sfrida_planner
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json ${OpenCV_LIBS} Threads::Threads
+  PRIVATE sfrida_warnings PkgConfig::SNDFILE PkgConfig::FFTW3 PkgConfig::SAMPLERATE sfrida_pocketsphinx)
+target_include_directories(sfrida_planner SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -1,0 +1,53 @@
+#pragma once
+/// The planner's stroke model parameters for one brush (`sfrida.brush_model` v1).
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace sfrida {
+
+/// Where a fitted model came from.
+struct BrushCalibration {
+  std::string run;                 ///< run folder or description
+  int fitted_strokes{};            ///< strokes used by the fit
+  int heldout_strokes{};           ///< strokes held out of the fit
+  double heldout_iou_before{};     ///< mean IoU on held-out strokes, default model
+  double heldout_iou_after{};      ///< mean IoU on held-out strokes, fitted model
+  bool operator==(const BrushCalibration&) const = default;
+};
+
+/// Analytic stroke model (DESIGN, "The planner's stroke model"):
+///  width(z)  = width_min + (width_max - width_min) * z^width_gamma     [m]
+///  edge      : logistic fall-off with scale edge_softness               [m]
+///  alpha(s)  = opacity * exp(-depletion * s), s = arc length so far    [1/m]
+///  painted length = length_gain * length + length_offset; bend *= bend_gain
+struct BrushModel {
+  std::string brush{"round_8mm"};  ///< brush spec name (models/brushes/NAME.json)
+  double width_min{0.0015};        ///< footprint width at press depth 0 [m]
+  double width_max{0.0090};        ///< footprint width at press depth 1 [m]
+  double width_gamma{1.0};         ///< exponent of the width curve
+  double edge_softness{0.0004};    ///< logistic edge scale [m]
+  double opacity{0.9};             ///< alpha with a full load, [0, 1]
+  double depletion{4.0};           ///< paint load decay along the stroke [1/m]
+  double length_gain{1.0};         ///< painted / planned length
+  double length_offset{0.0};       ///< extra painted length [m]
+  double bend_gain{1.0};           ///< painted / planned bend
+  std::optional<BrushCalibration> calibration{};
+  bool operator==(const BrushModel&) const = default;
+
+  /// Footprint width at press depth z [m].
+  double width_at(double z) const;
+};
+
+nlohmann::json to_json(const BrushModel& model);
+/// Strict: throws InputError naming `file`, the JSON path and the value.
+BrushModel brush_model_from_json(const nlohmann::json& j, const std::string& file);
+BrushModel read_brush_model(const std::filesystem::path& path);
+void write_brush_model(const std::filesystem::path& path, const BrushModel& model);
+
+/// Throws InputError (file "brush model") when a parameter is out of range.
+void validate(const BrushModel& model, const std::string& file = "brush model");
+
+}  // namespace sfrida

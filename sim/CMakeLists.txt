@@ -1,0 +1,18 @@
+# sfrida_sim: the robot (URDF, kinematics), the MuJoCo twin, paint, OSMesa
+# rendering, capture and calibration. Depends on sfrida_planner.
+add_library(sfrida_sim
+  # robot
+  src/mujoco_runtime.cpp
+  # scene
+  # paint
+  # control
+  # render
+  # capture
+  # calibrate
+)
+add_library(sfrida::sim ALIAS sfrida_sim)
+target_include_directories(sfrida_sim PUBLIC include PRIVATE src)
+target_include_directories(sfrida_sim SYSTEM PUBLIC ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(sfrida_sim
+  PUBLIC sfrida::planner mujoco::mujoco ${urdfdom_LIBRARIES}
+  PRIVATE sfrida_warnings PkgConfig::OSMESA)

@@ -1,0 +1,43 @@
+# sfrida_add_test(NAME SOURCES a.cpp b.cpp LIBS lib... [LABELS l...])
+function(sfrida_add_test name)
+  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main sfrida_warnings)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    SFRIDA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SFRIDA_EXE="$<TARGET_FILE:sfrida>"
+    SFRIDA_VERSION_STRING="${PROJECT_VERSION}")
+  add_dependencies(${name} sfrida)
+  add_test(NAME ${name} COMMAND ${name})
+  set(timeout 600)
+  if(T_TIMEOUT)
+    set(timeout ${T_TIMEOUT})
+  endif()
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${timeout})
+  if(T_LABELS)
+    set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}")
+  endif()
+endfunction()
+
+# planner
+sfrida_add_test(planner_core_test SOURCES planner/stroke_test.cpp planner/files_test.cpp planner/color_test.cpp LIBS sfrida::planner)
+# render
+# objective
+# optimize
+# guidance
+# trajectory
+
+# sim
+sfrida_add_test(sim_runtime_test SOURCES sim/mujoco_runtime_test.cpp LIBS sfrida::sim)
+# robot
+# twin
+# calibrate
+
+# apps (the CLI end to end)
+sfrida_add_test(cli_bad_input_test SOURCES apps/bad_input_test.cpp apps/cli_test_util.cpp LIBS sfrida::planner)
+# cli
+
+if(SFRIDA_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

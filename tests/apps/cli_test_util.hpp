@@ -1,0 +1,26 @@
+#pragma once
+/// Runs the real `sfrida` program and captures its exit status and output.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace sfrida::test {
+
+struct CliResult {
+  int status{-1};        ///< exit status (-1 when killed by a signal)
+  std::string out, err;  ///< stdout and stderr
+};
+
+/// Runs SFRIDA_EXE with `args` (no shell), stdin from /dev/null.
+CliResult run_sfrida(const std::vector<std::string>& args);
+
+/// A fresh empty folder under the test's temporary folder.
+std::filesystem::path fresh_dir(const std::string& name);
+
+/// Path of a file in the source tree.
+std::filesystem::path source_path(const std::string& relative);
+
+/// Writes text to a file (test fixtures).
+void write_text(const std::filesystem::path& path, const std::string& text);
+
+}  // namespace sfrida::test

@@ -1,0 +1,14 @@
+# Google Benchmark programs; not run by ctest (tests never assert times).
+function(sfrida_add_bench name)
+  cmake_parse_arguments(B "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${B_SOURCES})
+  target_link_libraries(${name} PRIVATE ${B_LIBS} benchmark::benchmark benchmark::benchmark_main sfrida_warnings)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(${name} PRIVATE SFRIDA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endfunction()
+
+# render
+# robot
+# otg
+# guidance
+# twin
