@@ -2,6 +2,7 @@
 add_executable(sfrida
   main.cpp
   cli_common.cpp
+  guidance_options.cpp
   cmd_plan.cpp
   cmd_render.cpp
   cmd_kin.cpp

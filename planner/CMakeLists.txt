@@ -11,6 +11,7 @@ add_library(sfrida_planner
   src/brush_model.cpp
   src/plan.cpp
   src/image.cpp
+  src/objective.cpp
   # render
   # objective
   # optimize
