@@ -15,6 +15,8 @@ add_library(sfrida_planner
   # render
   # objective
   # optimize
+  src/color_difference.cpp
+  src/palette.cpp
   # guidance
   # trajectory
 )
