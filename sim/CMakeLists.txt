@@ -8,6 +8,8 @@ add_library(sfrida_sim
   # control
   # render
   # capture
+  src/markers.cpp
+  src/registration.cpp
   # calibrate
 )
 add_library(sfrida::sim ALIAS sfrida_sim)
