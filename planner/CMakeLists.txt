@@ -18,6 +18,20 @@ add_library(sfrida_planner
   src/color_difference.cpp
   src/palette.cpp
   # guidance
+  src/audio_clip.cpp
+  src/audio_features.cpp
+  src/embedding.cpp
+  src/lab_image.cpp
+  src/image_descriptors.cpp
+  src/sound_encoder.cpp
+  src/emotion_model.cpp
+  src/speech_prosody.cpp
+  src/text_lexicon.cpp
+  src/transcriber.cpp
+  src/image_filters.cpp
+  src/sketch_term.cpp
+  src/style_term.cpp
+  src/guidance_terms.cpp
   # trajectory
 )
 add_library(sfrida::planner ALIAS sfrida_planner)

@@ -1,0 +1,18 @@
+#pragma once
+/// Embedding vectors and the cosine loss every guidance term uses.
+#include <functional>
+#include <span>
+#include <vector>
+
+namespace sfrida {
+
+/// Given an encoder's output, returns d(loss)/d(output) (same size).
+using EmbeddingLossGrad = std::function<std::vector<double>(const std::vector<double>& value)>;
+
+/// cos(a, b); 0 when either vector is (near) zero. Sizes must match.
+double cosine_similarity(std::span<const double> a, std::span<const double> b);
+
+/// 1 - cos(a, target); when `grad_a` is given it receives d(loss)/d(a).
+double cosine_loss(std::span<const double> a, std::span<const double> target, std::vector<double>* grad_a = nullptr);
+
+}  // namespace sfrida
