@@ -33,6 +33,8 @@ add_library(sfrida_planner
   src/style_term.cpp
   src/guidance_terms.cpp
   # trajectory
+  src/otg_profile.cpp
+  src/otg_sync.cpp
 )
 add_library(sfrida::planner ALIAS sfrida_planner)
 target_include_directories(sfrida_planner PUBLIC include PRIVATE src)

@@ -28,6 +28,7 @@ sfrida_add_test(planner_core_test SOURCES planner/stroke_test.cpp planner/files_
 sfrida_add_test(planner_palette_test SOURCES planner/palette_test.cpp LIBS sfrida::planner)
 # guidance
 # trajectory
+sfrida_add_test(otg_random_test SOURCES planner/otg_random_test.cpp LIBS sfrida::planner TIMEOUT 300 LABELS trajectory)
 
 # sim
 sfrida_add_test(sim_runtime_test SOURCES sim/mujoco_runtime_test.cpp LIBS sfrida::sim)

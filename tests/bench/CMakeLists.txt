@@ -10,5 +10,6 @@ endfunction()
 # render
 # robot
 # otg
+sfrida_add_bench(otg_bench SOURCES otg_bench.cpp LIBS sfrida::planner)
 # guidance
 # twin
