@@ -10,7 +10,13 @@ add_library(sfrida_sim
   # capture
   src/markers.cpp
   src/registration.cpp
+  src/cutout.cpp
+  src/capture_camera.cpp
   # calibrate
+  src/calibrate_strokes.cpp
+  src/brush_fit.cpp
+  src/calibrate_painter.cpp
+  src/calibrate.cpp
 )
 add_library(sfrida::sim ALIAS sfrida_sim)
 target_include_directories(sfrida_sim PUBLIC include PRIVATE src)
