@@ -13,6 +13,9 @@ add_library(sfrida_planner
   src/image.cpp
   src/objective.cpp
   # render
+  src/render.cpp
+  src/render_footprint.cpp
+  src/image_losses.cpp
   # objective
   # optimize
   src/color_difference.cpp

@@ -23,6 +23,8 @@ endfunction()
 # planner
 sfrida_add_test(planner_core_test SOURCES planner/stroke_test.cpp planner/files_test.cpp planner/color_test.cpp LIBS sfrida::planner)
 # render
+sfrida_add_test(planner_render_test SOURCES planner/render_test.cpp planner/render_gradient_test.cpp LIBS sfrida::planner)
+sfrida_add_test(planner_image_losses_test SOURCES planner/image_losses_test.cpp LIBS sfrida::planner)
 # objective
 # optimize
 sfrida_add_test(planner_palette_test SOURCES planner/palette_test.cpp LIBS sfrida::planner)

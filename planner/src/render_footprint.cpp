@@ -1,0 +1,120 @@
+#include "render_footprint.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace sfrida::render_detail {
+
+ModelConstants model_constants(const CanvasRaster& raster, const BrushModel& model) {
+  ModelConstants mc;
+  const double s = raster.scale();
+  mc.edge_px = model.edge_softness * s;
+  mc.depletion_px = model.depletion / s;
+  mc.opacity = model.opacity;
+  mc.sig0 = 1.0 / (1.0 + std::exp(kEdgeCut));
+  mc.inv_one_minus_sig0 = 1.0 / (1.0 - mc.sig0);
+  mc.cut_px = kEdgeCut * mc.edge_px;
+  return mc;
+}
+
+void build_footprint(const Stroke& st, const CanvasRaster& raster, const BrushModel& model, const ModelConstants& mc,
+                     Footprint& g) {
+  const double scale = raster.scale();
+  // Painted length and bend (the brush's response to the planned ones).
+  double Lp = model.length_gain * st.length + model.length_offset;
+  double dLp = model.length_gain;
+  if (Lp < kMinPaintedLength) {
+    Lp = kMinPaintedLength;
+    dLp = 0.0;
+  }
+  const double Bp = model.bend_gain * st.bend;
+  const double dBp = model.bend_gain;
+  const double c = std::cos(st.angle), sn = std::sin(st.angle);
+  const double dw = model.width_max - model.width_min;
+
+  // The Bézier of local_control_points() with control points (0,0), (L/3,B),
+  // (2L/3,B), (L,0) is exactly (L t, 3 B t (1 - t)) in the stroke's frame.
+  for (int i = 0; i < kPoints; ++i) {
+    const double t = static_cast<double>(i) / kSegments;
+    const double lx = Lp * t, ly = 3.0 * Bp * t * (1.0 - t);
+    const Eigen::Vector2d p_C(st.x + c * lx - sn * ly, st.y + sn * lx + c * ly);
+    const Eigen::Vector2d uv = raster.to_pixel(p_C);
+    g.P[i] = {uv.x(), uv.y()};
+    auto dir = [&](double dx, double dy) {
+      const Eigen::Vector2d d = raster.direction_to_pixel(Eigen::Vector2d(dx, dy));
+      return V2{d.x(), d.y()};
+    };
+    g.dP[kPx][i] = dir(1.0, 0.0);
+    g.dP[kPy][i] = dir(0.0, 1.0);
+    g.dP[kPangle][i] = dir(-sn * lx - c * ly, c * lx - sn * ly);
+    g.dP[kPlength][i] = dir(c * t * dLp, sn * t * dLp);
+    const double bt = 3.0 * t * (1.0 - t) * dBp;
+    g.dP[kPbend][i] = dir(-sn * bt, c * bt);
+
+    // Width from the press profile (0.2, z, z, 0.2), linear in t piecewise.
+    const double p = press_depth_at(st.z, t);
+    const double dp_dz = t < 1.0 / 3.0 ? 3.0 * t : (t <= 2.0 / 3.0 ? 1.0 : 3.0 - 3.0 * t);
+    const double dw_dp =
+        dw * model.width_gamma * std::pow(std::max(p, 1e-12), model.width_gamma - 1.0);
+    g.r[i] = 0.5 * model.width_at(p) * scale;
+    g.dr_dz[i] = 0.5 * dw_dp * dp_dz * scale;
+  }
+
+  const double inf = std::numeric_limits<double>::infinity();
+  double umin = inf, umax = -inf, vmin = inf, vmax = -inf;
+  double cum = 0.0;
+  for (int k = 0; k < kSegments; ++k) {
+    const V2 a = g.P[k], b = g.P[k + 1];
+    const V2 D{b.x - a.x, b.y - a.y};
+    const double d2 = D.x * D.x + D.y * D.y;
+    const double len = std::sqrt(d2);
+    g.D[k] = D;
+    g.inv_d2[k] = 1.0 / d2;
+    g.inv_len[k] = 1.0 / len;
+    g.len[k] = len;
+    g.cum[k] = cum;
+    cum += len;
+    const double dr = g.r[k + 1] - g.r[k];
+    g.dr[k] = dr;
+    // Closest point of a tapered capsule: f = f0 + taper * h (docs/stroke_model.md).
+    if (std::abs(dr) < len * (1.0 - 1e-9)) {
+      g.dominated[k] = 0;
+      g.taper[k] = dr / (len * std::sqrt(d2 - dr * dr));
+    } else {
+      g.dominated[k] = dr > 0.0 ? 1 : -1;
+      g.taper[k] = 0.0;
+    }
+    const double reach = std::max(g.r[k], g.r[k + 1]) + mc.cut_px;
+    g.bu0[k] = std::min(a.x, b.x) - reach;
+    g.bu1[k] = std::max(a.x, b.x) + reach;
+    g.bv0[k] = std::min(a.y, b.y) - reach;
+    g.bv1[k] = std::max(a.y, b.y) + reach;
+    g.mid[k] = {0.5 * (a.x + b.x), 0.5 * (a.y + b.y)};
+    const double rb = reach + 0.5 * len;
+    g.rb2[k] = rb * rb;
+    umin = std::min(umin, g.bu0[k]);
+    umax = std::max(umax, g.bu1[k]);
+    vmin = std::min(vmin, g.bv0[k]);
+    vmax = std::max(vmax, g.bv1[k]);
+  }
+  g.E = {g.P[kSegments].x - g.P[0].x, g.P[kSegments].y - g.P[0].y};
+  g.inv_e2 = 1.0 / (g.E.x * g.E.x + g.E.y * g.E.y);
+  g.color = st.color;
+
+  // Pixel i's centre is at i + 0.5; keep the pixels whose centre is in the box.
+  auto first = [](double lo) { return static_cast<int>(std::ceil(lo - 0.5)); };
+  auto last = [](double hi) { return static_cast<int>(std::floor(hi - 0.5)); };
+  const bool finite = std::isfinite(umin) && std::isfinite(umax) && std::isfinite(vmin) && std::isfinite(vmax);
+  if (!finite || umax < -1.0 || vmax < -1.0 || umin > raster.width_px + 1.0 || vmin > raster.height_px + 1.0) {
+    g.visible = false;
+    return;
+  }
+  g.u0 = std::max(0, first(umin));
+  g.u1 = std::min(raster.width_px - 1, last(umax));
+  g.v0 = std::max(0, first(vmin));
+  g.v1 = std::min(raster.height_px - 1, last(vmax));
+  g.visible = g.u0 <= g.u1 && g.v0 <= g.v1;
+}
+
+}  // namespace sfrida::render_detail
