@@ -2,6 +2,12 @@
 # rendering, capture and calibration. Depends on sfrida_planner.
 add_library(sfrida_sim
   # robot
+  src/robot_model.cpp
+  src/kinematics.cpp
+  src/ik.cpp
+  src/brush_spec.cpp
+  src/scene_layout.cpp
+  src/reachability.cpp
   src/mujoco_runtime.cpp
   # scene
   # paint
