@@ -38,6 +38,9 @@ add_library(sfrida_planner
   # trajectory
   src/otg_profile.cpp
   src/otg_sync.cpp
+  src/brush_path.cpp
+  src/path_timing.cpp
+  src/trajectory_file.cpp
 )
 add_library(sfrida::planner ALIAS sfrida_planner)
 target_include_directories(sfrida_planner PUBLIC include PRIVATE src)

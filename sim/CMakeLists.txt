@@ -12,6 +12,8 @@ add_library(sfrida_sim
   # scene
   # paint
   # control
+  src/joint_trajectory.cpp
+  src/painting_routine.cpp
   # render
   # capture
   src/markers.cpp

@@ -31,6 +31,10 @@ sfrida_add_test(planner_palette_test SOURCES planner/palette_test.cpp LIBS sfrid
 # guidance
 # trajectory
 sfrida_add_test(otg_random_test SOURCES planner/otg_random_test.cpp LIBS sfrida::planner TIMEOUT 300 LABELS trajectory)
+sfrida_add_test(otg_test SOURCES planner/otg_test.cpp LIBS sfrida::planner TIMEOUT 300 LABELS trajectory)
+sfrida_add_test(otg_cli_test SOURCES apps/otg_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::planner LABELS trajectory)
+sfrida_add_test(trajectory_file_test SOURCES planner/trajectory_file_test.cpp LIBS sfrida::planner LABELS trajectory)
+sfrida_add_test(painting_routine_test SOURCES sim/painting_routine_test.cpp LIBS sfrida::sim TIMEOUT 300 LABELS trajectory)
 
 # sim
 sfrida_add_test(sim_runtime_test SOURCES sim/mujoco_runtime_test.cpp LIBS sfrida::sim)

@@ -147,20 +147,25 @@ double refine(F&& f, double lo, double flo, double hi, double fhi, double ftol) 
   return best;
 }
 
-/// All sign changes of f over the grid, each refined. Returns the number found.
+/// All sign changes of f over the grid, each refined, plus grid points where
+/// |f| <= ftouch: roots that only touch zero (at a breakpoint, where a family
+/// changes shape, a tangential root is common) have no sign change to bracket.
 template <class F>
-int roots_on_grid(F&& f, const double* xs, int n, double ftol, double* roots, int max_roots) {
+int roots_on_grid(F&& f, const double* xs, int n, double ftol, double ftouch, double* roots, int max_roots) {
   int found = 0;
   double fprev = f(xs[0]);
-  if (fprev == 0.0 && found < max_roots) roots[found++] = xs[0];
+  bool prev_zero = std::abs(fprev) <= ftouch;
+  if (prev_zero && found < max_roots) roots[found++] = xs[0];
   for (int i = 1; i < n && found < max_roots; ++i) {
     const double fi = f(xs[i]);
-    if (fi == 0.0) {
+    const bool zero = std::abs(fi) <= ftouch;
+    if (zero) {
       roots[found++] = xs[i];
-    } else if (fprev != 0.0 && ((fprev < 0) != (fi < 0))) {
+    } else if (!prev_zero && ((fprev < 0) != (fi < 0))) {
       roots[found++] = refine(f, xs[i - 1], fprev, xs[i], fi, ftol);
     }
     fprev = fi;
+    prev_zero = zero;
   }
   return found;
 }
@@ -205,7 +210,7 @@ bool solve_step1(const Dof& d, Step1& out) {
   const int nbp = peak_breakpoints(d, bp);
   const int ng = make_grid(-d.vmax, d.vmax, bp, nbp, grid);
   auto fpeak = [&](double vp) { return eval_peak(d, vp).P - dp; };
-  const int nr = roots_on_grid(fpeak, grid, ng, ftol, roots, 16);
+  const int nr = roots_on_grid(fpeak, grid, ng, ftol, 1e4 * ftol, roots, 16);
   for (int i = 0; i < nr; ++i) {
     const PeakEval e = eval_peak(d, roots[i]);
     push(out, {e.T1 + e.T3, Family::peak, roots[i], 0.0});
@@ -231,7 +236,7 @@ bool solve_step1(const Dof& d, Step1& out) {
     }
     const int nt = make_grid(0.0, tmax, bp, nb, grid);
     auto ftrough = [&](double tau) { return eval_trough(d, tau).P - dp; };
-    const int ntr = roots_on_grid(ftrough, grid, nt, ftol, roots, 16);
+    const int ntr = roots_on_grid(ftrough, grid, nt, ftol, 1e4 * ftol, roots, 16);
     for (int i = 0; i < ntr; ++i) push(out, {eval_trough(d, roots[i]).T, Family::trough, roots[i], 0.0});
   }
   return out.n > 0;
@@ -262,9 +267,9 @@ bool solve_step2(const Dof& d, const Step1& hint, double T, Candidate& out) {
     const double gx = e.P + x * t4 - dp;
     double root = x;
     bool have = false;
-    if (ok && gx == 0.0) {
+    if (ok && std::abs(gx) <= 1e4 * ftol) {
       have = true;
-    } else if (ok && prev_ok && ((gprev < 0) != (gx < 0)) && gprev != 0.0) {
+    } else if (ok && prev_ok && ((gprev < 0) != (gx < 0)) && std::abs(gprev) > 1e4 * ftol) {
       root = refine(g, xprev, gprev, x, gx, ftol);
       have = true;
     }

@@ -53,11 +53,14 @@ CheckResult check_input(const OtgInput& in, std::size_t expected_dofs) {
     const double v0 = in.current_velocity[i], a0 = in.current_acceleration[i];
     if (std::abs(in.target_velocity[i]) > vmax)
       return {OtgResult::target_out_of_limits, i, "target_velocity", in.target_velocity[i], "|vt| must be <= max_velocity"};
-    if (std::abs(v0) > vmax)
+    // A relative slack of 1e-12 accepts states fed back from a trajectory
+    // that rides a limit (round-off), within the limit tolerance of the output.
+    const double slack = 1.0 + 1e-12;
+    if (std::abs(v0) > vmax * slack)
       return {OtgResult::initial_state_out_of_limits, i, "current_velocity", v0, "|v0| must be <= max_velocity"};
-    if (std::abs(a0) > amax)
+    if (std::abs(a0) > amax * slack)
       return {OtgResult::initial_state_out_of_limits, i, "current_acceleration", a0, "|a0| must be <= max_acceleration"};
-    if (std::abs(v0 + a0 * std::abs(a0) / (2.0 * jmax)) > vmax)
+    if (std::abs(v0 + a0 * std::abs(a0) / (2.0 * jmax)) > vmax * slack)
       return {OtgResult::initial_state_out_of_limits, i, "current_acceleration", a0,
               "the velocity must exceed max_velocity while a0 is brought to zero at max_jerk"};
   }

@@ -1,0 +1,57 @@
+#pragma once
+/// The painting routine as one joint trajectory: home -> strokes in plan
+/// order, with a dip into the stroke's palette well every `dip_every` strokes
+/// and on a colour change, water + rag cleaning on a colour change or every
+/// `clean_every` strokes (FRIDA's defaults) -> home. Travel moves are OTG
+/// joint moves at a safe height; strokes and tool actions are Cartesian paths
+/// solved by IK (brush along the canvas's -z) and timed within the joint limits.
+#include <vector>
+
+#include "sfrida/planner/brush_path.hpp"
+#include "sfrida/planner/plan.hpp"
+#include "sfrida/sim/brush_spec.hpp"
+#include "sfrida/sim/joint_trajectory.hpp"
+#include "sfrida/sim/robot_model.hpp"
+#include "sfrida/sim/scene_layout.hpp"
+
+namespace sfrida::sim {
+
+/// Settings of the routine (in-class defaults are the project's defaults).
+struct PaintingRoutineOptions {
+  int dip_every{4};                  ///< reload paint every N strokes (and on a colour change)
+  int clean_every{12};               ///< water + rag every N strokes (and on a colour change)
+  double max_brush_speed{0.05};      ///< TCP speed while pressing a stroke [m/s]
+  double max_tool_speed{0.25};       ///< TCP speed of Cartesian moves out of contact [m/s]
+  double joint_acceleration{20.0};   ///< every joint [rad/s²]
+  double joint_jerk{500.0};          ///< every joint [rad/s³]
+  double velocity_scale{0.9};        ///< fraction of the URDF joint speed limits used
+  double safe_height{0.06};          ///< travel height above the highest of canvas, wells, cup rim, rag [m]
+  double stroke_clearance{0.010};    ///< least tip height over the canvas during canvas-to-canvas travel [m]
+  double dip_depth{0.004};           ///< tip below a well's paint surface [m]
+  double water_depth{0.02};          ///< tip below the water surface [m]
+  double rag_press{0.002};           ///< tip below the rag's top [m]
+  double rag_wipe{0.03};             ///< wipe length along W x [m]
+  double free_spacing{0.002};        ///< sample spacing of Cartesian paths out of contact [m]
+  BrushPathOptions path{};           ///< stroke path heights and contact sampling
+};
+
+/// The routine and its counts.
+struct PaintingRoutine {
+  JointTrajectory trajectory;
+  int strokes{}, dips{}, cleanings{};
+  /// Per stroke: the [start, end] times [s] of its paint piece (brush on the centreline).
+  std::vector<std::pair<double, double>> paint_times;
+};
+
+/// Well index of a stroke: its palette_index, else the plan palette colour
+/// nearest to its colour (0 without a palette), modulo the scene's wells.
+int well_of_stroke(const Plan& plan, const Stroke& stroke, int wells);
+
+/// Builds the routine. `robot` must have the brush attached (attach_brush).
+/// Throws InputError (file "plan", path strokes[k]) when a stroke cannot be
+/// reached by IK, and InputError naming the scene for an empty palette.
+PaintingRoutine build_painting_routine(const Plan& plan, const RobotModel& robot, const SceneLayout& scene,
+                                       const BrushSpec& brush, const JointVector& home,
+                                       const PaintingRoutineOptions& options = {});
+
+}  // namespace sfrida::sim

@@ -1,0 +1,296 @@
+#include "sfrida/sim/painting_routine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "sfrida/planner/color.hpp"
+#include "sfrida/planner/error.hpp"
+#include "sfrida/planner/path_timing.hpp"
+#include "sfrida/sim/ik.hpp"
+#include "sfrida/sim/kinematics.hpp"
+
+namespace sfrida::sim {
+
+int well_of_stroke(const Plan& plan, const Stroke& stroke, int wells) {
+  if (wells <= 0) return 0;
+  int index = 0;
+  if (stroke.palette_index) {
+    index = *stroke.palette_index;
+  } else if (!plan.palette.empty()) {
+    const Lab c = rgb_to_lab(stroke.color);
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < plan.palette.size(); ++i) {
+      const Lab p = rgb_to_lab(plan.palette[i]);
+      const double d = (c.L - p.L) * (c.L - p.L) + (c.a - p.a) * (c.a - p.a) + (c.b - p.b) * (c.b - p.b);
+      if (d < best) {
+        best = d;
+        index = static_cast<int>(i);
+      }
+    }
+  }
+  return ((index % wells) + wells) % wells;
+}
+
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+
+class Builder {
+ public:
+  Builder(const Plan& plan, const RobotModel& robot, const SceneLayout& scene, const BrushSpec& brush,
+          const JointVector& home, const PaintingRoutineOptions& o)
+      : plan_(plan), robot_(robot), scene_(scene), brush_(brush), o_(o), ik_(robot), kin_(robot),
+        otg_(static_cast<std::size_t>(robot.dof())), out_{JointTrajectory(robot.dof()), 0, 0, 0, {}} {
+    const int n = robot.dof();
+    const JointVector vmax = robot.velocity_limits();
+    for (PathTimingLimits* l : {&contact_, &free_}) {
+      PathTimingLimits& m = *l;
+      m.max_velocity.resize(n);
+      m.max_acceleration.assign(n, o.joint_acceleration);
+      m.max_jerk.assign(n, o.joint_jerk);
+      for (int j = 0; j < n; ++j) m.max_velocity[j] = vmax[j] * o.velocity_scale;
+    }
+    contact_.max_path_speed = o.max_brush_speed;
+    free_.max_path_speed = o.max_tool_speed;
+    free_.max_path_acceleration = 2.0;
+    otg_in_ = OtgInput::zeros(n);
+    otg_in_.max_velocity = free_.max_velocity;
+    otg_in_.max_acceleration = free_.max_acceleration;
+    otg_in_.max_jerk = free_.max_jerk;
+    axis_ = -scene.canvas.normal_W();
+    // The safe travel height clears the canvas, the wells, the cup and the rag.
+    double top = scene.canvas.origin_W.z();
+    for (const Vec3& w : scene.palette.wells) top = std::max(top, w.z());
+    top = std::max({top, scene.water.position.z() + 0.01, scene.rag.position.z()});
+    z_safe_ = top + o.safe_height;
+    q_ = home;
+    home_ = home;
+    p_ = tcp(home);
+  }
+
+  PaintingRoutine run() {
+    const int wells = static_cast<int>(scene_.palette.wells.size());
+    if (wells == 0) throw InputError("scene", "palette.wells", "the routine needs at least one paint well");
+    int prev_well = -1, since_clean = 0;
+    for (std::size_t k = 0; k < plan_.strokes.size(); ++k) {
+      const Stroke& s = plan_.strokes[k];
+      const int well = well_of_stroke(plan_, s, wells);
+      const bool colour_change = prev_well >= 0 && well != prev_well;
+      const bool clean = colour_change || (since_clean >= o_.clean_every);
+      const bool dip = k == 0 || clean || (k % static_cast<std::size_t>(o_.dip_every) == 0);
+      if (clean) {
+        water();
+        rag();
+        ++out_.cleanings;
+        since_clean = 0;
+      }
+      if (dip) {
+        dip_well(well);
+        ++out_.dips;
+      }
+      stroke(static_cast<int>(k), s, !dip);
+      ++since_clean;
+      prev_well = well;
+    }
+    go_home();
+    out_.strokes = static_cast<int>(plan_.strokes.size());
+    return std::move(out_);
+  }
+
+ private:
+  Vec3 tcp(const JointVector& q) {
+    forward_kinematics(robot_, kin_, q);
+    return kin_.X_WT.translation();
+  }
+
+  JointVector solve(const Vec3& p_W, const JointVector& seed, const std::string& what) {
+    const IkResult r = ik_.solve_axis(p_W, axis_, seed);
+    if (!r.ok())
+      throw InputError("plan", what,
+                       "unreachable: the brush cannot reach (" + format_number(p_W.x()) + ", " +
+                           format_number(p_W.y()) + ", " + format_number(p_W.z()) + ") m in W (IK error " +
+                           format_number(r.position_error) + " m)");
+    return r.q;
+  }
+
+  /// A Cartesian path of tip points in W, IK'd point by point and timed.
+  void cartesian(const std::vector<Vec3>& pts, SegmentLabel label, bool contact, const std::string& what) {
+    std::vector<double> s;
+    std::vector<Eigen::VectorXd> qs;
+    s.reserve(pts.size());
+    qs.reserve(pts.size());
+    JointVector q = q_;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const double ds = s.empty() ? 0.0 : (pts[i] - pts[i - 1]).norm();
+      if (!s.empty() && ds < 1e-9) continue;
+      q = solve(pts[i], q, what);
+      s.push_back(s.empty() ? 0.0 : s.back() + ds);
+      qs.emplace_back(q);
+    }
+    if (s.size() < 2) return;
+    out_.trajectory.append_path(TimedPath(std::move(s), qs, contact ? contact_ : free_), label, contact);
+    q_ = q;
+    p_ = pts.back();
+  }
+
+  /// A rest-to-rest OTG move in joint space.
+  OtgResult move(const JointVector& target, OtgTrajectory& tr) {
+    for (int j = 0; j < robot_.dof(); ++j) {
+      otg_in_.current_position[j] = q_[j];
+      otg_in_.target_position[j] = target[j];
+    }
+    return otg_.calculate(otg_in_, tr);
+  }
+
+  /// Lowest tip height of a move over the canvas (C's z), and lowest W z anywhere.
+  void lowest(const OtgTrajectory& tr, double& z_canvas, double& z_world) {
+    z_canvas = z_world = std::numeric_limits<double>::infinity();
+    const std::size_t n = static_cast<std::size_t>(robot_.dof());
+    std::vector<double> q(n);
+    JointVector qv(robot_.dof());
+    const CanvasSize& size = scene_.canvas.size;
+    for (int i = 0; i <= 64; ++i) {
+      tr.at_time(tr.duration() * i / 64.0, q, {}, {});
+      for (int j = 0; j < robot_.dof(); ++j) qv[j] = q[j];
+      const Vec3 p = tcp(qv), c = scene_.canvas.to_canvas(p);
+      z_world = std::min(z_world, p.z());
+      const double m = 0.02;  // margin around the canvas
+      if (c.x() > -m && c.x() < size.width + m && c.y() > -m && c.y() < size.height + m)
+        z_canvas = std::min(z_canvas, c.z());
+    }
+  }
+
+  void append_move(const JointVector& target, const std::string& what) {
+    OtgTrajectory tr;
+    const OtgResult r = move(target, tr);
+    if (r != OtgResult::ok) throw InputError("plan", what, "travel move failed: " + std::string(to_word(r)));
+    out_.trajectory.append_move(tr, {SegmentKind::travel, -1});
+    q_ = target;
+    p_ = tcp(q_);
+  }
+
+  /// Travel to a tip point: straight over the canvas when `direct` and the
+  /// move keeps the clearance, else up to the safe height, across, down.
+  void travel_to(const Vec3& target, bool direct, const std::string& what) {
+    const SegmentLabel travel{SegmentKind::travel, -1};
+    if (direct) {
+      const JointVector qt = solve(target, q_, what);
+      OtgTrajectory tr;
+      if (move(qt, tr) == OtgResult::ok) {
+        double zc, zw;
+        lowest(tr, zc, zw);
+        if (zc >= 0.5 * o_.stroke_clearance) {
+          out_.trajectory.append_move(tr, travel);
+          q_ = qt;
+          p_ = target;
+          return;
+        }
+      }
+    }
+    if (p_.z() < z_safe_)
+      cartesian(straight_path(p_, Vec3(p_.x(), p_.y(), z_safe_), o_.free_spacing), travel, false, what);
+    const Vec3 above(target.x(), target.y(), std::max(z_safe_, target.z()));
+    const JointVector q_above = solve(above, q_, what);
+    OtgTrajectory tr;
+    if (move(q_above, tr) != OtgResult::ok) throw InputError("plan", what, "travel move failed");
+    double zc, zw;
+    lowest(tr, zc, zw);
+    if (zw < z_safe_ - 0.5 * o_.safe_height) {
+      // The joint-space move sags: go through a higher point half-way.
+      const Vec3 mid(0.5 * (p_.x() + above.x()), 0.5 * (p_.y() + above.y()), z_safe_ + o_.safe_height);
+      append_move(solve(mid, q_, what), what);
+      append_move(solve(above, q_, what), what);
+    } else {
+      out_.trajectory.append_move(tr, travel);
+      q_ = q_above;
+      p_ = above;
+    }
+    if (target.z() < p_.z()) cartesian(straight_path(p_, target, o_.free_spacing), travel, false, what);
+  }
+
+  void stroke(int k, const Stroke& s, bool direct) {
+    const std::string what = "strokes[" + std::to_string(k) + "]";
+    const StrokeBrushPath path = stroke_brush_path(s, brush_.press_range, o_.path);
+    auto to_w = [&](const std::vector<Vec3>& pts_C) {
+      std::vector<Vec3> w;
+      w.reserve(pts_C.size());
+      for (const Vec3& c : pts_C) w.push_back(scene_.canvas.to_world(c));
+      return w;
+    };
+    travel_to(scene_.canvas.to_world(path.hover_C()), direct, what);
+    const SegmentLabel label{SegmentKind::stroke, k};
+    for (const BrushPathPiece& piece : path.pieces) {
+      const bool contact = piece.kind != BrushPieceKind::descend;
+      const double t0 = out_.trajectory.duration();
+      cartesian(to_w(piece.points_C), label, contact, what);
+      if (piece.kind == BrushPieceKind::paint) out_.paint_times.emplace_back(t0, out_.trajectory.duration());
+    }
+  }
+
+  /// Down into a point, optional moves there, back up (tool actions).
+  void tool_action(const Vec3& above, const std::vector<Vec3>& inside, SegmentLabel label, const std::string& what) {
+    travel_to(above, false, what);
+    std::vector<Vec3> pts{above};
+    pts.insert(pts.end(), inside.begin(), inside.end());
+    pts.push_back(above);
+    for (std::size_t i = 0; i + 1 < pts.size(); ++i)
+      cartesian(straight_path(pts[i], pts[i + 1], o_.free_spacing), label, false, what);
+  }
+
+  void dip_well(int i) {
+    const Vec3 w = scene_.palette.wells[static_cast<std::size_t>(i)];
+    tool_action(w + Vec3(0, 0, 0.02), {w - Vec3(0, 0, o_.dip_depth)}, {SegmentKind::dip, i},
+                "palette.wells[" + std::to_string(i) + "]");
+  }
+
+  void water() {
+    const Vec3 c = scene_.water.position, d = c - Vec3(0, 0, o_.water_depth);
+    const double r = 0.25 * scene_.water.diameter;
+    tool_action(c + Vec3(0, 0, 0.02), {d, d + Vec3(r, 0, 0), d - Vec3(r, 0, 0), d}, {SegmentKind::water, -1}, "water");
+  }
+
+  void rag() {
+    const Vec3 c = scene_.rag.position, d = c - Vec3(0, 0, o_.rag_press);
+    tool_action(c + Vec3(0, 0, 0.02), {d, d + Vec3(o_.rag_wipe, 0, 0)}, {SegmentKind::rag, -1}, "rag");
+  }
+
+  void go_home() {
+    if (p_.z() < z_safe_)
+      cartesian(straight_path(p_, Vec3(p_.x(), p_.y(), z_safe_), o_.free_spacing), {SegmentKind::travel, -1}, false,
+                "home");
+    append_move(home_, "home");
+  }
+
+  const Plan& plan_;
+  const RobotModel& robot_;
+  const SceneLayout& scene_;
+  const BrushSpec& brush_;
+  const PaintingRoutineOptions& o_;
+  IkSolver ik_;
+  KinematicsData kin_;
+  Otg otg_;
+  OtgInput otg_in_;
+  PathTimingLimits contact_, free_;
+  Vec3 axis_;
+  double z_safe_{};
+  JointVector q_, home_;
+  Vec3 p_;
+  PaintingRoutine out_;
+};
+
+}  // namespace
+
+PaintingRoutine build_painting_routine(const Plan& plan, const RobotModel& robot, const SceneLayout& scene,
+                                       const BrushSpec& brush, const JointVector& home,
+                                       const PaintingRoutineOptions& options) {
+  if (home.size() != robot.dof())
+    throw InputError("scene", "home." + robot.name, "needs " + std::to_string(robot.dof()) + " joint values");
+  if (options.dip_every < 1 || options.clean_every < 1)
+    throw InputError("options", "dip_every/clean_every", "must be >= 1");
+  Builder b(plan, robot, scene, brush, home, options);
+  return b.run();
+}
+
+}  // namespace sfrida::sim
