@@ -1,19 +1,20 @@
 #include "sfrida/planner/image_losses.hpp"
 
-#include <algorithm>
-#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
 // SSIM as in Wang, Bovik, Sheikh & Simoncelli (2004): an 11x11 Gaussian
 // window (sigma 1.5), C1 = (0.01 L)^2, C2 = (0.03 L)^2 with L = 1. The window
 // runs over every pixel with a mirrored border (OpenCV's BORDER_REFLECT_101,
-// as in OpenCV's SSIM tutorial), so images of any size work. The filter is
-// written as an explicit linear operator so that its transpose (the backward
-// pass) handles the border exactly. docs/stroke_model.md gives the gradient.
+// as in OpenCV's SSIM tutorial), so images of any size work. The backward
+// pass uses the exact transpose of that bordered filter.
+// docs/stroke_model.md gives the gradient.
 
 namespace sfrida {
 namespace {
@@ -37,194 +38,171 @@ void check_grad_size(std::span<double> grad, const Image& img, const char* what)
                                 " values, the image " + std::to_string(img.rgb.size()));
 }
 
-const std::array<double, 2 * kRadius + 1>& gauss_taps() {
-  static const std::array<double, 2 * kRadius + 1> taps = [] {
-    std::array<double, 2 * kRadius + 1> t{};
+/// The 11-tap Gaussian (sigma 1.5), normalised, as an 11 x 1 CV_64F column.
+const cv::Mat& gauss_kernel() {
+  static const cv::Mat k = [] {
+    cv::Mat t(2 * kRadius + 1, 1, CV_64F);
     double sum = 0.0;
     for (int i = 0; i < 2 * kRadius + 1; ++i) {
       const double x = i - kRadius;
-      t[i] = std::exp(-x * x / (2.0 * kSigma * kSigma));
-      sum += t[i];
+      t.at<double>(i) = std::exp(-x * x / (2.0 * kSigma * kSigma));
+      sum += t.at<double>(i);
     }
-    for (double& v : t) v /= sum;
+    t /= sum;
     return t;
   }();
-  return taps;
+  return k;
 }
 
-/// Mirrored index (gfedcb|abcdefgh|gfedcba), repeated for short axes.
-int reflect101(int i, int n) {
-  if (n == 1) return 0;
-  while (i < 0 || i >= n) {
-    if (i < 0) i = -i;
-    if (i >= n) i = 2 * (n - 1) - i;
-  }
-  return i;
+/// An Image's pixels as a 3-channel matrix (a view, no copy).
+cv::Mat as_mat(const Image& img) {
+  return cv::Mat(img.height, img.width, CV_64FC3, const_cast<double*>(img.rgb.data()));
 }
 
-/// The separable Gaussian window on one w x h plane, forward and transposed.
-class GaussWindow {
- public:
-  GaussWindow(int w, int h) : w_(w), h_(h), tmp_(static_cast<std::size_t>(w) * h) {
-    auto table = [](int n) {
-      std::vector<int> idx(static_cast<std::size_t>(n) * (2 * kRadius + 1));
-      for (int i = 0; i < n; ++i)
-        for (int k = 0; k <= 2 * kRadius; ++k) idx[static_cast<std::size_t>(i) * (2 * kRadius + 1) + k] = reflect101(i + k - kRadius, n);
-      return idx;
-    };
-    ix_ = table(w);
-    iy_ = table(h);
-  }
+/// out = G in: the window over every pixel, mirrored border.
+void window(const cv::Mat& in, cv::Mat& out) {
+  const cv::Mat& k = gauss_kernel();
+  cv::sepFilter2D(in, out, CV_64F, k, k, cv::Point(-1, -1), 0.0, cv::BORDER_REFLECT_101);
+}
 
-  /// out = G in (rows, then columns).
-  void apply(const std::vector<double>& in, std::vector<double>& out) {
-    const auto& t = gauss_taps();
-    out.assign(in.size(), 0.0);
-    for (int v = 0; v < h_; ++v) {
-      const double* row = &in[static_cast<std::size_t>(v) * w_];
-      double* dst = &tmp_[static_cast<std::size_t>(v) * w_];
-      for (int u = 0; u < w_; ++u) {
-        const int* id = &ix_[static_cast<std::size_t>(u) * (2 * kRadius + 1)];
-        double s = 0.0;
-        for (int k = 0; k <= 2 * kRadius; ++k) s += t[k] * row[id[k]];
-        dst[u] = s;
-      }
-    }
-    for (int v = 0; v < h_; ++v) {
-      const int* id = &iy_[static_cast<std::size_t>(v) * (2 * kRadius + 1)];
-      double* dst = &out[static_cast<std::size_t>(v) * w_];
-      for (int k = 0; k <= 2 * kRadius; ++k) {
-        const double* src = &tmp_[static_cast<std::size_t>(id[k]) * w_];
-        for (int u = 0; u < w_; ++u) dst[u] += t[k] * src[u];
-      }
-    }
-  }
-
-  /// gin = G^T gout.
-  void apply_transpose(const std::vector<double>& gout, std::vector<double>& gin) {
-    const auto& t = gauss_taps();
-    std::fill(tmp_.begin(), tmp_.end(), 0.0);
-    for (int v = 0; v < h_; ++v) {
-      const int* id = &iy_[static_cast<std::size_t>(v) * (2 * kRadius + 1)];
-      const double* src = &gout[static_cast<std::size_t>(v) * w_];
-      for (int k = 0; k <= 2 * kRadius; ++k) {
-        double* dst = &tmp_[static_cast<std::size_t>(id[k]) * w_];
-        for (int u = 0; u < w_; ++u) dst[u] += t[k] * src[u];
-      }
-    }
-    gin.assign(gout.size(), 0.0);
-    for (int v = 0; v < h_; ++v) {
-      const double* src = &tmp_[static_cast<std::size_t>(v) * w_];
-      double* row = &gin[static_cast<std::size_t>(v) * w_];
-      for (int u = 0; u < w_; ++u) {
-        const int* id = &ix_[static_cast<std::size_t>(u) * (2 * kRadius + 1)];
-        for (int k = 0; k <= 2 * kRadius; ++k) row[id[k]] += t[k] * src[u];
-      }
-    }
-  }
-
- private:
-  int w_, h_;
-  std::vector<double> tmp_;
-  std::vector<int> ix_, iy_;
+/// Buffers of one pyramid level, kept per thread between calls: the
+/// matrices are large and fresh allocations cost more than the arithmetic.
+struct LevelWork {
+  cv::Mat x, xx, xy, mx, exx, exy, padded, full, t1, t2, t3, g;
 };
 
-/// One colour channel of an image as a plane.
-std::vector<double> channel(const Image& img, int c) {
-  std::vector<double> p(static_cast<std::size_t>(img.width) * img.height);
-  for (std::size_t i = 0; i < p.size(); ++i) p[i] = img.rgb[3 * i + static_cast<std::size_t>(c)];
-  return p;
+/// out = G^T g. G is "mirror-pad by 5, then correlate with the symmetric
+/// kernel"; its transpose is "zero-pad by 5, correlate, then fold the padding
+/// back onto the pixels it mirrors".
+void window_transpose(const cv::Mat& g, cv::Mat& out, LevelWork& wk) {
+  const cv::Mat& k = gauss_kernel();
+  cv::copyMakeBorder(g, wk.padded, kRadius, kRadius, kRadius, kRadius, cv::BORDER_CONSTANT, cv::Scalar::all(0.0));
+  cv::sepFilter2D(wk.padded, wk.full, CV_64F, k, k, cv::Point(-1, -1), 0.0, cv::BORDER_CONSTANT);
+  const int w = g.cols, h = g.rows, H = h + 2 * kRadius;
+  int col[2 * kRadius];  // the padding columns, left then right
+  for (int c = 0; c < kRadius; ++c) {
+    col[c] = cv::borderInterpolate(c - kRadius, w, cv::BORDER_REFLECT_101);
+    col[kRadius + c] = cv::borderInterpolate(w + c, w, cv::BORDER_REFLECT_101);
+  }
+  out.create(h, w, CV_64FC3);
+  out.setTo(cv::Scalar::all(0.0));
+  for (int r = 0; r < H; ++r) {
+    const double* src = wk.full.ptr<double>(r);
+    double* dst = out.ptr<double>(cv::borderInterpolate(r - kRadius, h, cv::BORDER_REFLECT_101));
+    // The middle columns map one to one, the padding folds back.
+    for (int c = 0; c < 3 * w; ++c) dst[c] += src[3 * kRadius + c];
+    for (int c = 0; c < kRadius; ++c)
+      for (int ch = 0; ch < 3; ++ch) {
+        dst[3 * col[c] + ch] += src[3 * c + ch];
+        dst[3 * col[kRadius + c] + ch] += src[3 * (kRadius + w + c) + ch];
+      }
+  }
 }
 
-/// Mean SSIM of planes x and y over all pixels; when gx is given it receives
-/// `scale` * d(mean SSIM)/dx (overwritten).
-double ssim_plane(GaussWindow& G, const std::vector<double>& x, const std::vector<double>& y, double scale,
-                  std::vector<double>* gx) {
-  const std::size_t n = x.size();
-  std::vector<double> xx(n), xy(n), yy(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    xx[i] = x[i] * x[i];
-    xy[i] = x[i] * y[i];
-    yy[i] = y[i] * y[i];
-  }
-  std::vector<double> mx, my, exx, exy, eyy;
-  G.apply(x, mx);
-  G.apply(y, my);
-  G.apply(xx, exx);
-  G.apply(xy, exy);
-  G.apply(yy, eyy);
+/// The target side of SSIM at one scale: y, G y and G y^2 - (G y)^2.
+struct WindowStats {
+  cv::Mat y, my, syy;
+};
+
+WindowStats window_stats(const cv::Mat& y) {
+  WindowStats s;
+  s.y = y;
+  window(y, s.my);
+  cv::Mat eyy;
+  window(y.mul(y), eyy);
+  s.syy = eyy - s.my.mul(s.my);
+  return s;
+}
+
+/// Mean SSIM of wk.x against the target statistics, over pixels and channels.
+/// With want_grad, wk.g receives `scale` * d(mean SSIM)/dx.
+double ssim_level(LevelWork& wk, const WindowStats& T, double scale, bool want_grad) {
+  const cv::Mat& x = wk.x;
+  cv::multiply(x, x, wk.xx);
+  cv::multiply(x, T.y, wk.xy);
+  window(x, wk.mx);
+  window(wk.xx, wk.exx);
+  window(wk.xy, wk.exy);
+  const std::size_t n = x.total() * 3;
+  const double* my = T.my.ptr<double>();
+  const double* syy = T.syy.ptr<double>();
+  double* pm = wk.mx.ptr<double>();
+  double* pe = wk.exx.ptr<double>();
+  double* pxy = wk.exy.ptr<double>();
+  const double w = scale / static_cast<double>(n);
   double sum = 0.0;
-  const double inv_n = 1.0 / static_cast<double>(n);
-  // Reuse the statistics' storage for the per-pixel derivatives.
-  std::vector<double>& gm = xx;
-  std::vector<double>& ge2 = yy;
-  std::vector<double>& gexy = xy;
   for (std::size_t i = 0; i < n; ++i) {
-    const double sxx = exx[i] - mx[i] * mx[i];
-    const double syy = eyy[i] - my[i] * my[i];
-    const double sxy = exy[i] - mx[i] * my[i];
-    const double A1 = 2.0 * mx[i] * my[i] + kC1, A2 = 2.0 * sxy + kC2;
-    const double B1 = mx[i] * mx[i] + my[i] * my[i] + kC1, B2 = sxx + syy + kC2;
+    const double m = pm[i];
+    const double sxx = pe[i] - m * m;
+    const double sxy = pxy[i] - m * my[i];
+    const double A1 = 2.0 * m * my[i] + kC1, A2 = 2.0 * sxy + kC2;
+    const double B1 = m * m + my[i] * my[i] + kC1, B2 = sxx + syy[i] + kC2;
     const double inv_b = 1.0 / (B1 * B2);
     const double S = A1 * A2 * inv_b;
     sum += S;
-    if (gx) {
-      const double w = scale * inv_n;
-      gm[i] = w * (2.0 * my[i] * (A2 - A1) * inv_b - 2.0 * mx[i] * S * (1.0 / B1 - 1.0 / B2));
-      ge2[i] = w * (-S / B2);
-      gexy[i] = w * (2.0 * A1 * inv_b);
+    if (want_grad) {
+      // dS/d(G x), dS/d(G x^2), dS/d(G x y), written over the statistics.
+      pm[i] = w * (2.0 * my[i] * (A2 - A1) * inv_b - 2.0 * m * S * (1.0 / B1 - 1.0 / B2));
+      pe[i] = w * (-S / B2);
+      pxy[i] = w * (2.0 * A1 * inv_b);
     }
   }
-  if (gx) {
-    std::vector<double> t1, t2, t3;
-    G.apply_transpose(gm, t1);
-    G.apply_transpose(ge2, t2);
-    G.apply_transpose(gexy, t3);
-    gx->resize(n);
-    for (std::size_t i = 0; i < n; ++i) (*gx)[i] = t1[i] + 2.0 * x[i] * t2[i] + y[i] * t3[i];
+  if (want_grad) {
+    window_transpose(wk.mx, wk.t1, wk);
+    window_transpose(wk.exx, wk.t2, wk);
+    window_transpose(wk.exy, wk.t3, wk);
+    wk.g.create(x.rows, x.cols, CV_64FC3);
+    const double* px = x.ptr<double>();
+    const double* py = T.y.ptr<double>();
+    const double *a = wk.t1.ptr<double>(), *b = wk.t2.ptr<double>(), *c = wk.t3.ptr<double>();
+    double* g = wk.g.ptr<double>();
+    for (std::size_t i = 0; i < n; ++i) g[i] = a[i] + 2.0 * px[i] * b[i] + py[i] * c[i];
   }
-  return sum * inv_n;
+  return sum / static_cast<double>(n);
 }
 
-/// Mean over the RGB channels of the mean SSIM; adds scale * d/d(a) into grad
-/// (layout of Image::rgb) when given.
-double ssim_image(const Image& a, const Image& b, double scale, std::span<double> grad) {
-  GaussWindow G(a.width, a.height);
-  double total = 0.0;
-  std::vector<double> g;
-  for (int c = 0; c < 3; ++c) {
-    const auto x = channel(a, c), y = channel(b, c);
-    total += ssim_plane(G, x, y, scale / 3.0, grad.empty() ? nullptr : &g);
-    if (!grad.empty())
-      for (std::size_t i = 0; i < g.size(); ++i) grad[3 * i + static_cast<std::size_t>(c)] += g[i];
-  }
-  return total / 3.0;
-}
-
-/// 2x2 box average (odd last row/column dropped).
-Image half(const Image& img) {
-  Image out(img.width / 2, img.height / 2);
-  for (int v = 0; v < out.height; ++v)
-    for (int u = 0; u < out.width; ++u)
+/// 2x2 box average (an odd last row or column is dropped).
+void half(const cv::Mat& img, cv::Mat& out) {
+  out.create(img.rows / 2, img.cols / 2, CV_64FC3);
+  for (int v = 0; v < out.rows; ++v) {
+    const double* a = img.ptr<double>(2 * v);
+    const double* b = img.ptr<double>(2 * v + 1);
+    double* o = out.ptr<double>(v);
+    for (int u = 0; u < out.cols; ++u)
       for (int c = 0; c < 3; ++c)
-        out.at(u, v, c) = 0.25 * (img.at(2 * u, 2 * v, c) + img.at(2 * u + 1, 2 * v, c) + img.at(2 * u, 2 * v + 1, c) +
-                                  img.at(2 * u + 1, 2 * v + 1, c));
-  return out;
+        o[3 * u + c] = 0.25 * (a[6 * u + c] + a[6 * u + 3 + c] + b[6 * u + c] + b[6 * u + 3 + c]);
+  }
 }
 
 /// Transpose of half(): adds g_half / 4 to each of the four source pixels.
-void half_transpose(const std::vector<double>& g_half, int hw, int hh, int full_w, std::vector<double>& g_full) {
-  for (int v = 0; v < hh; ++v)
-    for (int u = 0; u < hw; ++u)
+void half_transpose(const cv::Mat& g_half, cv::Mat& g_full) {
+  for (int v = 0; v < g_half.rows; ++v) {
+    const double* g = g_half.ptr<double>(v);
+    double* a = g_full.ptr<double>(2 * v);
+    double* b = g_full.ptr<double>(2 * v + 1);
+    for (int u = 0; u < g_half.cols; ++u)
       for (int c = 0; c < 3; ++c) {
-        const double g = 0.25 * g_half[3 * (static_cast<std::size_t>(v) * hw + u) + c];
-        for (int dv = 0; dv < 2; ++dv)
-          for (int du = 0; du < 2; ++du)
-            g_full[3 * (static_cast<std::size_t>(2 * v + dv) * full_w + 2 * u + du) + c] += g;
+        const double q = 0.25 * g[3 * u + c];
+        a[6 * u + c] += q;
+        a[6 * u + 3 + c] += q;
+        b[6 * u + c] += q;
+        b[6 * u + 3 + c] += q;
       }
+  }
+}
+
+/// Levels of the pyramid: down to where an image would be under 2 px.
+int pyramid_levels(int width, int height, int scales) {
+  int levels = 1;
+  for (int w = width, h = height; levels < scales && w / 2 >= 2 && h / 2 >= 2; w /= 2, h /= 2) ++levels;
+  return levels;
 }
 
 }  // namespace
+
+struct TargetStructureTerm::Cache {
+  std::vector<WindowStats> levels;
+};
 
 TargetL2Term::TargetL2Term(Image target) : target_(std::move(target)) {}
 
@@ -244,42 +222,52 @@ double TargetL2Term::image_loss(const Image& painting, double scale, std::span<d
 
 TargetStructureTerm::TargetStructureTerm(Image target, int scales) : target_(std::move(target)), scales_(scales) {
   if (scales_ < 1) throw std::invalid_argument("target_structure: scales must be at least 1");
+  if (target_.width < 1 || target_.height < 1 ||
+      target_.rgb.size() != 3 * static_cast<std::size_t>(target_.width) * target_.height)
+    throw std::invalid_argument("target_structure: empty or malformed target image");
+  auto cache = std::make_shared<Cache>();
+  cv::Mat y = as_mat(target_).clone();
+  const int levels = pyramid_levels(target_.width, target_.height, scales_);
+  for (int l = 0; l < levels; ++l) {
+    if (l > 0) {
+      cv::Mat h;
+      half(y, h);
+      y = h;
+    }
+    cache->levels.push_back(window_stats(y));
+  }
+  cache_ = std::move(cache);
 }
 
 double TargetStructureTerm::image_loss(const Image& painting, double scale, std::span<double> grad_image) const {
   check_same_size(painting, target_, "target_structure");
   check_grad_size(grad_image, painting, "target_structure");
-  // Scales stop where the image would be smaller than 2 px.
-  int levels = 1;
-  for (int w = painting.width, h = painting.height; levels < scales_ && w / 2 >= 2 && h / 2 >= 2; w /= 2, h /= 2)
-    ++levels;
+  const auto& T = cache_->levels;
+  const int levels = static_cast<int>(T.size());
   const bool want_grad = !grad_image.empty();
-  // Pyramids of both images (the target's could be cached; it is cheap next to the filters).
-  std::vector<Image> p{painting}, t{target_};
-  for (int l = 1; l < levels; ++l) {
-    p.push_back(half(p.back()));
-    t.push_back(half(t.back()));
-  }
+  thread_local std::vector<LevelWork> work;
+  if (work.size() < T.size()) work.resize(T.size());
+  work[0].x = as_mat(painting);  // a view
+  for (int l = 1; l < levels; ++l) half(work[l - 1].x, work[l].x);
   double mean = 0.0;
-  std::vector<std::vector<double>> grads(static_cast<std::size_t>(levels));
-  for (int l = 0; l < levels; ++l) {
-    if (want_grad) grads[l].assign(p[l].rgb.size(), 0.0);
-    // d(loss)/d(ssim_l) = -1 / levels.
-    mean += ssim_image(p[l], t[l], -scale / levels, want_grad ? std::span<double>(grads[l]) : std::span<double>());
-  }
+  for (int l = 0; l < levels; ++l)  // d(loss)/d(ssim_l) = -1 / levels
+    mean += ssim_level(work[l], T[l], -scale / levels, want_grad);
   mean /= levels;
+  work[0].x = cv::Mat();  // do not keep a view of the caller's image
   if (want_grad) {
-    // Down the pyramid: the coarser level's gradient goes back through half().
-    for (int l = levels - 1; l > 0; --l)
-      half_transpose(grads[l], p[l].width, p[l].height, p[l - 1].width, grads[l - 1]);
-    for (std::size_t i = 0; i < grad_image.size(); ++i) grad_image[i] += grads[0][i];
+    // Down the pyramid: each coarser level's gradient goes back through half().
+    for (int l = levels - 1; l > 0; --l) half_transpose(work[l].g, work[l - 1].g);
+    const double* src = work[0].g.ptr<double>();
+    for (std::size_t i = 0; i < grad_image.size(); ++i) grad_image[i] += src[i];
   }
   return 1.0 - mean;
 }
 
 double ssim(const Image& a, const Image& b) {
   check_same_size(a, b, "ssim");
-  return ssim_image(a, b, 0.0, {});
+  LevelWork wk;
+  wk.x = as_mat(a);
+  return ssim_level(wk, window_stats(as_mat(b)), 0.0, false);
 }
 
 double mean_l1(const Image& a, const Image& b) {

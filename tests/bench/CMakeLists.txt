@@ -8,6 +8,7 @@ function(sfrida_add_bench name)
 endfunction()
 
 # render
+sfrida_add_bench(render_bench SOURCES render_bench.cpp LIBS sfrida::planner)
 # robot
 # otg
 sfrida_add_bench(otg_bench SOURCES otg_bench.cpp LIBS sfrida::planner)

@@ -1,5 +1,7 @@
 #pragma once
 /// Image-space objective terms against a target image, and image metrics.
+#include <memory>
+
 #include "sfrida/planner/image.hpp"
 #include "sfrida/planner/objective.hpp"
 
@@ -27,6 +29,8 @@ class TargetStructureTerm : public ObjectiveTerm {
  private:
   Image target_;
   int scales_;
+  struct Cache;  // the target's pyramid and window statistics, built once
+  std::shared_ptr<const Cache> cache_;
 };
 
 /// Mean SSIM (Wang et al. 2004: 11x11 Gaussian window, sigma 1.5, K1 0.01,
