@@ -88,15 +88,18 @@ clicks 160 25 3.5 0.5 "$tmp/raindrops.wav"
 "${SOX[@]}" "$snd/bell.wav" -C 3 "$snd/bell.ogg" trim 0 1.5
 
 # --- speech (espeak-ng) -----------------------------------------------------
-say() {  # say OUT SPEED PITCH AMPLITUDE TEXT
-  espeak-ng -v en-us -s "$2" -p "$3" -a "$4" -w "$tmp/say.wav" "$5"
+say() {  # say OUT SPEED PITCH AMPLITUDE TEXT [VOICE]
+  espeak-ng -v "${6:-en-us}" -s "$2" -p "$3" -a "$4" -w "$tmp/say.wav" "$5"
   "${SOX[@]}" "$tmp/say.wav" "${OUT[@]}" "$1"
 }
 sentence="we are going to the sea tomorrow"
 say "$sp/excited.wav" 240 90 190 "$sentence"
 say "$sp/sad.wav" 105 15 70 "$sentence"
 say "$sp/neutral.wav" 165 50 120 "$sentence"
-# Painting prompts; prompts.txt holds the reference transcripts (file<TAB>text).
+# Painting prompts in two voices: promptN.wav in espeak-ng's female en-us+f2
+# voice and promptN_m.wav in its default male voice (PocketSphinx's en-us
+# model hears the male voice much worse; the tests report both).
+# prompts.txt holds the reference transcripts (file<TAB>text).
 : >"$sp/prompts.txt"
 i=0
 for p in "paint a blue sea under a red sky" \
@@ -106,7 +109,8 @@ for p in "paint a blue sea under a red sky" \
          "a calm blue lake" \
          "a sad gray city"; do
   i=$((i + 1))
-  say "$sp/prompt$i.wav" 160 50 130 "$p"
+  say "$sp/prompt$i.wav" 150 50 110 "$p" en-us+f2
+  say "$sp/prompt${i}_m.wav" 160 50 110 "$p"
   printf 'prompt%d.wav\t%s\n' "$i" "$p" >>"$sp/prompts.txt"
 done
 echo "make_assets: wrote $(ls "$snd" | wc -l) sounds and $(ls "$sp" | wc -l) speech files"

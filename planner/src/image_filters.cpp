@@ -123,6 +123,30 @@ Map diff_yy(const Map& x, int w, int h) {
   return y;
 }
 
+Map diff_xx_backward(const Map& gy, int w, int h) {
+  Map g(gy.size(), 0.0);
+  for (int v = 0; v < h; ++v)
+    for (int u = 1; u + 1 < w; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      g[i + 1] += gy[i];
+      g[i] -= 2.0 * gy[i];
+      g[i - 1] += gy[i];
+    }
+  return g;
+}
+
+Map diff_yy_backward(const Map& gy, int w, int h) {
+  Map g(gy.size(), 0.0);
+  for (int v = 1; v + 1 < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      g[i + w] += gy[i];
+      g[i] -= 2.0 * gy[i];
+      g[i - w] += gy[i];
+    }
+  return g;
+}
+
 Map downsample2(const Map& x, int w, int h) {
   const int w2 = w / 2, h2 = h / 2;
   Map y(static_cast<std::size_t>(w2) * h2);

@@ -18,8 +18,10 @@ Map diff_x_backward(const Map& gy, int w, int h);
 Map diff_y(const Map& x, int w, int h);
 Map diff_y_backward(const Map& gy, int w, int h);
 /// Second differences x+1 - 2 x + x-1, zero on the border.
-Map diff_xx(const Map& x, int w, int h);  // symmetric: its own transpose
+Map diff_xx(const Map& x, int w, int h);
+Map diff_xx_backward(const Map& gy, int w, int h);
 Map diff_yy(const Map& x, int w, int h);
+Map diff_yy_backward(const Map& gy, int w, int h);
 
 /// 2x2 box average (odd last row/column dropped); output (w/2) x (h/2).
 Map downsample2(const Map& x, int w, int h);

@@ -35,7 +35,9 @@ void filter_bank(Scale& s) {
     for (double& v : s.response[f]) v *= 2.0;
 }
 
-Map filter_bank_backward(const Scale& s, const std::array<Map, kFilters>& g) {
+// `dblurred` (may be empty): gradient reaching the blurred map from the next,
+// coarser scale, which is built from it.
+Map filter_bank_backward(const Scale& s, const std::array<Map, kFilters>& g, const Map& dblurred) {
   std::array<Map, kFilters> gs = g;
   for (int f = 0; f < 2; ++f)
     for (double& v : gs[f]) v *= 2.0;
@@ -44,9 +46,9 @@ Map filter_bank_backward(const Scale& s, const std::array<Map, kFilters>& g) {
   for (std::size_t i = 0; i < gdx.size(); ++i) gdx[i] += from_xy[i];
   Map gb = detail::diff_x_backward(gdx, s.w, s.h);
   const Map a = detail::diff_y_backward(gs[1], s.w, s.h);
-  const Map b = detail::diff_xx(gs[2], s.w, s.h);  // self-adjoint
-  const Map c = detail::diff_yy(gs[3], s.w, s.h);
-  for (std::size_t i = 0; i < gb.size(); ++i) gb[i] += a[i] + b[i] + c[i];
+  const Map b = detail::diff_xx_backward(gs[2], s.w, s.h);
+  const Map c = detail::diff_yy_backward(gs[3], s.w, s.h);
+  for (std::size_t i = 0; i < gb.size(); ++i) gb[i] += a[i] + b[i] + c[i] + (dblurred.empty() ? 0.0 : dblurred[i]);
   return detail::blur_backward(gb, s.w, s.h, 1.0);
 }
 
@@ -67,7 +69,8 @@ Pass forward(const Image& image) {
   int w = image.width, h = image.height;
   for (int s = 0; s < kStyleScales; ++s) {
     if (s > 0) {
-      y = detail::downsample2(y, w, h);
+      // The blurred map of the finer scale, so the pyramid does not alias.
+      y = detail::downsample2(p.scales[s - 1].blurred, w, h);
       w /= 2;
       h /= 2;
     }
@@ -110,9 +113,10 @@ Pass forward(const Image& image) {
   return p;
 }
 
-double gram_norm2(const std::array<double, kStyleChannels * kStyleChannels>& g) {
+double gram_norm2(const StyleStatistics& st) {
   double s = kGramEps;
-  for (double v : g) s += v * v;
+  for (const auto& g : st.gram)
+    for (double v : g) s += v * v;
   return s;
 }
 
@@ -121,14 +125,15 @@ double gram_norm2(const std::array<double, kStyleChannels * kStyleChannels>& g) 
 StyleStatistics style_statistics(const Image& image) { return forward(image).stats; }
 
 double texture_distance(const StyleStatistics& a, const StyleStatistics& b) {
-  double d = 0.0;
-  for (int s = 0; s < kStyleScales; ++s) {
-    double diff = 0.0;
-    for (int k = 0; k < kStyleChannels * kStyleChannels; ++k)
+  // One normaliser for all scales: a scale where the style has almost no
+  // energy must not dominate the distance.
+  double diff = 0.0, norm = kGramEps;
+  for (int s = 0; s < kStyleScales; ++s)
+    for (int k = 0; k < kStyleChannels * kStyleChannels; ++k) {
       diff += (a.gram[s][k] - b.gram[s][k]) * (a.gram[s][k] - b.gram[s][k]);
-    d += diff / gram_norm2(b.gram[s]);
-  }
-  return d;
+      norm += b.gram[s][k] * b.gram[s][k];
+    }
+  return diff / norm;
 }
 
 double colour_distance(const StyleStatistics& a, const StyleStatistics& b) {
@@ -147,7 +152,7 @@ double StyleTerm::image_loss(const Image& painting, double scale, std::span<doub
   for (int s = kStyleScales - 1; s >= 0; --s) {
     const Scale& sc = p.scales[s];
     const auto& G = p.stats.gram[s];
-    const double inv = 1.0 / gram_norm2(target_.gram[s]);
+    const double inv = 1.0 / gram_norm2(target_);
     // d/dG of |G - T|^2 / |T|^2, then dG_ab/dF: G = F^T F / n (symmetric).
     std::array<double, kStyleChannels * kStyleChannels> dG{};
     for (int k = 0; k < kStyleChannels * kStyleChannels; ++k) dG[k] = 2.0 * (G[k] - target_.gram[s][k]) * inv;
@@ -171,14 +176,9 @@ double StyleTerm::image_loss(const Image& painting, double scale, std::span<doub
         dresp[k][i] = df[2 * k] * rect_pos_d(r) - df[2 * k + 1] * rect_pos_d(-r);
       }
     }
-    Map dy = filter_bank_backward(sc, dresp);
-    if (!dy_total.empty())
-      for (std::size_t i = 0; i < dy.size(); ++i) dy[i] += dy_total[i];
-    if (s > 0) {
-      dy_total = detail::downsample2_backward(dy, p.scales[s - 1].w, p.scales[s - 1].h);
-    } else {
-      dy_total = std::move(dy);
-    }
+    // dy_total holds the gradient on this scale's blurred map from the coarser one.
+    Map dy = filter_bank_backward(sc, dresp, dy_total);
+    dy_total = s > 0 ? detail::downsample2_backward(dy, p.scales[s - 1].w, p.scales[s - 1].h) : std::move(dy);
   }
   // Colour statistics.
   const std::size_t n = p.lab.pixels();

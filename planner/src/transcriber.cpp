@@ -45,11 +45,26 @@ std::filesystem::path PocketSphinxTranscriber::default_model_dir() {
 }
 
 std::string PocketSphinxTranscriber::lexicon_grammar() {
-  std::set<std::string> words;
-  for (const auto& e : lexicon()) words.insert(std::string(e.word));
-  std::string alternatives;
-  for (const auto& w : words) alternatives += (alternatives.empty() ? "" : " | ") + w;
-  return "#JSGF V1.0;\ngrammar prompt;\npublic <prompt> = <word>+;\n<word> = " + alternatives + ";\n";
+  // A painting prompt: [verb] noun-phrase [preposition noun-phrase], a noun
+  // phrase being [determiner] (colour | mood)* object. Words come from the
+  // lexicon, so whatever it can hear the text term can read.
+  std::set<std::string> verbs = {"paint", "draw"}, dets = {"a", "an", "the"}, mods, objects, preps, other;
+  for (const auto& e : lexicon()) {
+    const std::string w(e.word);
+    if (e.kind == LexiconEntry::Kind::colour || e.kind == LexiconEntry::Kind::mood) mods.insert(w);
+    else if (e.kind == LexiconEntry::Kind::object) objects.insert(w);
+    else if (!verbs.count(w) && !dets.count(w) && w != "please" && w != "me") preps.insert(w);
+  }
+  const auto alt = [](const std::set<std::string>& words) {
+    std::string out;
+    for (const auto& w : words) out += (out.empty() ? "" : " | ") + w;
+    return "(" + out + ")";
+  };
+  return "#JSGF V1.0;\ngrammar prompt;\n"
+         "public <prompt> = [please] [<verb>] [me] <np> [<prep> <np>];\n"
+         "<np> = [<det>] <mod>* <object>;\n"
+         "<verb> = " + alt(verbs) + ";\n<det> = " + alt(dets) + ";\n<mod> = " + alt(mods) +
+         ";\n<object> = " + alt(objects) + ";\n<prep> = " + alt(preps) + ";\n";
 }
 
 PocketSphinxTranscriber::PocketSphinxTranscriber(AsrMode mode, std::filesystem::path model_dir)
@@ -63,8 +78,10 @@ PocketSphinxTranscriber::PocketSphinxTranscriber(AsrMode mode, std::filesystem::
     decoder_->config = cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", hmm.c_str(), "-dict", dict.c_str(), "-lm",
                                    lm.c_str(), "-logfn", "/dev/null", nullptr);
   } else {
-    decoder_->config =
-        cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", hmm.c_str(), "-dict", dict.c_str(), "-logfn", "/dev/null", nullptr);
+    // Batch cepstral mean over the whole (short) prompt instead of a running
+    // estimate that is still settling during the first words.
+    decoder_->config = cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", hmm.c_str(), "-dict", dict.c_str(), "-cmn",
+                                   "batch", "-logfn", "/dev/null", nullptr);
   }
   if (!decoder_->config) throw RuntimeFailure("PocketSphinx: bad configuration");
   decoder_->ps = ps_init(decoder_->config);
@@ -79,9 +96,12 @@ PocketSphinxTranscriber::PocketSphinxTranscriber(AsrMode mode, std::filesystem::
 PocketSphinxTranscriber::~PocketSphinxTranscriber() = default;
 
 std::string PocketSphinxTranscriber::transcribe(const AudioClip& clip, const std::filesystem::path&) const {
-  std::vector<int16> pcm(clip.samples.size());
-  for (std::size_t i = 0; i < pcm.size(); ++i)
-    pcm[i] = static_cast<int16>(std::clamp(clip.samples[i] * 32767.0F, -32768.0F, 32767.0F));
+  // Half a second of silence either side: the decoder's cepstral mean and
+  // its first frames need a lead-in, or the first word is lost.
+  const std::size_t pad = static_cast<std::size_t>(clip.sample_rate / 2);
+  std::vector<int16> pcm(clip.samples.size() + 2 * pad, 0);
+  for (std::size_t i = 0; i < clip.samples.size(); ++i)
+    pcm[pad + i] = static_cast<int16>(std::clamp(clip.samples[i] * 32767.0F, -32768.0F, 32767.0F));
   std::lock_guard lock(decoder_->mutex);
   ps_start_utt(decoder_->ps);
   ps_process_raw(decoder_->ps, pcm.data(), pcm.size(), FALSE, TRUE);

@@ -13,4 +13,5 @@ sfrida_add_bench(render_bench SOURCES render_bench.cpp LIBS sfrida::planner)
 # otg
 sfrida_add_bench(otg_bench SOURCES otg_bench.cpp LIBS sfrida::planner)
 # guidance
+sfrida_add_bench(guidance_bench SOURCES guidance_bench.cpp LIBS sfrida::planner)
 # twin

@@ -24,7 +24,7 @@ struct StyleStatistics {
 
 StyleStatistics style_statistics(const Image& image);
 
-/// Texture distance: sum over scales of |G_a - G_b|_F^2 / |G_b|_F^2.
+/// Texture distance: sum over scales of |G_a - G_b|_F^2 / sum over scales of |G_b|_F^2.
 double texture_distance(const StyleStatistics& a, const StyleStatistics& b);
 /// Colour distance: squared difference of the six colour statistics.
 double colour_distance(const StyleStatistics& a, const StyleStatistics& b);

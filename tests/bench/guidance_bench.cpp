@@ -1,0 +1,118 @@
+// Guidance speed: audio feature extraction (as a multiple of real time) and
+// one planner iteration (render, objective, backward) with every guidance
+// term against an image-only objective.
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+#include "sfrida/planner/audio_clip.hpp"
+#include "sfrida/planner/audio_features.hpp"
+#include "sfrida/planner/emotion_model.hpp"
+#include "sfrida/planner/guidance_terms.hpp"
+#include "sfrida/planner/image_losses.hpp"
+#include "sfrida/planner/render.hpp"
+#include "sfrida/planner/sketch_term.hpp"
+#include "sfrida/planner/sound_encoder.hpp"
+#include "sfrida/planner/style_term.hpp"
+
+namespace sfrida {
+namespace {
+
+std::filesystem::path asset(const std::string& rel) { return std::filesystem::path(SFRIDA_SOURCE_DIR) / "assets" / rel; }
+
+void BM_AudioFeatures(benchmark::State& state) {
+  const AudioClip clip = read_audio(asset("sounds/thunder.wav"));
+  for (auto _ : state) benchmark::DoNotOptimize(extract_audio_features(clip));
+  // Seconds of audio per second of wall time = multiple of real time.
+  state.counters["x_realtime"] =
+      benchmark::Counter(clip.duration_s() * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_AudioFeatures)->Unit(benchmark::kMillisecond);
+
+// A plan's state mid-optimisation: 100 random strokes on a 256-px raster.
+struct IterationSetup {
+  CanvasRaster raster = CanvasRaster::with_width(CanvasSize{}, 256);
+  std::vector<Stroke> strokes;
+  Image background{raster.width_px, raster.height_px};
+  Image target{raster.width_px, raster.height_px};
+  IterationSetup() {
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (int i = 0; i < 100; ++i) {
+      Stroke s;
+      s.x = u(rng) * raster.canvas.width;
+      s.y = u(rng) * raster.canvas.height;
+      s.angle = u(rng) * 6.28;
+      s.length = 0.01 + 0.04 * u(rng);
+      s.bend = 0.004 * (u(rng) - 0.5);
+      s.z = 0.3 + 0.6 * u(rng);
+      s.color = {u(rng), u(rng), u(rng)};
+      strokes.push_back(s);
+    }
+    for (int v = 0; v < target.height; ++v)
+      for (int x = 0; x < target.width; ++x) target.at(x, v, 0) = static_cast<double>(v) / target.height;
+  }
+};
+
+void add_image_terms(Objective& o, const IterationSetup& s) {
+  o.add(std::make_shared<TargetL2Term>(s.target), 1.0);
+  o.add(std::make_shared<TargetStructureTerm>(s.target), 0.05);
+}
+
+void add_guidance_terms(Objective& o, const IterationSetup& s) {
+  const auto emotion = std::make_shared<ColourEmotionModel>();
+  const auto f_a = CrossModalAudioEncoder().encode(read_audio(asset("sounds/thunder.wav")));
+  o.add(std::make_shared<SoundTerm>(f_a, std::make_shared<CrossModalImageEncoder>()), 1.0);
+  EmotionVector tone{};
+  tone[7] = 1.0;
+  o.add(std::make_shared<SpeechTerm>("paint a blue sea under a red sky", tone, emotion), 1.0);
+  o.add(std::make_shared<EmotionTerm>(parse_emotion_name("awe"), emotion), 1.0);
+  o.add(std::make_shared<TextTerm>(interpret_text("a green tree on a yellow field"), emotion), 1.0);
+  o.add(std::make_shared<SketchTerm>(s.target), 20.0);
+  o.add(std::make_shared<StyleTerm>(s.target), 1.0);
+}
+
+void run_iterations(benchmark::State& state, const Objective& objective, const IterationSetup& s) {
+  RenderOptions ro;
+  ro.threads = 1;  // the same work in both variants, independent of the machine's load
+  StrokeRenderer renderer(s.raster, BrushModel{}, ro);
+  std::vector<double> grad_image(3 * static_cast<std::size_t>(s.raster.width_px) * s.raster.height_px);
+  std::vector<StrokeGradient> grad_strokes(s.strokes.size());
+  for (auto _ : state) {
+    const Image& painted = renderer.forward(s.strokes, s.background);
+    benchmark::DoNotOptimize(objective.evaluate(painted, s.strokes, grad_image, grad_strokes));
+    benchmark::DoNotOptimize(renderer.backward(grad_image));
+  }
+}
+
+void BM_PlannerIterationImageOnly(benchmark::State& state) {
+  const IterationSetup s;
+  Objective o;
+  add_image_terms(o, s);
+  run_iterations(state, o, s);
+}
+BENCHMARK(BM_PlannerIterationImageOnly)->Unit(benchmark::kMillisecond);
+
+void BM_PlannerIterationAllGuidance(benchmark::State& state) {
+  const IterationSetup s;
+  Objective o;
+  add_image_terms(o, s);
+  add_guidance_terms(o, s);
+  run_iterations(state, o, s);
+}
+BENCHMARK(BM_PlannerIterationAllGuidance)->Unit(benchmark::kMillisecond);
+
+// The guidance terms alone, without rendering, to see where the time goes.
+void BM_GuidanceTermsOnly(benchmark::State& state) {
+  const IterationSetup s;
+  Objective o;
+  add_guidance_terms(o, s);
+  const Image img = StrokeRenderer(s.raster, BrushModel{}).render(s.strokes, s.background);
+  std::vector<double> grad_image(img.size());
+  std::vector<StrokeGradient> grad_strokes(s.strokes.size());
+  for (auto _ : state) benchmark::DoNotOptimize(o.evaluate(img, s.strokes, grad_image, grad_strokes));
+}
+BENCHMARK(BM_GuidanceTermsOnly)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace sfrida
