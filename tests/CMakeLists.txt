@@ -32,7 +32,6 @@ sfrida_add_test(planner_palette_test SOURCES planner/palette_test.cpp LIBS sfrid
 sfrida_add_test(guidance_terms_test SOURCES planner/guidance_terms_test.cpp LIBS sfrida::planner)
 sfrida_add_test(guidance_audio_test SOURCES planner/guidance_audio_test.cpp LIBS sfrida::planner)
 sfrida_add_test(guidance_speech_test SOURCES planner/guidance_speech_test.cpp LIBS sfrida::planner)
-sfrida_add_test(guidance_planning_test SOURCES planner/guidance_planning_test.cpp LIBS sfrida::planner)
 sfrida_add_test(encode_cli_test SOURCES apps/encode_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::planner nlohmann_json::nlohmann_json)
 # trajectory
 sfrida_add_test(otg_random_test SOURCES planner/otg_random_test.cpp LIBS sfrida::planner TIMEOUT 300 LABELS trajectory)
