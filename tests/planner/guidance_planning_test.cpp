@@ -1,5 +1,5 @@
-// Guidance through the real optimiser (small plans: 80 strokes x 80
-// iterations at 128 px): contrasting sounds, the encoding moving toward the
+// Guidance through the real optimiser (small plans: 120 strokes x 80
+// iterations at 128 px, full learning rates): contrasting sounds, the encoding moving toward the
 // sound, the paper's six-sound survey by machine, sketch and style guidance.
 #include <gtest/gtest.h>
 
@@ -9,6 +9,7 @@
 #include "sfrida/planner/audio_clip.hpp"
 #include "sfrida/planner/emotion_model.hpp"
 #include "sfrida/planner/guidance_terms.hpp"
+#include "sfrida/planner/image_descriptors.hpp"
 #include "sfrida/planner/optimize.hpp"
 #include "sfrida/planner/sketch_term.hpp"
 #include "sfrida/planner/sound_encoder.hpp"
@@ -21,10 +22,12 @@ constexpr int kWidth = 128;
 
 PlanOptions small_plan(std::uint64_t seed = 3) {
   PlanOptions o;
-  o.strokes = 80;
+  o.strokes = 120;
   o.iterations = 80;
   o.width_px = kWidth;
   o.seed = seed;
+  // FRIDA's 0.2 scale is for 400+ iterations; a short plan takes full steps.
+  o.lr_scale = 1.0;
   return o;
 }
 
@@ -54,11 +57,6 @@ SoundPlan plan_sound(const std::string& name) {
   return p;
 }
 
-int axis(std::string_view name) {
-  const auto names = shared_axis_names();
-  return static_cast<int>(std::find(names.begin(), names.end(), name) - names.begin());
-}
-
 void print(const std::string& what, const std::vector<double>& v) {
   std::printf("%-22s", what.c_str());
   for (std::size_t i = 0; i < v.size(); ++i) std::printf(" %s %+.2f", std::string(shared_axis_names()[i]).c_str(), v[i]);
@@ -78,13 +76,22 @@ TEST(GuidancePlanning, ContrastingSoundsGiveContrastingPaintings) {
   print("birdsong painting", bird.end);
   print("drone painting", drone.end);
   print("bell painting", bell.end);
-  // Thunder: darker, less saturated, larger dark shapes than birdsong.
-  EXPECT_LT(thunder.end[axis("lightness")], bird.end[axis("lightness")] - 0.3);
-  EXPECT_LT(thunder.end[axis("saturation")], bird.end[axis("saturation")]);
-  EXPECT_GT(thunder.end[axis("size")], bird.end[axis("size")]);
-  // Drone: darker and with larger shapes than the bell.
-  EXPECT_LT(drone.end[axis("lightness")], bell.end[axis("lightness")] - 0.3);
-  EXPECT_GT(drone.end[axis("size")], bell.end[axis("size")]);
+  // In descriptor units: thunder darker (L*), less saturated (C*), with
+  // larger shapes (block contrast) than birdsong; the drone darker and with
+  // larger shapes than the bell.
+  const auto d = [](const SoundPlan& p) { return compute_descriptors(p.planned); };
+  const auto dt = d(thunder), db = d(bird), dd = d(drone), dl = d(bell);
+  for (const auto& [n, x] : {std::pair{"thunder", &dt}, {"birdsong", &db}, {"drone", &dd}, {"bell", &dl}})
+    std::printf("%-9s painting: mean L* %.1f, mean C* %.1f, block contrast %.1f, b* %.1f\n", n,
+                (*x)[Descriptor::mean_lightness], (*x)[Descriptor::mean_chroma], (*x)[Descriptor::coarse_contrast],
+                (*x)[Descriptor::mean_b]);
+  EXPECT_LT(dt[Descriptor::mean_lightness], db[Descriptor::mean_lightness] - 3.0);
+  EXPECT_LT(dt[Descriptor::mean_chroma], db[Descriptor::mean_chroma] - 5.0);
+  EXPECT_GT(dt[Descriptor::coarse_contrast], db[Descriptor::coarse_contrast] + 3.0);
+  EXPECT_LT(dt[Descriptor::mean_b], db[Descriptor::mean_b]);
+  EXPECT_LT(dd[Descriptor::mean_lightness], dl[Descriptor::mean_lightness] - 3.0);
+  EXPECT_GT(dd[Descriptor::coarse_contrast], dl[Descriptor::coarse_contrast] + 3.0);
+  EXPECT_LT(dd[Descriptor::mean_b], dl[Descriptor::mean_b]);
   for (const auto& [n, p] : {std::pair{"thunder", &thunder}, {"birdsong", &bird}, {"drone", &drone}, {"bell", &bell}})
     expect_moves_toward(n, *p);
 }
