@@ -93,7 +93,7 @@ inline TroughEval eval_trough(const Dof& d, double tau) {
 }
 
 constexpr int kMaxGrid = 96;
-constexpr int kSub = 3;  // interior samples per smooth piece
+constexpr int kSub = 2;  // interior samples per smooth piece
 
 /// Sorted grid on [lo, hi]: the breakpoints inside it plus kSub samples per piece.
 int make_grid(double lo, double hi, double* bp, int nbp, double* out) {

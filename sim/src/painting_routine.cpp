@@ -233,7 +233,13 @@ class Builder {
   void tool_action(const Vec3& above, const std::vector<Vec3>& inside, SegmentLabel label, const std::string& what) {
     travel_to(above, false, what);
     std::vector<Vec3> pts{above};
-    pts.insert(pts.end(), inside.begin(), inside.end());
+    // The brush goes below the canvas plane only when pressing a stroke: a
+    // well, the cup or the rag lower than the canvas is reached 0.5 mm above the plane.
+    const double floor = scene_.canvas.origin_W.z() + 0.0005;  // margin for the spline between IK points
+    for (Vec3 p : inside) {
+      p.z() = std::max(p.z(), floor);
+      pts.push_back(p);
+    }
     pts.push_back(above);
     for (std::size_t i = 0; i + 1 < pts.size(); ++i)
       cartesian(straight_path(pts[i], pts[i + 1], o_.free_spacing), label, false, what);

@@ -12,6 +12,7 @@ sfrida_add_bench(render_bench SOURCES render_bench.cpp LIBS sfrida::planner)
 # robot
 # otg
 sfrida_add_bench(otg_bench SOURCES otg_bench.cpp LIBS sfrida::planner)
+sfrida_add_bench(painting_routine_bench SOURCES painting_routine_bench.cpp LIBS sfrida::sim)
 # guidance
 sfrida_add_bench(guidance_bench SOURCES guidance_bench.cpp LIBS sfrida::planner)
 # twin

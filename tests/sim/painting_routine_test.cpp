@@ -103,7 +103,7 @@ TEST(PaintingRoutine, TwentyStrokesWithinLimitsAboveTheCanvasOnTheCentreline) {
   Eigen::VectorXd q, qd, qdd, qdd_prev;
   JointVector qv(n);
   const double dt = 1e-3;
-  double worst_v = 0, worst_a = 0, worst_j = 0, lowest_outside = 1.0;
+  double worst_v = 0, worst_a = 0, worst_j = 0, lowest_outside = 1.0, lowest_plane = 1.0;
   const CanvasSize& cs = st.scene.canvas.size;
   for (long i = 0;; ++i) {
     const double t = i * dt;
@@ -123,12 +123,15 @@ TEST(PaintingRoutine, TwentyStrokesWithinLimitsAboveTheCanvasOnTheCentreline) {
       const Eigen::Vector3d c = st.scene.canvas.to_canvas(kin.X_WT.translation());
       if (c.x() > -0.01 && c.x() < cs.width + 0.01 && c.y() > -0.01 && c.y() < cs.height + 0.01)
         lowest_outside = std::min(lowest_outside, c.z());
+      // Nowhere (wells, cup, rag included) below the canvas plane outside a stroke.
+      lowest_plane = std::min(lowest_plane, c.z());
     }
   }
   EXPECT_LE(worst_v, 1.0 + 1e-9);
   EXPECT_LE(worst_a, 1.0 + 1e-9);
   EXPECT_LE(worst_j, 1.0 + 1e-3);  // finite differences of the acceleration
   EXPECT_GE(lowest_outside, 0.0) << "brush below the canvas plane outside a stroke";
+  EXPECT_GE(lowest_plane, -1e-9) << "brush below the canvas plane at a well, the cup or the rag";
 
   // The TCP on each stroke's centreline during its paint piece.
   ASSERT_EQ(r.paint_times.size(), 20U);
@@ -159,8 +162,9 @@ TEST(PaintingRoutine, TwentyStrokesWithinLimitsAboveTheCanvasOnTheCentreline) {
   EXPECT_LE(worst_xy, 2e-4);
   EXPECT_LE(worst_z, 2e-4);
   std::printf("routine: duration %.1f s, dips %d, cleanings %d, worst v %.3f a %.3f j %.3f of the limits, "
-              "centreline error %.2e m, depth error %.2e m, lowest tip outside strokes %.4f m\n",
-              tr.duration(), r.dips, r.cleanings, worst_v, worst_a, worst_j, worst_xy, worst_z, lowest_outside);
+              "centreline error %.2e m, depth error %.2e m, lowest tip over the canvas outside strokes %.4f m, "
+              "anywhere outside strokes %.4f m\n",
+              tr.duration(), r.dips, r.cleanings, worst_v, worst_a, worst_j, worst_xy, worst_z, lowest_outside, lowest_plane);
 
   // Labels: every stroke once, in plan order; dips name a well.
   const auto segs = tr.segments();
