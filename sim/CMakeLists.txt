@@ -10,11 +10,20 @@ add_library(sfrida_sim
   src/reachability.cpp
   src/mujoco_runtime.cpp
   # scene
+  src/brush_tuft.cpp
+  src/scene_builder.cpp
+  src/twin_routine.cpp
+  src/twin.cpp
   # paint
+  src/paint_mixing.cpp
+  src/paint_buffer.cpp
+  src/paint_load.cpp
   # control
   src/joint_trajectory.cpp
   src/painting_routine.cpp
   # render
+  src/offscreen_renderer.cpp
+  src/video_writer.cpp
   # capture
   src/markers.cpp
   src/registration.cpp

@@ -44,6 +44,7 @@ sfrida_add_test(painting_routine_test SOURCES sim/painting_routine_test.cpp LIBS
 sfrida_add_test(sim_runtime_test SOURCES sim/mujoco_runtime_test.cpp LIBS sfrida::sim)
 # robot
 # twin
+sfrida_add_test(twin_paint_test SOURCES sim/twin_paint_test.cpp LIBS sfrida::sim mujoco::mujoco LABELS twin)
 # calibrate
 sfrida_add_test(calibration_registration_test SOURCES sim/calibration_registration_test.cpp LIBS sfrida::sim)
 

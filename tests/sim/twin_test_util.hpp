@@ -1,0 +1,58 @@
+#pragma once
+// TwinTest: a fixture that turns every MuJoCo warning into a test failure,
+// and helpers shared by the twin tests.
+#include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+
+#include <string>
+#include <vector>
+
+#include "sfrida/planner/plan.hpp"
+#include "sfrida/sim/mujoco_runtime.hpp"
+#include "sfrida/sim/robot_model.hpp"
+#include "sfrida/sim/twin.hpp"
+#include "sfrida/sim/twin_routine.hpp"
+
+namespace sfrida::sim::test {
+
+inline std::vector<std::string>& mujoco_warnings() {
+  static std::vector<std::string> w;
+  return w;
+}
+
+class TwinTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    install_mujoco_handlers();
+    mujoco_warnings().clear();
+    previous_ = mju_user_warning;
+    mju_user_warning = [](const char* msg) { mujoco_warnings().emplace_back(msg); };
+  }
+  void TearDown() override {
+    mju_user_warning = previous_;
+    for (const auto& w : mujoco_warnings()) ADD_FAILURE() << "MuJoCo warning: " << w;
+  }
+
+  static Plan one_stroke_plan(double x = 0.12, double y = 0.10, double angle = 0.3, double length = 0.05,
+                              double z = 0.5, Rgb color = {0.1, 0.2, 0.7}) {
+    Plan p;
+    Stroke s;
+    s.x = x;
+    s.y = y;
+    s.angle = angle;
+    s.length = length;
+    s.z = z;
+    s.color = color;
+    p.strokes.push_back(s);
+    p.palette = {color};
+    return p;
+  }
+  static TwinConfig config_for(const Plan& plan) {
+    return make_twin_config(SFRIDA_SOURCE_DIR "/models", "xarm7", {}, plan.brush, plan_well_colors(plan, 12));
+  }
+
+ private:
+  void (*previous_)(const char*) = nullptr;
+};
+
+}  // namespace sfrida::sim::test
