@@ -7,6 +7,8 @@
 
 #include "apps/cli_test_util.hpp"
 #include "sfrida/planner/otg.hpp"
+#include "sfrida/planner/plan.hpp"
+#include "sfrida/planner/trajectory_file.hpp"
 
 namespace sfrida::test {
 namespace {
@@ -84,6 +86,42 @@ TEST(OtgCli, MalformedCsvIsExit2NamingTheLine) {
   }
   const auto r = run_sfrida({"otg", "--cases", "/nonexistent/in.csv", "--out", "/tmp/x.csv"});
   EXPECT_EQ(r.status, 2);
+}
+
+// `sfrida trajectory` on a small plan with the committed models.
+TEST(TrajectoryCli, WritesTheRoutineAndPrintsItsCounts) {
+  const auto dir = fresh_dir("trajectory_cli");
+  Plan plan;
+  plan.palette = {{0.9, 0.1, 0.1}, {0.1, 0.1, 0.9}};
+  for (int k = 0; k < 5; ++k) {
+    Stroke s;
+    s.x = 0.06 + 0.03 * k;
+    s.y = 0.08 + 0.01 * k;
+    s.length = 0.03;
+    s.angle = 0.4 * k;
+    s.palette_index = k < 3 ? 0 : 1;
+    s.color = plan.palette[*s.palette_index];
+    plan.strokes.push_back(s);
+  }
+  write_plan(dir / "plan.json", plan);
+  const auto r = run_sfrida({"trajectory", "--plan", (dir / "plan.json").string(), "--out",
+                             (dir / "traj.json").string(), "--rate", "50"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("strokes 5\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("dips 3\n"), std::string::npos) << r.out;       // k = 0, 3 (colour change), 4
+  EXPECT_NE(r.out.find("cleanings 1\n"), std::string::npos) << r.out;  // the colour change
+  const TrajectoryFile f = read_trajectory(dir / "traj.json");
+  EXPECT_EQ(f.strokes, 5);
+  EXPECT_EQ(f.rate, 50.0);
+  EXPECT_EQ(f.joint_names.size(), 7U);
+  EXPECT_GT(f.samples.size(), 10U);
+
+  const auto bad = run_sfrida({"trajectory", "--plan", (dir / "missing.json").string(), "--out",
+                               (dir / "t2.json").string()});
+  EXPECT_EQ(bad.status, 2);
+  const auto robot = run_sfrida({"trajectory", "--plan", (dir / "plan.json").string(), "--out",
+                                 (dir / "t3.json").string(), "--robot", "ur5"});
+  EXPECT_EQ(robot.status, 2);
 }
 
 }  // namespace

@@ -266,8 +266,20 @@ TEST(Otg, BlockedIntervalIsSkipped) {
   EXPECT_NEAR(p[0], 0.45, 1e-9);
   EXPECT_NEAR(v[0], 0.9, 1e-9);
   EXPECT_NEAR(p[1], 1.0, 1e-9);
-  EXPECT_GE(tr.duration(), tr.minimal_duration(0));
-  EXPECT_GE(tr.duration(), tr.minimal_duration(1));
+  // DoF 0 arrives in 0.481 s at the earliest (speeding up) or 0.525 s at the
+  // latest without reversing; otherwise it must slow down through zero and
+  // come back, which takes at least 3.48 s. DoF 1 needs 1.9 s, inside the gap.
+  EXPECT_NEAR(tr.minimal_duration(0), 0.480714, 1e-6);
+  EXPECT_NEAR(tr.minimal_duration(1), 1.9, 1e-12);
+  EXPECT_GT(tr.duration(), 3.4);
+  EXPECT_LT(tr.duration(), 3.5);
+  // The reversing profile: DoF 0's velocity goes negative on the way.
+  bool reversed = false;
+  for (int k = 0; k <= 200; ++k) {
+    tr.at_time(tr.duration() * k / 200.0, p, v, a);
+    reversed = reversed || v[0] < 0.0;
+  }
+  EXPECT_TRUE(reversed);
 }
 
 TEST(Otg, BadInputsGiveStatusWords) {
