@@ -72,11 +72,13 @@ clicks 70 60 3.5 1.0 "$tmp/crackle.wav"
 clicks 160 25 3.5 0.5 "$tmp/raindrops.wav"
 "${SOX[@]}" -n "${OUT[@]}" "$tmp/rainhiss.wav" synth 3.5 whitenoise lowpass 7000 highpass 1500 vol 0.12
 "${SOX[@]}" -m "$tmp/rainhiss.wav" "$tmp/raindrops.wav" "$snd/survey_raining.wav"
-# Thunder: two cracks and a deep rolling rumble.
+# Thunder: four cracks over a deep rolling rumble.
 "${SOX[@]}" -n "${OUT[@]}" "$tmp/roll.wav" synth 3.5 brownnoise lowpass 120 tremolo 1.4 90 \
   fade q 0.3 3.5 1.0 vol 3
 "${SOX[@]}" "$tmp/crack.wav" "$tmp/crack2.wav" pad 1.6 0
-"${SOX[@]}" -m "$tmp/roll.wav" "$tmp/crack.wav" "$tmp/crack2.wav" "$tmp/thunder6.wav"
+"${SOX[@]}" "$tmp/crack.wav" "$tmp/crack3.wav" pad 0.8 0
+"${SOX[@]}" "$tmp/crack.wav" "$tmp/crack4.wav" pad 2.5 0
+"${SOX[@]}" -m "$tmp/roll.wav" "$tmp/crack.wav" "$tmp/crack2.wav" "$tmp/crack3.wav" "$tmp/crack4.wav" "$tmp/thunder6.wav"
 "${SOX[@]}" "$tmp/thunder6.wav" "$snd/survey_thunder.wav" trim 0 3.5 norm -2
 # Thunderstorm: rumble and heavy rain together.
 "${SOX[@]}" "$snd/rain.wav" "$tmp/heavyrain.wav" norm -3

@@ -188,7 +188,8 @@ EmotionVector ColourEmotionModel::predict(const Image& image) const {
 
 EmotionVector ColourEmotionModel::predict_backward(const Image& image, const EmbeddingLossGrad& loss_grad, double scale,
                                                    std::span<double> grad_image) const {
-  const LabImage lab = to_lab_image(image);
+  const auto lab_ptr = to_lab_image_shared(image);
+  const LabImage& lab = *lab_ptr;
   const ImageDescriptors desc = compute_descriptors(lab);
   const auto vars = detail::seed<kDescriptorCount>(desc.values);
   const auto pad = pad_head(vars);

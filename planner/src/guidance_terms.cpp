@@ -58,7 +58,8 @@ double EmotionTerm::image_loss(const Image& painting, double scale, std::span<do
 double colour_goal_loss(const std::vector<ColourGoal>& goals, const Image& painting, double scale,
                         std::span<double> grad_image) {
   if (goals.empty()) return 0.0;
-  const LabImage lab = to_lab_image(painting);
+  const auto lab_ptr = to_lab_image_shared(painting);
+  const LabImage& lab = *lab_ptr;
   const std::size_t n = lab.pixels();
   std::vector<double> dL(n, 0.0), da(n, 0.0), db(n, 0.0);
   const double per_goal = 1.0 / static_cast<double>(goals.size());

@@ -44,9 +44,25 @@ std::string_view descriptor_name(Descriptor d) {
   return names[static_cast<int>(d)];
 }
 
-ImageDescriptors compute_descriptors(const Image& image) { return compute_descriptors(to_lab_image(image)); }
+ImageDescriptors compute_descriptors(const Image& image) { return compute_descriptors(*to_lab_image_shared(image)); }
+
+namespace {
+ImageDescriptors compute_uncached(const LabImage& lab);
+}
 
 ImageDescriptors compute_descriptors(const LabImage& lab) {
+  // Several terms read the descriptors of the same conversion (forward and
+  // backward): keep the last result on this thread, keyed by the conversion.
+  thread_local std::uint64_t cached_id = 0;
+  thread_local ImageDescriptors cached;
+  if (lab.id != 0 && lab.id == cached_id) return cached;
+  cached = compute_uncached(lab);
+  cached_id = lab.id;
+  return cached;
+}
+
+namespace {
+ImageDescriptors compute_uncached(const LabImage& lab) {
   ImageDescriptors out;
   auto& d = out.values;
   const std::size_t n = lab.pixels();
@@ -108,6 +124,7 @@ ImageDescriptors compute_descriptors(const LabImage& lab) {
   d[static_cast<int>(Descriptor::coarse_contrast)] = std::sqrt(std::max(0.0, bmm / nb - bm * bm) + 1e-6);
   return out;
 }
+}  // namespace
 
 void descriptors_backward(const LabImage& lab, std::span<const double, kDescriptorCount> dv, double scale,
                           std::span<double> grad_rgb) {

@@ -39,8 +39,19 @@ Map conv_sep(const Map& x, int w, int h, const std::vector<double>& k) {
   return out;
 }
 
-Map border_weights(int w, int h, const std::vector<double>& k) {
-  return conv_sep(Map(static_cast<std::size_t>(w) * h, 1.0), w, h, k);
+// The blur's per-pixel normaliser; the same few sizes recur every iteration.
+const Map& border_weights(int w, int h, double sigma, const std::vector<double>& k) {
+  struct Entry {
+    int w, h;
+    double sigma;
+    Map n;
+  };
+  thread_local std::vector<Entry> cache;
+  for (const auto& e : cache)
+    if (e.w == w && e.h == h && e.sigma == sigma) return e.n;
+  if (cache.size() > 16) cache.clear();
+  cache.push_back({w, h, sigma, conv_sep(Map(static_cast<std::size_t>(w) * h, 1.0), w, h, k)});
+  return cache.back().n;
 }
 
 }  // namespace
@@ -48,14 +59,14 @@ Map border_weights(int w, int h, const std::vector<double>& k) {
 Map blur(const Map& x, int w, int h, double sigma) {
   const auto k = kernel(sigma);
   Map y = conv_sep(x, w, h, k);
-  const Map n = border_weights(w, h, k);
+  const Map& n = border_weights(w, h, sigma, k);
   for (std::size_t i = 0; i < y.size(); ++i) y[i] /= n[i];
   return y;
 }
 
 Map blur_backward(const Map& gy, int w, int h, double sigma) {
   const auto k = kernel(sigma);
-  const Map n = border_weights(w, h, k);
+  const Map& n = border_weights(w, h, sigma, k);
   Map scaled(gy.size());
   for (std::size_t i = 0; i < gy.size(); ++i) scaled[i] = gy[i] / n[i];
   return conv_sep(scaled, w, h, k);

@@ -1,5 +1,6 @@
 #include "sfrida/planner/lab_image.hpp"
 
+#include <atomic>
 #include <cmath>
 
 namespace sfrida {
@@ -41,7 +42,9 @@ void linearise(double c, double& lin, double& dlin) {
 }  // namespace
 
 LabImage to_lab_image(const Image& image) {
+  static std::atomic<std::uint64_t> next_id{1};
   LabImage lab;
+  lab.id = next_id.fetch_add(1);
   lab.width = image.width;
   lab.height = image.height;
   const std::size_t n = static_cast<std::size_t>(image.width) * image.height;
@@ -72,6 +75,22 @@ LabImage to_lab_image(const Image& image) {
     }
   }
   return lab;
+}
+
+std::shared_ptr<const LabImage> to_lab_image_shared(const Image& image) {
+  struct Cache {
+    int width{-1}, height{-1};
+    std::vector<double> rgb;
+    std::shared_ptr<const LabImage> lab;
+  };
+  thread_local Cache cache;
+  if (cache.lab && cache.width == image.width && cache.height == image.height && cache.rgb == image.rgb)
+    return cache.lab;
+  cache.lab = std::make_shared<const LabImage>(to_lab_image(image));
+  cache.width = image.width;
+  cache.height = image.height;
+  cache.rgb = image.rgb;
+  return cache.lab;
 }
 
 void lab_backward(const LabImage& lab, std::span<const double> dL, std::span<const double> da,

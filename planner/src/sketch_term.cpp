@@ -75,7 +75,8 @@ SketchTerm::SketchTerm(const Image& sketch)
 double SketchTerm::image_loss(const Image& painting, double scale, std::span<double> grad_image) const {
   if (painting.width != width_ || painting.height != height_)
     throw std::invalid_argument("SketchTerm: painting size differs from the sketch");
-  const LabImage lab = to_lab_image(painting);
+  const auto lab_ptr = to_lab_image_shared(painting);
+  const LabImage& lab = *lab_ptr;
   const EdgePass p = edges(lab);
   const std::size_t n = p.e.size();
   double loss = 0.0;

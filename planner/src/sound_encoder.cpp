@@ -72,7 +72,8 @@ std::vector<double> CrossModalImageEncoder::encode(const Image& image) const {
 
 std::vector<double> CrossModalImageEncoder::encode_backward(const Image& image, const EmbeddingLossGrad& loss_grad,
                                                             double scale, std::span<double> grad_image) const {
-  const LabImage lab = to_lab_image(image);
+  const auto lab_ptr = to_lab_image_shared(image);
+  const LabImage& lab = *lab_ptr;
   const ImageDescriptors desc = compute_descriptors(lab);
   const auto vars = detail::seed<kDescriptorCount>(desc.values);
   const auto out = image_head(vars);

@@ -56,16 +56,16 @@ double rect_pos(double r) { return 0.5 * (r + std::sqrt(r * r + kRectEps * kRect
 double rect_pos_d(double r) { return 0.5 * (1.0 + r / std::sqrt(r * r + kRectEps * kRectEps)); }
 
 struct Pass {
-  LabImage lab;
+  std::shared_ptr<const LabImage> lab;
   std::array<Scale, kStyleScales> scales;
   StyleStatistics stats;
 };
 
 Pass forward(const Image& image) {
   Pass p;
-  p.lab = to_lab_image(image);
-  Map y(p.lab.L.size());
-  for (std::size_t i = 0; i < y.size(); ++i) y[i] = p.lab.L[i] / 100.0;
+  p.lab = to_lab_image_shared(image);
+  Map y(p.lab->L.size());
+  for (std::size_t i = 0; i < y.size(); ++i) y[i] = p.lab->L[i] / 100.0;
   int w = image.width, h = image.height;
   for (int s = 0; s < kStyleScales; ++s) {
     if (s > 0) {
@@ -97,8 +97,8 @@ Pass forward(const Image& image) {
         G[b * kStyleChannels + a] = G[a * kStyleChannels + b];
       }
   }
-  const std::size_t n = p.lab.pixels();
-  std::array<const std::vector<double>*, 3> ch = {&p.lab.L, &p.lab.a, &p.lab.b};
+  const std::size_t n = p.lab->pixels();
+  std::array<const std::vector<double>*, 3> ch = {&p.lab->L, &p.lab->a, &p.lab->b};
   for (int c = 0; c < 3; ++c) {
     double s = 0.0, ss = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
@@ -181,8 +181,8 @@ double StyleTerm::image_loss(const Image& painting, double scale, std::span<doub
     dy_total = s > 0 ? detail::downsample2_backward(dy, p.scales[s - 1].w, p.scales[s - 1].h) : std::move(dy);
   }
   // Colour statistics.
-  const std::size_t n = p.lab.pixels();
-  std::array<const std::vector<double>*, 3> ch = {&p.lab.L, &p.lab.a, &p.lab.b};
+  const std::size_t n = p.lab->pixels();
+  std::array<const std::vector<double>*, 3> ch = {&p.lab->L, &p.lab->a, &p.lab->b};
   std::array<Map, 3> dlab;
   for (int c = 0; c < 3; ++c) {
     dlab[c].assign(n, 0.0);
@@ -195,7 +195,7 @@ double StyleTerm::image_loss(const Image& painting, double scale, std::span<doub
     }
   }
   for (std::size_t i = 0; i < n; ++i) dlab[0][i] += dy_total[i] / 100.0;
-  lab_backward(p.lab, dlab[0], dlab[1], dlab[2], scale, grad_image);
+  lab_backward(*p.lab, dlab[0], dlab[1], dlab[2], scale, grad_image);
   return loss;
 }
 

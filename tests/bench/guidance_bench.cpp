@@ -78,9 +78,14 @@ void run_iterations(benchmark::State& state, const Objective& objective, const I
   StrokeRenderer renderer(s.raster, BrushModel{}, ro);
   std::vector<double> grad_image(3 * static_cast<std::size_t>(s.raster.width_px) * s.raster.height_px);
   std::vector<StrokeGradient> grad_strokes(s.strokes.size());
+  std::vector<Stroke> strokes = s.strokes;
+  int k = 0;
   for (auto _ : state) {
-    const Image& painted = renderer.forward(s.strokes, s.background);
-    benchmark::DoNotOptimize(objective.evaluate(painted, s.strokes, grad_image, grad_strokes));
+    // A new painting every iteration, as in the optimiser (no cache hits
+    // across iterations).
+    strokes[0].color.r = 0.3 + 0.001 * (++k % 100);
+    const Image& painted = renderer.forward(strokes, s.background);
+    benchmark::DoNotOptimize(objective.evaluate(painted, strokes, grad_image, grad_strokes));
     benchmark::DoNotOptimize(renderer.backward(grad_image));
   }
 }
@@ -107,10 +112,14 @@ void BM_GuidanceTermsOnly(benchmark::State& state) {
   const IterationSetup s;
   Objective o;
   add_guidance_terms(o, s);
-  const Image img = StrokeRenderer(s.raster, BrushModel{}).render(s.strokes, s.background);
+  Image img = StrokeRenderer(s.raster, BrushModel{}).render(s.strokes, s.background);
   std::vector<double> grad_image(img.size());
   std::vector<StrokeGradient> grad_strokes(s.strokes.size());
-  for (auto _ : state) benchmark::DoNotOptimize(o.evaluate(img, s.strokes, grad_image, grad_strokes));
+  int k = 0;
+  for (auto _ : state) {
+    img.rgb[0] = 0.3 + 0.001 * (++k % 100);  // a new painting each time
+    benchmark::DoNotOptimize(o.evaluate(img, s.strokes, grad_image, grad_strokes));
+  }
 }
 BENCHMARK(BM_GuidanceTermsOnly)->Unit(benchmark::kMillisecond);
 

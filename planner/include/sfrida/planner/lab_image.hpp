@@ -3,6 +3,8 @@
 /// guidance terms work on L*, a*, b* maps and chain their gradients back to
 /// sRGB through the per-pixel 3x3 Jacobian kept here.
 #include <array>
+#include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -14,11 +16,17 @@ struct LabImage {
   int width{}, height{};
   std::vector<double> L{}, a{}, b{};            ///< one per pixel, row-major; L in [0, 100]
   std::vector<std::array<double, 9>> jacobian{};  ///< d(L,a,b)/d(r,g,b) per pixel, row-major 3x3
+  std::uint64_t id{};  ///< unique per conversion (keys caches of values derived from it)
   std::size_t pixels() const { return L.size(); }
 };
 
 /// Converts an image (values clamped to [0, 1]; the clamp has zero slope).
 LabImage to_lab_image(const Image& image);
+
+/// The same, shared: the last conversion on this thread is kept and returned
+/// again for an identical image, so the guidance terms of one objective
+/// evaluation convert the painting once.
+std::shared_ptr<const LabImage> to_lab_image_shared(const Image& image);
 
 /// Adds `scale` * J^T (dL, da, db) of every pixel into `grad_rgb` (Image::rgb layout).
 /// Any of the three spans may be empty (treated as zero).
