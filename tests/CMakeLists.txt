@@ -43,6 +43,8 @@ sfrida_add_test(painting_routine_test SOURCES sim/painting_routine_test.cpp LIBS
 # sim
 sfrida_add_test(sim_runtime_test SOURCES sim/mujoco_runtime_test.cpp LIBS sfrida::sim)
 # robot
+sfrida_add_test(robot_test SOURCES sim/kinematics_test.cpp sim/ik_test.cpp sim/reach_test.cpp LIBS sfrida::sim)
+sfrida_add_test(cli_kin_test SOURCES apps/kin_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::planner)
 # twin
 sfrida_add_test(twin_paint_test SOURCES sim/twin_paint_test.cpp LIBS sfrida::sim mujoco::mujoco LABELS twin)
 # calibrate

@@ -10,6 +10,7 @@ endfunction()
 # render
 sfrida_add_bench(render_bench SOURCES render_bench.cpp LIBS sfrida::planner)
 # robot
+sfrida_add_bench(robot_bench SOURCES robot_bench.cpp LIBS sfrida::sim)
 # otg
 sfrida_add_bench(otg_bench SOURCES otg_bench.cpp LIBS sfrida::planner)
 sfrida_add_bench(painting_routine_bench SOURCES painting_routine_bench.cpp LIBS sfrida::sim)
