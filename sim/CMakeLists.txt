@@ -34,6 +34,10 @@ add_library(sfrida_sim
   src/brush_fit.cpp
   src/calibrate_painter.cpp
   src/calibrate.cpp
+  src/calibrate_plot.cpp
+  src/sweep.cpp
+  src/calibrate_twin.cpp
+  src/batch_painting.cpp
 )
 add_library(sfrida::sim ALIAS sfrida_sim)
 target_include_directories(sfrida_sim PUBLIC include PRIVATE src)

@@ -49,6 +49,8 @@ sfrida_add_test(cli_kin_test SOURCES apps/kin_cli_test.cpp apps/cli_test_util.cp
 sfrida_add_test(twin_paint_test SOURCES sim/twin_paint_test.cpp LIBS sfrida::sim mujoco::mujoco LABELS twin)
 # calibrate
 sfrida_add_test(calibration_registration_test SOURCES sim/calibration_registration_test.cpp LIBS sfrida::sim)
+sfrida_add_test(calibration_fit_test SOURCES sim/calibration_fit_test.cpp LIBS sfrida::sim)
+sfrida_add_test(calibrate_cli_test SOURCES apps/calibrate_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::planner)
 
 # apps (the CLI end to end)
 sfrida_add_test(cli_bad_input_test SOURCES apps/bad_input_test.cpp apps/cli_test_util.cpp LIBS sfrida::planner)

@@ -23,11 +23,10 @@ cv::Mat marker_modules(const MarkerLayout& layout, int id) {
   return bits;
 }
 
-/// Calls `blend(u, v, inside, black)` for every raster pixel touched by a
-/// marker, with the fractions of the pixel inside the marker square and on
-/// its black modules.
-void for_marker_pixels(const CanvasRaster& raster, const MarkerLayout& layout,
-                       const std::function<void(int, int, double, double)>& blend) {
+}  // namespace
+
+void for_each_marker_pixel(const CanvasRaster& raster, const MarkerLayout& layout,
+                           const std::function<void(int, int, double, double)>& blend) {
   for (const auto& g : canvas_marker_geometry(raster.canvas, layout)) {
     const cv::Mat bits = marker_modules(layout, g.id);
     const int modules = bits.rows;
@@ -55,6 +54,8 @@ void for_marker_pixels(const CanvasRaster& raster, const MarkerLayout& layout,
       }
   }
 }
+
+namespace {
 
 void check_layout(const CanvasSize& canvas, const MarkerLayout& layout) {
   if (!(layout.size > 0.0) || layout.margin < 0.0 || 2.0 * (layout.size + layout.margin) > std::min(canvas.width, canvas.height))
@@ -99,7 +100,7 @@ void draw_canvas_markers(Image& image, const CanvasRaster& raster, const MarkerL
     throw InputError("canvas texture", "", "image is " + std::to_string(image.width) + "x" +
                                                std::to_string(image.height) + ", raster is " +
                                                std::to_string(raster.width_px) + "x" + std::to_string(raster.height_px));
-  for_marker_pixels(raster, layout, [&](int u, int v, double inside, double black) {
+  for_each_marker_pixel(raster, layout, [&](int u, int v, double inside, double black) {
     for (int c = 0; c < 3; ++c) image.at(u, v, c) = image.at(u, v, c) * (1.0 - inside) + (inside - black);
   });
 }
@@ -112,7 +113,7 @@ void draw_canvas_markers(cv::Mat& image, const CanvasRaster& raster, const Marke
                                                ", raster is " + std::to_string(raster.width_px) + "x" +
                                                std::to_string(raster.height_px));
   const int colour_channels = std::min(image.channels(), 3);
-  for_marker_pixels(raster, layout, [&](int u, int v, double inside, double black) {
+  for_each_marker_pixel(raster, layout, [&](int u, int v, double inside, double black) {
     unsigned char* px = image.ptr<unsigned char>(v) + static_cast<std::size_t>(u) * image.channels();
     for (int c = 0; c < colour_channels; ++c)
       px[c] = static_cast<unsigned char>(std::lround(std::clamp(px[c] * (1.0 - inside) + 255.0 * (inside - black), 0.0, 255.0)));

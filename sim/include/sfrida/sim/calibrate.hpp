@@ -23,6 +23,7 @@ struct CalibrationOptions {
   double region_margin{0.0055};  ///< cut-out region around each stroke [m]
   BrushFitOptions fit{};
   RegistrationOptions registration{};
+  std::filesystem::path failed_photo{};  ///< where a photo that cannot be registered is written (empty: nowhere)
 };
 
 struct CalibrationRun {

@@ -4,6 +4,7 @@
 /// "Real2Sim2Real calibration"). No MuJoCo here: the twin's paint buffer and
 /// the synthetic tests draw the same markers through these functions.
 #include <array>
+#include <functional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -38,6 +39,12 @@ std::vector<MarkerGeometry> canvas_marker_geometry(const CanvasSize& canvas, con
 /// strokes of a calibration set keep out of these zones.
 bool near_marker(const CanvasSize& canvas, const MarkerLayout& layout, const Eigen::Vector2d& p_C,
                  double clearance);
+
+/// Calls `blend(u, v, inside, black)` for every pixel of `raster` that a
+/// marker touches, with the fractions of the pixel (4x4 samples) inside the
+/// marker square and on its black modules.
+void for_each_marker_pixel(const CanvasRaster& raster, const MarkerLayout& layout,
+                           const std::function<void(int, int, double, double)>& blend);
 
 /// Draws the markers into a canvas texture laid over `raster` (same size as
 /// the image). Pixels are 4x4 supersampled, so edges are exact to a fraction
