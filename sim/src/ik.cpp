@@ -24,6 +24,8 @@ constexpr double kNullEps = 1e-8;
 constexpr double kNullCutoff = 1e-5;
 // Largest null-space pull per iteration [rad], so the posture drifts, never jumps.
 constexpr double kNullMaxStep = 0.05;
+// How far a seed resting on a limit is moved inside for the second attempt [rad].
+constexpr double kInset = 0.1;
 
 double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
@@ -194,8 +196,19 @@ IkResult IkSolver::run(const Target& t, const JointVector& seed) {
   std::mt19937_64 rng;  // seeded only when a restart is needed
   bool seeded = false;
   Vector6 e;
-  for (int a = 0; a <= std::max(options_.restarts, 0); ++a) {
-    if (a > 0) {
+  // Attempt 0 starts at the seed; attempt 1 at the seed moved 0.1 rad off any
+  // limit it touches (a seed pressed on a limit can trap LM in a corner of the
+  // box); then the random restarts.
+  for (int a = 0; a <= std::max(options_.restarts, 0) + 1; ++a) {
+    if (a == 1) {
+      JointVector inset = seed;
+      for (int i = 0; i < n; ++i) {
+        inset[i] = std::min(std::max(inset[i], lower_[i] + kInset), upper_[i] - kInset);
+        inset[i] = std::min(std::max(inset[i], lower_[i]), upper_[i]);
+      }
+      if ((inset - seed.cwiseMax(lower_).cwiseMin(upper_)).cwiseAbs().maxCoeff() == 0.0) continue;
+      q = inset;
+    } else if (a > 1) {
       if (!seeded) {
         rng.seed(options_.seed);
         seeded = true;

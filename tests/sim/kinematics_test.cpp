@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include <Eigen/SVD>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -218,20 +220,20 @@ TEST(RobotModel, CorruptUrdfIsAnInputErrorNamingTheFile) {
   EXPECT_THROW(load_robot_model(nolimit), InputError);
 }
 
-TEST(Manipulability, IsZeroAtTheStretchedSingularity) {
-  const RobotModel r = load_robot_model(kModels / "xarm6.urdf");
+TEST(Manipulability, IsTheProductOfSingularValuesAndZeroWhenRankDeficient) {
+  const RobotModel r = load_robot_model(kModels / "xarm7.urdf");
   KinematicsData d(r);
   Jacobian J;
-  JointVector q = JointVector::Zero(6);
-  q[4] = 0.0;  // wrist singularity: j4 and j6 aligned
-  q[2] = -1.0;
-  forward_kinematics(r, d, q);
-  jacobian(r, d, J);
-  EXPECT_LT(manipulability(J), 1e-6);
-  q[4] = 1.0;
-  forward_kinematics(r, d, q);
-  jacobian(r, d, J);
-  EXPECT_GT(manipulability(J), 1e-4);
+  std::mt19937_64 rng(13);
+  for (int k = 0; k < 20; ++k) {
+    forward_kinematics(r, d, random_q(r, rng));
+    jacobian(r, d, J);
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd{Eigen::MatrixXd(J)};
+    EXPECT_NEAR(manipulability(J), svd.singularValues().prod(), 1e-12);
+    J.col(1) = J.col(0);  // two identical columns in a 6 x 7 matrix: rank 6 still
+    J.col(2) = J.col(0);  // three: rank 5, singular
+    EXPECT_LT(manipulability(J), 1e-9);
+  }
 }
 
 TEST(BrushSpec, FilesRoundTripAndTheReaderIsStrict) {

@@ -29,7 +29,7 @@ enum class IkStatus {
 
 /// Solver settings (in-class defaults are the project's defaults).
 struct IkOptions {
-  int max_iterations{60};            ///< LM iterations per attempt
+  int max_iterations{200};           ///< LM iterations per attempt
   int restarts{0};                   ///< extra attempts from random configurations after a failed seed
   double position_tolerance{1e-10};  ///< [m]
   double rotation_tolerance{1e-10};  ///< [rad]
@@ -48,7 +48,7 @@ struct IkResult {
   double position_error{};    ///< |p_target - p_TCP| [m]
   double rotation_error{};    ///< full_pose: angle of R_target R^T; brush_normal: angle between axes [rad]
   int iterations{};           ///< total LM iterations over all attempts
-  int attempts{};             ///< 1 + restarts used
+  int attempts{};             ///< attempts made: the seed, the seed moved off its limits (when it touches one), restarts
   bool ok() const { return status == IkStatus::converged; }
 };
 
