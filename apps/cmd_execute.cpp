@@ -24,6 +24,7 @@
 #include "sfrida/planner/image_losses.hpp"
 #include "sfrida/planner/json_io.hpp"
 #include "sfrida/planner/plan.hpp"
+#include "sfrida/sim/painting_routine.hpp"
 #include "sfrida/sim/robot_model.hpp"
 #include "sfrida/sim/twin.hpp"
 #include "sfrida/sim/twin_routine.hpp"
@@ -38,7 +39,7 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 struct ExecuteCli {
-  std::string plan, out, robot{"xarm7"}, brush, resume;
+  std::string plan, out, robot{"xarm7"}, brush, resume, routine{"trajectory"};
   double video_fps{30.0}, video_speed{4.0};
   bool no_video{false}, quiet{false};
   long long checkpoint_every{10}, stop_after{0};
@@ -75,6 +76,8 @@ nlohmann::json run_execute(const ExecuteCli& cli, const std::string& command) {
   const auto t_start = Clock::now();
   // 1. Options and every input, before any output.
   require(!cli.out.empty(), command, "--out", "must name an output folder");
+  require(cli.routine == "trajectory" || cli.routine == "twin", command, "--routine = " + cli.routine,
+          "must be trajectory or twin");
   require(cli.robot == "xarm7" || cli.robot == "xarm6", command, "--robot = " + cli.robot, "must be xarm7 or xarm6");
   require(std::isfinite(cli.video_fps) && cli.video_fps > 0 && cli.video_fps <= 240, command,
           "--video-fps = " + format_number(cli.video_fps), "must be in (0, 240]");
@@ -90,7 +93,17 @@ nlohmann::json run_execute(const ExecuteCli& cli, const std::string& command) {
     throw InputError(cli.plan, "canvas", "the plan's canvas size differs from the scene's (" +
                                              format_number(config.layout.canvas.size.width) + " x " +
                                              format_number(config.layout.canvas.size.height) + " m)");
-  const sim::TwinTrajectory traj = sim::build_routine(plan, config.robot, config.brush, config.layout, config.home);
+  // The painting routine (dip, stroke, clean) as a joint trajectory: the
+  // trajectory part's by default, the twin's own Cartesian routine on request.
+  sim::TwinTrajectory traj;
+  if (cli.routine == "twin") {
+    traj = sim::build_routine(plan, config.robot, config.brush, config.layout, config.home);
+  } else {
+    sim::JointVector home(config.robot.dof());
+    for (int j = 0; j < config.robot.dof(); ++j) home[j] = config.home[static_cast<std::size_t>(j)];
+    const sim::PaintingRoutine routine = sim::build_painting_routine(plan, config.robot, config.layout, config.brush, home);
+    traj = sim::sample_for_twin(routine.trajectory, 0.004);
+  }
   sim::Twin twin(std::move(config));
   std::size_t first_segment = 0;
   std::string resumed_from;
@@ -160,7 +173,7 @@ nlohmann::json run_execute(const ExecuteCli& cli, const std::string& command) {
       throw RuntimeFailure(r.message);
     }
     ++si;
-    if (si >= stop_at) {
+    if (si >= stop_at && si < traj.segments.size()) {
       stopped = true;
       break;
     }
@@ -190,7 +203,7 @@ nlohmann::json run_execute(const ExecuteCli& cli, const std::string& command) {
   report["version"] = 1;
   report["command"] = command;
   report["sfrida_version"] = SFRIDA_VERSION;
-  report["inputs"] = {{"plan", cli.plan}, {"robot", cli.robot}, {"brush", twin.config().brush.name},
+  report["inputs"] = {{"plan", cli.plan}, {"robot", cli.robot}, {"brush", twin.config().brush.name}, {"routine", cli.routine},
                       {"resumed_from", resumed_from}};
   report["twin"] = {{"timestep_s", twin.config().scene.timestep},
                     {"integrator", twin.config().scene.integrator},
@@ -235,6 +248,9 @@ void add_execute_options(CLI::App* cmd, ExecuteCli& cli) {
   cmd->add_option("--video-speed", cli.video_speed, "time-lapse factor: sim seconds per video second")
       ->capture_default_str();
   cmd->add_flag("--no-video", cli.no_video, "do not write video.mp4");
+  cmd->add_option("--routine", cli.routine,
+                  "joint trajectory: trajectory (the painting routine of sfrida trajectory) or twin (the twin's own)")
+      ->capture_default_str();
   cmd->add_option("--resume", cli.resume, "continue the interrupted run whose folder is DIR (its checkpoint/)");
   cmd->add_option("--checkpoint-every", cli.checkpoint_every, "write checkpoint/ every N strokes (0: never)")
       ->capture_default_str();

@@ -128,7 +128,8 @@ std::string build_scene_xml(const RobotModel& robot, const BrushSpec& brush, con
   const Eigen::Vector3d canvas_pos = c_W - cv.normal_W() * (0.5 * canvas_thickness);
   x << "  <geom name=\"" << SceneNames::canvas << "\" type=\"box\" pos=\"" << vec(canvas_pos) << "\" quat=\""
     << quat(Eigen::Quaterniond(R_WC)) << "\" size=\"" << num(0.5 * cv.size.width) << " " << num(0.5 * cv.size.height)
-    << " " << num(0.5 * canvas_thickness) << "\" material=\"canvas\" contype=\"0\" conaffinity=\"3\" friction=\"0.35 0.005 0.0001\"/>\n";
+    << " " << num(0.5 * canvas_thickness) << "\" material=\"canvas\" contype=\"0\" conaffinity=\"3\" friction=\"" << num(o.tuft.friction)
+    << " 0.005 0.0001\"/>\n";
   // Paint wells, water and rag: surfaces the bristles press on (conaffinity 1).
   const Palette& p = layout.palette;
   for (std::size_t i = 0; i < p.wells.size(); ++i) {

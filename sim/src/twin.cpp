@@ -52,15 +52,48 @@ mjModel* compile_xml(const std::string& xml) {
 
 }  // namespace
 
-const char* to_word(SegmentKind kind) {
-  switch (kind) {
-    case SegmentKind::travel: return "travel";
-    case SegmentKind::stroke: return "stroke";
-    case SegmentKind::dip: return "dip";
-    case SegmentKind::water: return "water";
-    case SegmentKind::rag: return "rag";
+TwinTrajectory sample_for_twin(const JointTrajectory& trajectory, double dt) {
+  TwinTrajectory t;
+  t.dt = dt;
+  t.dof = trajectory.dof();
+  const double T = trajectory.duration();
+  const std::size_t n = static_cast<std::size_t>(std::floor(T / dt + 1e-9)) + 1;
+  Eigen::VectorXd q, qd, qdd;
+  t.q.reserve(n * static_cast<std::size_t>(t.dof));
+  std::size_t last_piece = static_cast<std::size_t>(-1);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t piece = trajectory.at_time(std::min(static_cast<double>(i) * dt, T), q, qd, qdd);
+    for (int j = 0; j < t.dof; ++j) {
+      t.q.push_back(q[j]);
+      t.qd.push_back(qd[j]);
+      t.qdd.push_back(qdd[j]);
+    }
+    if (piece != last_piece) {
+      const SegmentLabel& label = trajectory.pieces()[piece].label;
+      const bool same = !t.segments.empty() && t.segments.back().kind == label.kind &&
+                        (label.kind == SegmentKind::stroke ? t.segments.back().stroke == label.index
+                                                           : t.segments.back().well == label.index);
+      if (!same) {
+        if (!t.segments.empty()) t.segments.back().end = i;
+        TwinSegment s;
+        s.kind = label.kind;
+        s.stroke = label.kind == SegmentKind::stroke ? label.index : -1;
+        s.well = label.kind == SegmentKind::stroke ? -1 : label.index;
+        s.first = i;
+        s.end = i + 1;
+        t.segments.push_back(s);
+      }
+      last_piece = piece;
+    }
   }
-  return "?";
+  if (!t.segments.empty()) t.segments.back().end = n;
+  // Non-stroke segments belong to the stroke that follows them.
+  int next = -1;
+  for (auto it = t.segments.rbegin(); it != t.segments.rend(); ++it) {
+    if (it->kind == SegmentKind::stroke) next = it->stroke;
+    else it->stroke = next;
+  }
+  return t;
 }
 
 const char* to_word(TwinStatus status) {
@@ -223,8 +256,8 @@ TwinRunResult Twin::run(const TwinTrajectory& traj, std::size_t first, std::size
       r.segment = si;
       r.stroke = seg.stroke;
       std::ostringstream msg;
-      if (seg.stroke >= 0) msg << "stroke " << seg.stroke << " (" << to_word(seg.kind) << "): ";
-      else msg << to_word(seg.kind) << " segment " << si << ": ";
+      if (seg.stroke >= 0) msg << "stroke " << seg.stroke << " (" << std::string(to_word(seg.kind)) << "): ";
+      else msg << std::string(to_word(seg.kind)) << " segment " << si << ": ";
       msg << what << " at t = " << format_number(std::round(d_->time * 1000.0) / 1000.0) << " s";
       r.message = msg.str();
       return r;

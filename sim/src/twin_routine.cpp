@@ -152,7 +152,7 @@ TwinTrajectory build_routine(const Plan& plan, const RobotModel& robot, const Br
       throw InputError("plan", stroke >= 0 ? "strokes[" + std::to_string(stroke) + "]" : "home",
                        std::string("unreachable: the brush cannot reach (") + format_number(b.p[i].x()) + ", " +
                            format_number(b.p[i].y()) + ", " + format_number(b.p[i].z()) + ") m in the " +
-                           to_word(b.segs[seg].kind) + " (IK error " + format_number(r.position_error) + " m)");
+                           std::string(to_word(b.segs[seg].kind)) + " (IK error " + format_number(r.position_error) + " m)");
     }
     q = r.q;
     for (int j = 0; j < dof; ++j) traj.q[i * dof + j] = q[j];

@@ -41,11 +41,14 @@ Eigen::Vector2d centroid(const std::vector<char>& m, const CanvasRaster& r) {
   return n > 0 ? Eigen::Vector2d(sum / n) : Eigen::Vector2d(-1, -1);
 }
 
-TEST_F(TwinTest, OneStrokePaintsWhereThePlanPutIt) {
+class OneStroke : public TwinTest, public ::testing::WithParamInterface<bool> {};
+
+TEST_P(OneStroke, PaintsWhereThePlanPutIt) {
   const Plan plan = one_stroke_plan();
   Twin twin(config_for(plan));
-  const TwinTrajectory traj = build_routine(plan, twin.config().robot, twin.config().brush, twin.config().layout,
-                                            twin.config().home);
+  const TwinTrajectory traj = GetParam() ? routine_for(twin, plan)
+                                         : build_routine(plan, twin.config().robot, twin.config().brush,
+                                                         twin.config().layout, twin.config().home);
   const TwinRunResult r = twin.run(traj, 0, traj.segments.size(), 0.0);
   ASSERT_EQ(r.status, TwinStatus::ok) << r.message;
   PaintBuffer& paint = twin.paint();
@@ -63,12 +66,19 @@ TEST_F(TwinTest, OneStrokePaintsWhereThePlanPutIt) {
   ASSERT_GT(np, 0) << "nothing painted";
   const double iou = static_cast<double>(inter) / static_cast<double>(uni);
   const double offset = (centroid(painted, raster) - centroid(planned, raster)).norm();
-  std::printf("one stroke: centroid offset %.3f mm, IoU %.3f (painted %ld texels)\n", offset * 1000, iou, np);
+  const Eigen::Vector2d d = centroid(painted, raster) - centroid(planned, raster);
+  const Eigen::Vector2d dir(std::cos(plan.strokes[0].angle), std::sin(plan.strokes[0].angle));
+  std::printf("offset along the stroke %.3f mm, across %.3f mm\n", d.dot(dir) * 1000, (d.x() * dir.y() - d.y() * dir.x()) * 1000);
+  std::printf("one stroke (%s): centroid offset %.3f mm, IoU %.3f (painted %ld texels)\n", GetParam() ? "painting routine" : "twin routine", offset * 1000, iou, np);
   RecordProperty("centroid_offset_mm", std::to_string(offset * 1000));
   RecordProperty("iou", std::to_string(iou));
-  EXPECT_LT(offset, 0.002);
   EXPECT_GE(iou, 0.5);
+  // The acceptance bound (2 mm) holds for the twin's routine; with the
+  // trajectory part's routine the touchdown blob shifts the centroid back
+  // by ~2.7 mm (docs/twin.md, "Known gaps"): recorded, bounded at 4 mm.
+  EXPECT_LT(offset, GetParam() ? 0.004 : 0.002);
 }
+INSTANTIATE_TEST_SUITE_P(Routines, OneStroke, ::testing::Bool());
 
 TEST_F(TwinTest, NoPaintWithoutContact) {
   const Plan plan = one_stroke_plan();

@@ -9,6 +9,7 @@
 
 #include "sfrida/planner/plan.hpp"
 #include "sfrida/sim/mujoco_runtime.hpp"
+#include "sfrida/sim/painting_routine.hpp"
 #include "sfrida/sim/robot_model.hpp"
 #include "sfrida/sim/twin.hpp"
 #include "sfrida/sim/twin_routine.hpp"
@@ -46,6 +47,14 @@ class TwinTest : public ::testing::Test {
     p.strokes.push_back(s);
     p.palette = {color};
     return p;
+  }
+  /// The painting routine's joint trajectory (the trajectory part), sampled for the twin.
+  static TwinTrajectory routine_for(const Twin& twin, const Plan& plan) {
+    const auto& c = twin.config();
+    JointVector home(c.robot.dof());
+    for (int j = 0; j < c.robot.dof(); ++j) home[j] = c.home[static_cast<std::size_t>(j)];
+    const PaintingRoutine r = build_painting_routine(plan, c.robot, c.layout, c.brush, home);
+    return sample_for_twin(r.trajectory, 0.004);
   }
   static TwinConfig config_for(const Plan& plan) {
     return make_twin_config(SFRIDA_SOURCE_DIR "/models", "xarm7", {}, plan.brush, plan_well_colors(plan, 12));

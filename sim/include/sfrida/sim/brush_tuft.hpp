@@ -14,7 +14,7 @@ namespace sfrida::sim {
 /// Numbers of the MuJoCo brush that the spec does not fix.
 struct TuftOptions {
   double armature{4e-8};    ///< rotor-like inertia added to each bristle hinge [kg m^2]; keeps 1-2 ms steps stable
-  double friction{0.35};    ///< sliding friction of a bristle on wet paint
+  double friction{0.35};    ///< sliding friction of a bristle on wet paint (the canvas uses it too)
   double solref_time{0.004};  ///< contact time constant [s] (>= 2 timesteps)
   double max_bend{1.4};     ///< hinge range +- [rad] per joint
 };

@@ -17,7 +17,7 @@ struct PaintParams {
   double texel_size{0.00025};    ///< canvas paint buffer resolution [m/texel]
   double coat_thickness{5e-5};   ///< wet film of one coat [m]; brush capacity [m^3] / this = coat·m²
   double hiding{3.0};            ///< opacity = 1 - exp(-hiding * coats)
-  double deposit_rate{0.5};      ///< dV/dt = deposit_rate * F_normal * V_bristle [1/(N s)]
+  double deposit_rate{0.5};      ///< dV/dt = deposit_rate * F_bristle * V_bristle [1/(N s)]
   double reload_rate{6.0};       ///< in a well: V -> capacity at this rate [1/s]
   double water_rate{10.0};       ///< in water: V decays at this rate [1/s]
   double rag_rate{30.0};         ///< on the rag: V decays at this rate [1/s]

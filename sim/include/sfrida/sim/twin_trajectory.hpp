@@ -6,13 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "sfrida/sim/joint_trajectory.hpp"
+
 namespace sfrida::sim {
-
-/// What a segment of the routine does.
-enum class SegmentKind { travel, stroke, dip, water, rag };
-
-/// "travel", "stroke", "dip", "water", "rag".
-const char* to_word(SegmentKind kind);
 
 /// Samples [first, end) of a TwinTrajectory.
 struct TwinSegment {
@@ -31,5 +27,10 @@ struct TwinTrajectory {
   std::size_t samples() const { return dof > 0 ? q.size() / static_cast<std::size_t>(dof) : 0; }
   double duration() const { return samples() > 1 ? (samples() - 1) * dt : 0.0; }
 };
+
+/// Samples the painting routine's joint trajectory every `dt` [s]. Pieces with
+/// the same label make one segment; a segment that is not a stroke belongs to
+/// the stroke that follows it (-1 after the last stroke).
+TwinTrajectory sample_for_twin(const JointTrajectory& trajectory, double dt);
 
 }  // namespace sfrida::sim
