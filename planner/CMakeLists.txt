@@ -20,6 +20,9 @@ add_library(sfrida_planner
   # optimize
   src/color_difference.cpp
   src/palette.cpp
+  src/optimize.cpp
+  src/rmsprop.cpp
+  src/stroke_init.cpp
   # guidance
   src/audio_clip.cpp
   src/audio_features.cpp

@@ -28,6 +28,7 @@ sfrida_add_test(planner_image_losses_test SOURCES planner/image_losses_test.cpp 
 # objective
 # optimize
 sfrida_add_test(planner_palette_test SOURCES planner/palette_test.cpp LIBS sfrida::planner)
+sfrida_add_test(planner_optimize_test SOURCES planner/optimize_test.cpp LIBS sfrida::planner)
 # guidance
 sfrida_add_test(guidance_terms_test SOURCES planner/guidance_terms_test.cpp LIBS sfrida::planner)
 sfrida_add_test(guidance_audio_test SOURCES planner/guidance_audio_test.cpp LIBS sfrida::planner)
@@ -56,6 +57,8 @@ sfrida_add_test(calibrate_cli_test SOURCES apps/calibrate_cli_test.cpp apps/cli_
 # apps (the CLI end to end)
 sfrida_add_test(cli_bad_input_test SOURCES apps/bad_input_test.cpp apps/cli_test_util.cpp LIBS sfrida::planner)
 # cli
+sfrida_add_test(plan_cli_test SOURCES apps/plan_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::planner)
+sfrida_add_test(plan_e2e_test SOURCES apps/plan_e2e_test.cpp apps/cli_test_util.cpp LIBS sfrida::planner)
 
 if(SFRIDA_BUILD_BENCH)
   add_subdirectory(bench)

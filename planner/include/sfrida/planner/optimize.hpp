@@ -15,18 +15,40 @@
 
 namespace sfrida {
 
+/// RMSprop learning rates per parameter group (FRIDA's), before lr_scale and
+/// the schedule. They apply to normalised parameters: x / canvas width,
+/// y / canvas height, angle [rad], length / StrokeLimits::max_length,
+/// bend / StrokeLimits::max_bend, z, and the sRGB channels.
+struct LearningRates {
+  double position{5e-3};
+  double rotation{1e-2};
+  double color{5e-3};
+  double bend{3e-3};
+  double length{3e-3};
+  double z{1e-2};
+  bool operator==(const LearningRates&) const = default;
+};
+
 struct PlanOptions {
-  int strokes{400};             ///< number of strokes
-  int iterations{400};          ///< optimisation iterations
-  int palette_size{12};         ///< K of the k-means palette (ignored with fixed_palette)
+  int strokes{400};             ///< number of strokes, 1..5000
+  int iterations{400};          ///< optimisation iterations, 0..10000
+  int palette_size{12};         ///< K of the k-means palette, 1..64 (ignored with fixed_palette)
   std::vector<Rgb> fixed_palette{};  ///< when non-empty, colours snap to these
   std::uint64_t seed{0};
-  int width_px{256};            ///< planner raster width
+  int width_px{256};            ///< planner raster width, 16..2048
   double lr_scale{0.2};         ///< FRIDA multiplies every learning rate by 0.2
+  LearningRates learning_rates{};
   CanvasSize canvas{};
   std::string brush{"round_8mm"};
   int threads{0};               ///< renderer threads, 0 = all
+  /// When not empty (raster size), each stroke's initial colour is this
+  /// image's colour under its start point (e.g. the target image); otherwise
+  /// a deterministic draw around mid-grey.
+  Image color_source{};
 };
+
+/// Throws InputError (file "plan options") when an option is out of range.
+void validate(const PlanOptions& options);
 
 /// One point of the loss curve.
 struct LossSample {

@@ -1,0 +1,196 @@
+// `sfrida plan` and `sfrida render` on bad input: exit status 2, a message
+// that names the problem, no output written, never a crash.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "apps/cli_test_util.hpp"
+
+namespace sfrida::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kTarget = source_path("assets/targets/shapes.png").string();
+
+// A valid one-stroke plan with `stroke` spliced in as the stroke's fields.
+std::string plan_text(const std::string& stroke_fields = R"("x": 0.1, "y": 0.1, "angle": 0.5, "length": 0.02,
+      "bend": 0.005, "z": 0.5, "color": [0.2, 0.3, 0.4])",
+                      const std::string& head = R"("format": "sfrida.plan", "version": 1)") {
+  return "{" + head + R"(, "canvas": {"width": 0.254, "height": 0.2032}, "brush": "round_8mm",
+    "seed": 1, "palette": [], "objectives": [], "strokes": [{)" + stroke_fields + "}]}";
+}
+
+struct BadCase {
+  std::string name;
+  std::vector<std::string> args;  // after the subcommand; "{OUT}" is replaced
+  std::string expect;             // substring of stderr
+};
+
+void expect_rejected(const std::string& sub, const BadCase& c, const fs::path& out) {
+  std::vector<std::string> args{sub};
+  for (auto a : c.args) {
+    if (a == "{OUT}") a = out.string();
+    args.push_back(a);
+  }
+  const auto r = run_sfrida(args);
+  EXPECT_NE(r.status, -1) << c.name << ": killed by a signal";
+  EXPECT_EQ(r.status, 2) << c.name << "\nstderr: " << r.err;
+  EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.name << ": expected \"" << c.expect << "\" in\n" << r.err;
+  EXPECT_FALSE(fs::exists(out)) << c.name << ": wrote " << out;
+}
+
+TEST(PlanCli, BadInputsAreExit2WithAMessageAndNoOutput) {
+  const auto dir = fresh_dir("plan_bad");
+  write_text(dir / "text.png", "this is not an image\n");
+  write_text(dir / "truncated.png", std::string("\x89PNG\r\n\x1a\n\0\0\0\rIHDR", 16));
+  write_text(dir / "palette_bad.json", R"({"format": "sfrida.palette", "version": 1, "colors": [[1.5, 0, 0]]})");
+  write_text(dir / "palette_empty.json", R"({"format": "sfrida.palette", "version": 1, "colors": []})");
+  write_text(dir / "palette_notjson.json", "colors: red, green");
+  write_text(dir / "brush_v2.json", R"({"format": "sfrida.brush_model", "version": 2})");
+  const std::vector<BadCase> cases{
+      {"missing target", {"--target", (dir / "nope.png").string(), "--out", "{OUT}"}, "no such file"},
+      {"target not an image", {"--target", (dir / "text.png").string(), "--out", "{OUT}"}, "not a readable image"},
+      {"unreadable image", {"--target", (dir / "truncated.png").string(), "--out", "{OUT}"}, "not a readable image"},
+      {"target is a folder", {"--target", dir.string(), "--out", "{OUT}"}, "is a folder"},
+      {"no input at all", {"--out", "{OUT}"}, "give --target IMAGE"},
+      {"negative strokes", {"--target", kTarget, "--out", "{OUT}", "--strokes", "-5"}, "--strokes = -5"},
+      {"too many strokes", {"--target", kTarget, "--out", "{OUT}", "--strokes", "5001"}, "--strokes = 5001"},
+      {"too many iterations", {"--target", kTarget, "--out", "{OUT}", "--iters", "10001"}, "--iters = 10001"},
+      {"width 0", {"--target", kTarget, "--out", "{OUT}", "--width", "0"}, "--width = 0"},
+      {"palette size 0", {"--target", kTarget, "--out", "{OUT}", "--palette-size", "0"}, "--palette-size = 0"},
+      {"negative weight", {"--target", kTarget, "--out", "{OUT}", "--w-target", "-1"}, "--w-target = -1"},
+      {"strokes not a number", {"--target", kTarget, "--out", "{OUT}", "--strokes", "many"}, "--strokes"},
+      {"palette colour out of range",
+       {"--target", kTarget, "--out", "{OUT}", "--palette", (dir / "palette_bad.json").string()},
+       "colors[0][0] = 1.5"},
+      {"empty palette",
+       {"--target", kTarget, "--out", "{OUT}", "--palette", (dir / "palette_empty.json").string()},
+       "must not be empty"},
+      {"palette not JSON",
+       {"--target", kTarget, "--out", "{OUT}", "--palette", (dir / "palette_notjson.json").string()},
+       "not valid JSON"},
+      {"palette and palette size",
+       {"--target", kTarget, "--out", "{OUT}", "--palette", (dir / "palette_bad.json").string(), "--palette-size",
+        "4"},
+       "excludes"},
+      {"brush model wrong version",
+       {"--target", kTarget, "--out", "{OUT}", "--brush-model", (dir / "brush_v2.json").string()},
+       "version"},
+  };
+  for (const auto& c : cases) expect_rejected("plan", c, dir / "out");
+}
+
+TEST(PlanCli, UnwritableOutputFolderIsExit2) {
+  const auto r = run_sfrida({"plan", "--target", kTarget, "--out", "/proc/sfrida_no_such/out", "--strokes", "4",
+                             "--iters", "1", "--quiet"});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("cannot create output folder"), std::string::npos) << r.err;
+  // An output path that is an existing file.
+  const auto dir = fresh_dir("plan_out_file");
+  write_text(dir / "file", "x");
+  const auto f = run_sfrida({"plan", "--target", kTarget, "--out", (dir / "file").string(), "--strokes", "4",
+                             "--iters", "1", "--quiet"});
+  EXPECT_EQ(f.status, 2) << f.err;
+  EXPECT_NE(f.err.find("not a folder"), std::string::npos) << f.err;
+}
+
+TEST(RenderCli, BadInputsAreExit2WithAMessageAndNoOutput) {
+  const auto dir = fresh_dir("render_bad");
+  auto plan_file = [&](const std::string& name, const std::string& text) {
+    write_text(dir / name, text);
+    return (dir / name).string();
+  };
+  const std::string good = plan_file("good.json", plan_text());
+  const std::vector<BadCase> cases{
+      {"missing plan", {"--plan", (dir / "nope.json").string(), "--out", "{OUT}"}, "no such file"},
+      {"plan not JSON", {"--plan", plan_file("notjson.json", "strokes: 3"), "--out", "{OUT}"}, "not valid JSON"},
+      {"NaN is not JSON",
+       {"--plan",
+        plan_file("nan.json", plan_text(R"("x": NaN, "y": 0.1, "angle": 0, "length": 0.02, "bend": 0, "z": 0.5,
+          "color": [0, 0, 0])")),
+        "--out", "{OUT}"},
+       "not valid JSON"},
+      {"huge number",
+       {"--plan",
+        plan_file("huge.json", plan_text(R"("x": 0.1, "y": 0.1, "angle": 0, "length": 1e999, "bend": 0, "z": 0.5,
+          "color": [0, 0, 0])")),
+        "--out", "{OUT}"},
+       "huge.json"},
+      {"wrong format",
+       {"--plan", plan_file("format.json", plan_text(R"("x": 0.1, "y": 0.1, "angle": 0, "length": 0.02, "bend": 0,
+          "z": 0.5, "color": [0, 0, 0])", R"("format": "sfrida.brush_model", "version": 1)")),
+        "--out", "{OUT}"},
+       "format"},
+      {"wrong version",
+       {"--plan", plan_file("version.json", plan_text(R"("x": 0.1, "y": 0.1, "angle": 0, "length": 0.02, "bend": 0,
+          "z": 0.5, "color": [0, 0, 0])", R"("format": "sfrida.plan", "version": 7)")),
+        "--out", "{OUT}"},
+       "version"},
+      {"unknown field",
+       {"--plan", plan_file("unknown.json", plan_text(R"("x": 0.1, "y": 0.1, "angle": 0, "length": 0.02, "bend": 0,
+          "z": 0.5, "color": [0, 0, 0], "pressure": 3)")),
+        "--out", "{OUT}"},
+       "strokes[0].pressure = 3: unknown field"},
+      {"wrong type",
+       {"--plan", plan_file("type.json", plan_text(R"("x": "left", "y": 0.1, "angle": 0, "length": 0.02, "bend": 0,
+          "z": 0.5, "color": [0, 0, 0])")),
+        "--out", "{OUT}"},
+       "strokes[0].x = \"left\": must be a number"},
+      {"length out of range",
+       {"--plan", plan_file("length.json", plan_text(R"("x": 0.1, "y": 0.1, "angle": 0, "length": 0.4, "bend": 0,
+          "z": 0.5, "color": [0, 0, 0])")),
+        "--out", "{OUT}"},
+       "strokes[0].length = 0.4"},
+      {"bend out of range",
+       {"--plan", plan_file("bend.json", plan_text(R"("x": 0.1, "y": 0.1, "angle": 0, "length": 0.02, "bend": 0.025,
+          "z": 0.5, "color": [0, 0, 0])")),
+        "--out", "{OUT}"},
+       "strokes[0].bend = 0.025"},
+      {"z out of range",
+       {"--plan", plan_file("z.json", plan_text(R"("x": 0.1, "y": 0.1, "angle": 0, "length": 0.02, "bend": 0,
+          "z": 1.5, "color": [0, 0, 0])")),
+        "--out", "{OUT}"},
+       "strokes[0].z = 1.5"},
+      {"start off the canvas",
+       {"--plan", plan_file("x.json", plan_text(R"("x": 0.3, "y": 0.1, "angle": 0, "length": 0.02, "bend": 0,
+          "z": 0.5, "color": [0, 0, 0])")),
+        "--out", "{OUT}"},
+       "strokes[0].x = 0.3"},
+      {"colour out of range",
+       {"--plan", plan_file("color.json", plan_text(R"("x": 0.1, "y": 0.1, "angle": 0, "length": 0.02, "bend": 0,
+          "z": 0.5, "color": [0, 2, 0])")),
+        "--out", "{OUT}"},
+       "strokes[0].color[1] = 2"},
+      {"empty stroke list",
+       {"--plan",
+        plan_file("empty.json", R"({"format": "sfrida.plan", "version": 1, "canvas": {"width": 0.254,
+          "height": 0.2032}, "brush": "round_8mm", "seed": 1, "strokes": []})"),
+        "--out", "{OUT}"},
+       "strokes = []: must not be empty"},
+      {"width 0", {"--plan", good, "--out", "{OUT}", "--width", "0"}, "--width = 0"},
+      {"not a png name", {"--plan", good, "--out", (dir / "out.txt").string()}, "must name a .png file"},
+      {"brush model not JSON", {"--plan", good, "--out", "{OUT}", "--brush-model", plan_file("b.json", "{")},
+       "not valid JSON"},
+  };
+  for (const auto& c : cases) expect_rejected("render", c, dir / "out.png");
+  EXPECT_FALSE(fs::exists(dir / "out.txt"));
+  const auto r = run_sfrida({"render", "--plan", good, "--out", "/proc/sfrida_no_such/x.png"});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
+}
+
+TEST(RenderCli, RendersAGoodPlan) {
+  const auto dir = fresh_dir("render_good");
+  write_text(dir / "plan.json", plan_text());
+  const auto r = run_sfrida({"render", "--plan", (dir / "plan.json").string(), "--out", (dir / "x.png").string(),
+                             "--width", "64"});
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir / "x.png"));
+  EXPECT_GT(fs::file_size(dir / "x.png"), 50u);
+}
+
+}  // namespace
+}  // namespace sfrida::test
