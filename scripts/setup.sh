@@ -13,7 +13,7 @@ packages=(
   libsndfile1-dev libfftw3-dev libsamplerate0-dev
   libpocketsphinx-dev libsphinxbase-dev pocketsphinx-en-us
   libgtest-dev libgmock-dev libbenchmark-dev
-  sox espeak-ng ffmpeg
+  sox espeak-ng ffmpeg time
 )
 
 missing=()
