@@ -33,6 +33,7 @@ sfrida_add_test(planner_optimize_test SOURCES planner/optimize_test.cpp LIBS sfr
 sfrida_add_test(guidance_terms_test SOURCES planner/guidance_terms_test.cpp LIBS sfrida::planner)
 sfrida_add_test(guidance_audio_test SOURCES planner/guidance_audio_test.cpp LIBS sfrida::planner)
 sfrida_add_test(guidance_speech_test SOURCES planner/guidance_speech_test.cpp LIBS sfrida::planner)
+sfrida_add_test(guidance_planning_test SOURCES planner/guidance_planning_test.cpp LIBS sfrida::planner)
 sfrida_add_test(encode_cli_test SOURCES apps/encode_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::planner nlohmann_json::nlohmann_json)
 # trajectory
 sfrida_add_test(otg_random_test SOURCES planner/otg_random_test.cpp LIBS sfrida::planner TIMEOUT 300 LABELS trajectory)
@@ -47,8 +48,8 @@ sfrida_add_test(sim_runtime_test SOURCES sim/mujoco_runtime_test.cpp LIBS sfrida
 sfrida_add_test(robot_test SOURCES sim/kinematics_test.cpp sim/ik_test.cpp sim/reach_test.cpp LIBS sfrida::sim)
 sfrida_add_test(cli_kin_test SOURCES apps/kin_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::planner)
 # twin
-sfrida_add_test(execute_cli_test SOURCES apps/execute_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::planner nlohmann_json::nlohmann_json LABELS twin)
 sfrida_add_test(twin_paint_test SOURCES sim/twin_paint_test.cpp LIBS sfrida::sim mujoco::mujoco LABELS twin)
+sfrida_add_test(execute_cli_test SOURCES apps/execute_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::planner nlohmann_json::nlohmann_json LABELS twin)
 # calibrate
 sfrida_add_test(calibration_registration_test SOURCES sim/calibration_registration_test.cpp LIBS sfrida::sim)
 sfrida_add_test(calibration_fit_test SOURCES sim/calibration_fit_test.cpp LIBS sfrida::sim)

@@ -27,7 +27,7 @@ nlohmann::json parse_json_file(const std::filesystem::path& path) {
   const std::string text = read_file(path);
   try {
     return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for 1e999
     throw InputError(path.string(), "", std::string("not valid JSON (") + e.what() + ")");
   }
 }
