@@ -18,7 +18,7 @@ TEST(Cli, UnknownSubcommandIsExit2) {
 }
 
 TEST(Cli, UnknownOptionIsExit2) {
-  const auto r = run_sfrida({"render", "--no-such-option"});
+  const auto r = run_sfrida({"render", "--plan", "p.json", "--out", "o.png", "--no-such-option"});
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("no-such-option"), std::string::npos) << r.err;
 }
