@@ -53,6 +53,7 @@ sfrida_add_test(execute_cli_test SOURCES apps/execute_cli_test.cpp apps/cli_test
 # calibrate
 sfrida_add_test(calibration_registration_test SOURCES sim/calibration_registration_test.cpp LIBS sfrida::sim)
 sfrida_add_test(calibration_fit_test SOURCES sim/calibration_fit_test.cpp LIBS sfrida::sim)
+sfrida_add_test(calibration_twin_test SOURCES sim/calibration_twin_test.cpp LIBS sfrida::sim LABELS calibration twin)
 sfrida_add_test(calibrate_cli_test SOURCES apps/calibrate_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::planner)
 
 # apps (the CLI end to end)
