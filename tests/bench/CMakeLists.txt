@@ -17,3 +17,4 @@ sfrida_add_bench(painting_routine_bench SOURCES painting_routine_bench.cpp LIBS 
 # guidance
 sfrida_add_bench(guidance_bench SOURCES guidance_bench.cpp LIBS sfrida::planner)
 # twin
+sfrida_add_bench(twin_bench SOURCES twin_bench.cpp LIBS sfrida::sim)

@@ -1,0 +1,70 @@
+// Physics real-time factor of the full twin scene (xArm7 + compliant brush +
+// paint deposition), on one core: sim seconds per wall second, as a counter.
+//  BM_TwinPressingStroke: only the stroke segment (brush pressed on the canvas).
+//  BM_TwinOneStrokeRoutine: the whole routine of a one-stroke plan (travel, dip, stroke, cleaning, home).
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+
+#include "sfrida/sim/mujoco_runtime.hpp"
+#include "sfrida/sim/painting_routine.hpp"
+#include "sfrida/sim/twin.hpp"
+#include "sfrida/sim/twin_routine.hpp"
+
+namespace sfrida::sim {
+namespace {
+
+Plan one_stroke_plan() {
+  Plan p;
+  p.strokes.push_back(Stroke{.x = 0.12, .y = 0.10, .angle = 0.3, .length = 0.05, .z = 0.5, .color = {0.1, 0.2, 0.7}});
+  p.palette = {p.strokes[0].color};
+  return p;
+}
+
+struct Setup {
+  Plan plan = one_stroke_plan();
+  TwinConfig config = make_twin_config(SFRIDA_SOURCE_DIR "/models", "xarm7", {}, plan.brush, plan_well_colors(plan, 12));
+  TwinTrajectory traj;
+};
+
+TwinTrajectory routine_for(const TwinConfig& c, const Plan& plan) {
+  JointVector home(c.robot.dof());
+  for (int j = 0; j < c.robot.dof(); ++j) home[j] = c.home[static_cast<std::size_t>(j)];
+  return sample_for_twin(build_painting_routine(plan, c.robot, c.layout, c.brush, home).trajectory, 0.004);
+}
+
+void run_segments(benchmark::State& state, bool stroke_only) {
+  install_mujoco_handlers();
+  Setup s;
+  s.traj = routine_for(s.config, s.plan);
+  std::size_t first = 0, last = s.traj.segments.size();
+  if (stroke_only) {
+    for (std::size_t i = 0; i < s.traj.segments.size(); ++i)
+      if (s.traj.segments[i].kind == SegmentKind::stroke) first = i, last = i + 1;
+  }
+  const double sim_s = (s.traj.segments[last - 1].end - s.traj.segments[first].first) * s.traj.dt;
+  double wall = 0.0;
+  for (auto _ : state) {
+    // Each repetition starts from the same state; building the twin and the
+    // segments before the measured ones are outside the timing.
+    state.PauseTiming();
+    Twin fresh(s.config);
+    if (first > 0) fresh.run(s.traj, 0, first, 0.0);
+    state.ResumeTiming();
+    const auto t1 = std::chrono::steady_clock::now();
+    const auto r = fresh.run(s.traj, first, last, 0.0);
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+    if (r.status != TwinStatus::ok) state.SkipWithError(r.message.c_str());
+  }
+  state.counters["sim_s"] = sim_s;
+  state.counters["real_time_factor"] = sim_s * static_cast<double>(state.iterations()) / wall;
+}
+
+void BM_TwinPressingStroke(benchmark::State& state) { run_segments(state, true); }
+void BM_TwinOneStrokeRoutine(benchmark::State& state) { run_segments(state, false); }
+
+BENCHMARK(BM_TwinPressingStroke)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_TwinOneStrokeRoutine)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+}  // namespace
+}  // namespace sfrida::sim
