@@ -10,6 +10,7 @@
 #include "sfrida/sim/ik.hpp"
 #include "sfrida/sim/kinematics.hpp"
 #include "sfrida/sim/robot_model.hpp"
+#include "sim/robot_random.hpp"
 
 namespace sfrida::sim {
 namespace {
@@ -22,16 +23,7 @@ RobotModel xarm7() {
   return r;
 }
 
-JointVector random_q(const RobotModel& r, std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  JointVector q(r.dof());
-  for (int i = 0; i < r.dof(); ++i) {
-    const auto& j = r.joints[static_cast<std::size_t>(i)];
-    const double lo = std::max(j.lower, -M_PI), hi = std::min(j.upper, M_PI);
-    q[i] = lo + (hi - lo) * u(rng);
-  }
-  return q;
-}
+using test::random_q;
 
 struct Case {
   Eigen::Isometry3d X;

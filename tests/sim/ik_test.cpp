@@ -12,6 +12,7 @@
 #include "sfrida/sim/ik.hpp"
 #include "sfrida/sim/kinematics.hpp"
 #include "sfrida/sim/robot_model.hpp"
+#include "sim/robot_random.hpp"
 
 namespace sfrida::sim {
 namespace {
@@ -24,18 +25,7 @@ RobotModel arm(const std::string& name) {
   return r;
 }
 
-// Configurations drawn inside the limits (the +-2 pi joints within +-pi, the
-// poses repeat beyond that).
-JointVector random_q(const RobotModel& r, std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  JointVector q(r.dof());
-  for (int i = 0; i < r.dof(); ++i) {
-    const auto& j = r.joints[static_cast<std::size_t>(i)];
-    const double lo = std::max(j.lower, -M_PI), hi = std::min(j.upper, M_PI);
-    q[i] = lo + (hi - lo) * u(rng);
-  }
-  return q;
-}
+using test::random_q;
 
 JointVector nearby(const RobotModel& r, const JointVector& q, double radius, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(-radius, radius);
