@@ -3,11 +3,13 @@ add_executable(sfrida
   main.cpp
   cli_common.cpp
   guidance_options.cpp
+  plan_setup.cpp
   cmd_plan.cpp
   cmd_render.cpp
   cmd_kin.cpp
   cmd_otg.cpp
   cmd_trajectory.cpp
+  twin_run.cpp
   cmd_execute.cpp
   cmd_calibrate.cpp
   cmd_encode.cpp

@@ -7,6 +7,12 @@
 
 namespace sfrida::app {
 
+std::string format_fixed(double value, int decimals) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, value);
+  return buf;
+}
+
 bool progress_wanted(bool quiet) { return !quiet && ::isatty(STDERR_FILENO) == 1; }
 
 ProgressBar::ProgressBar(std::string label, long total, bool enabled)

@@ -6,6 +6,9 @@
 
 namespace sfrida::app {
 
+/// `value` with `decimals` digits after the point, for summary lines.
+std::string format_fixed(double value, int decimals);
+
 /// True when progress should be drawn: stderr is a terminal and not --quiet.
 bool progress_wanted(bool quiet);
 

@@ -1,333 +1,249 @@
 // `sfrida execute`: runs a plan on the MuJoCo twin and leaves a run folder
 // (painted.png, canvas.png, video.mp4, scene.xml, report.json, log.txt,
-// checkpoint/). `sfrida paint`: `sfrida plan` (the same program, same
-// options) followed by execute and a comparison of planned.png with the canvas.
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <chrono>
+// checkpoint/). `sfrida paint`: the planner of `sfrida plan` (same options,
+// same code, in this process), then the execution, optionally in batches
+// with re-planning on the photographed canvas, then planned vs painted.
 #include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <sstream>
 #include <string>
-#include <vector>
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "plan_setup.hpp"
+#include "twin_run.hpp"
 #include "sfrida/planner/atomic_file.hpp"
-#include "sfrida/planner/color.hpp"
 #include "sfrida/planner/color_difference.hpp"
 #include "sfrida/planner/error.hpp"
 #include "sfrida/planner/image_losses.hpp"
-#include "sfrida/planner/json_io.hpp"
 #include "sfrida/planner/plan.hpp"
-#include "sfrida/sim/painting_routine.hpp"
-#include "sfrida/sim/robot_model.hpp"
-#include "sfrida/sim/twin.hpp"
-#include "sfrida/sim/twin_routine.hpp"
-#include "sfrida/sim/video_writer.hpp"
-
-extern char** environ;
+#include "sfrida/planner/render.hpp"
+#include "sfrida/sim/batch_painting.hpp"
+#include "sfrida/sim/calibrate_twin.hpp"
 
 namespace sfrida::app {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
 
-struct ExecuteCli {
-  std::string plan, out, robot{"xarm7"}, brush, resume, routine{"trajectory"};
-  double video_fps{30.0}, video_speed{4.0};
-  bool no_video{false}, quiet{false};
-  long long checkpoint_every{10}, stop_after{0};
+std::string describe_run(const Plan& plan, const sim::TwinTrajectory& traj, TwinRun& run, const ExecuteCli& cli) {
+  const sim::Twin& twin = run.twin();
+  return std::to_string(plan.strokes.size()) + " strokes, " + std::to_string(traj.segments.size()) +
+         " segments, robot " + cli.robot + ", brush " + twin.config().brush.name + " (simulated as " +
+         std::to_string(twin.simulated_brush().bristle_count) + " x " +
+         std::to_string(twin.simulated_brush().segments_per_bristle) + ")";
+}
+
+[[noreturn]] void interrupted(const ExecuteCli& cli) {
+  throw RuntimeFailure("interrupted after stroke " + std::to_string(cli.stop_after - 1) +
+                       " (--stop-after); resume with --resume " + cli.out);
+}
+
+// Runs the whole plan as one trajectory (resumable); returns the report.
+nlohmann::json execute_plan(const ExecuteCli& cli, const std::string& command, const Plan& plan,
+                            sim::TwinConfig config, const nlohmann::json& inputs) {
+  // The routine first: an unreachable stroke is an input error, before any output.
+  const sim::TwinTrajectory traj = routine_trajectory(cli, plan, config);
+  TwinRun run(cli, command, std::move(config), static_cast<long>(plan.strokes.size()));
+  const std::size_t first = cli.resume.empty() ? 0 : run.resume(cli.resume, traj.segments.size());
+  run.open_outputs();
+  run.note(command + ": " + describe_run(plan, traj, run, cli));
+  if (!run.run(traj, first, 0.0, true)) interrupted(cli);
+  return run.finish(inputs);
+}
+
+void print_summary(const std::string& command, const nlohmann::json& report, const ExecuteCli& cli,
+                   std::size_t strokes) {
+  if (cli.quiet) return;
+  std::cout << command << ": " << strokes << " strokes in "
+            << format_fixed(report["sim_time_s"].get<double>(), 1) << " s of sim time ("
+            << format_fixed(report["wall_time_s"].get<double>(), 1) << " s wall); wrote " << cli.out
+            << "\n";
+}
+
+void run_execute(const ExecuteCli& cli, const std::string& plan_file) {
+  check_execute_options(cli, "execute");
+  const Plan plan = read_plan(plan_file);
+  sim::TwinConfig config = twin_config_for(cli, plan, plan_file);
+  nlohmann::json report = execute_plan(cli, "execute", plan, std::move(config), {{"plan", plan_file}});
+  write_json_atomic(fs::path(cli.out) / "report.json", report);
+  print_summary("execute", report, cli, plan.strokes.size());
+}
+
+struct BatchCli {
+  long long batches{1}, replan_iterations{150};
 };
 
-void require(bool ok, const std::string& cmd, const std::string& option, const std::string& reason) {
-  if (!ok) throw InputError("sfrida " + cmd, option, reason);
-}
-
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-void write_frame_png(const fs::path& path, const sim::RgbFrame& f) {
-  Image img(f.width, f.height);
-  for (std::size_t i = 0; i < f.rgb.size(); ++i) img.rgb[i] = f.rgb[i] / 255.0;
-  write_png(path, img);
-}
-
-nlohmann::json strokes_json(const sim::TwinStats& s) {
-  auto a = nlohmann::json::array();
-  for (const auto& r : s.strokes)
-    a.push_back({{"stroke", r.stroke},
-                 {"t_start_s", r.t_start},
-                 {"t_end_s", r.t_end},
-                 {"contact_steps", r.contact_steps},
-                 {"max_force_n", r.max_force},
-                 {"deposited_coat_m2", r.deposited},
-                 {"load_before_coat_m2", r.load_before},
-                 {"load_after_coat_m2", r.load_after}});
-  return a;
-}
-
-// Executes `plan_path` into `out`; returns the report (already written).
-nlohmann::json run_execute(const ExecuteCli& cli, const std::string& command) {
-  const auto t_start = Clock::now();
-  // 1. Options and every input, before any output.
-  require(!cli.out.empty(), command, "--out", "must name an output folder");
-  require(cli.routine == "trajectory" || cli.routine == "twin", command, "--routine = " + cli.routine,
-          "must be trajectory or twin");
-  require(cli.robot == "xarm7" || cli.robot == "xarm6", command, "--robot = " + cli.robot, "must be xarm7 or xarm6");
-  require(std::isfinite(cli.video_fps) && cli.video_fps > 0 && cli.video_fps <= 240, command,
-          "--video-fps = " + format_number(cli.video_fps), "must be in (0, 240]");
-  require(std::isfinite(cli.video_speed) && cli.video_speed > 0 && cli.video_speed <= 1000, command,
-          "--video-speed = " + format_number(cli.video_speed), "must be in (0, 1000]");
-  require(cli.checkpoint_every >= 0 && cli.checkpoint_every <= 100000, command,
-          "--checkpoint-every = " + std::to_string(cli.checkpoint_every), "must be in [0, 100000]");
-  const Plan plan = read_plan(cli.plan);
-  const fs::path models = sim::find_models_dir();
-  sim::TwinConfig config = sim::make_twin_config(models, cli.robot, cli.brush, plan.brush,
-                                                 sim::plan_well_colors(plan, 12));
-  if (!(plan.canvas == config.layout.canvas.size))
-    throw InputError(cli.plan, "canvas", "the plan's canvas size differs from the scene's (" +
-                                             format_number(config.layout.canvas.size.width) + " x " +
-                                             format_number(config.layout.canvas.size.height) + " m)");
-  // The painting routine (dip, stroke, clean) as a joint trajectory: the
-  // trajectory part's by default, the twin's own Cartesian routine on request.
-  sim::TwinTrajectory traj;
-  if (cli.routine == "twin") {
-    traj = sim::build_routine(plan, config.robot, config.brush, config.layout, config.home);
-  } else {
-    sim::JointVector home(config.robot.dof());
-    for (int j = 0; j < config.robot.dof(); ++j) home[j] = config.home[static_cast<std::size_t>(j)];
-    const sim::PaintingRoutine routine = sim::build_painting_routine(plan, config.robot, config.layout, config.brush, home);
-    traj = sim::sample_for_twin(routine.trajectory, 0.004);
+// The twin run as the painter of FRIDA's batch loop: each batch is its own
+// routine from home to home (the arm leaves the camera's view), the video
+// and the log run on across batches.
+class RunPainter : public sim::CanvasPainter {
+ public:
+  RunPainter(TwinRun& run, const ExecuteCli& cli, const Plan& plan) : run_(run), cli_(cli), plan_(plan) {}
+  void paint(std::span<const Stroke> strokes) override {
+    if (strokes.empty()) return;
+    Plan batch = plan_;
+    batch.strokes.assign(strokes.begin(), strokes.end());
+    const sim::TwinTrajectory traj =
+        routine_trajectory(cli_, batch, run_.twin().config(), static_cast<int>(next_stroke_));
+    run_.note("batch of strokes " + std::to_string(next_stroke_) + ".." +
+              std::to_string(next_stroke_ + strokes.size() - 1) + ": " + describe_run(batch, traj, run_, cli_));
+    if (!run_.run(traj, 0, t0_, false)) interrupted(cli_);
+    t0_ += traj.duration() + traj.dt;
+    next_stroke_ += strokes.size();
   }
-  sim::Twin twin(std::move(config));
-  std::size_t first_segment = 0;
-  std::string resumed_from;
-  if (!cli.resume.empty()) {
-    const fs::path cp = fs::path(cli.resume) / "checkpoint" / "state.bin";
-    if (!fs::exists(cp)) throw InputError(cp.string(), "", "no checkpoint to resume from");
-    const std::string extra = twin.load_checkpoint(cp);
-    const auto j = nlohmann::json::parse(extra, nullptr, false);
-    if (!j.is_object() || !j.contains("next_segment") || !j["next_segment"].is_number_unsigned())
-      throw InputError(cp.string(), "next_segment", "missing in the checkpoint");
-    first_segment = j["next_segment"].get<std::size_t>();
-    if (first_segment > traj.segments.size()) throw InputError(cp.string(), "next_segment", "beyond the plan");
-    resumed_from = cli.resume;
-  }
+  Image photograph() override { return sim::to_image(run_.twin().photograph_top()); }
+  std::string describe() const override { return "twin " + cli_.robot; }
 
-  // 2. Outputs.
+ private:
+  TwinRun& run_;
+  const ExecuteCli& cli_;
+  Plan plan_;  // palette and canvas
+  std::size_t next_stroke_{0};
+  double t0_{0.0};
+};
+
+// Executes `plan` in batches, re-planning the rest after each; returns the
+// report and the plan as it was finally painted.
+std::pair<nlohmann::json, Plan> execute_in_batches(const ExecuteCli& cli, const BatchCli& bcli, const Plan& plan,
+                                                   sim::TwinConfig config, const PlanSetup& setup,
+                                                   const nlohmann::json& inputs) {
+  TwinRun run(cli, "paint", std::move(config), static_cast<long>(plan.strokes.size()));
+  // The corner markers for registering the photos.
+  sim::print_canvas_markers(run.twin().paint(), run.twin().config().paint.hiding);
+  run.open_outputs();
+  RunPainter painter(run, cli, plan);
+  sim::BatchPaintingOptions options;
+  options.batches = static_cast<int>(bcli.batches);
+  options.replan_iterations = static_cast<int>(bcli.replan_iterations);
+  const sim::BatchPaintingResult res =
+      sim::paint_in_batches(painter, plan, setup.objective, setup.model, setup.options, options,
+                            [&](int done, int total) {
+                              run.note("batch " + std::to_string(done) + " of " + std::to_string(total) + " painted");
+                            });
+  nlohmann::json report = run.finish(inputs);
+  auto batches = nlohmann::json::array();
+  for (std::size_t k = 0; k + 1 < res.batch_starts.size(); ++k) {
+    nlohmann::json b = {{"first_stroke", res.batch_starts[k]}, {"end_stroke", res.batch_starts[k + 1]}};
+    if (k < res.registered.size()) {
+      const std::string name = "batch" + std::to_string(k + 1) + "_registered.png";
+      write_png(fs::path(cli.out) / name, res.registered[k]);
+      b["registered_photo"] = name;
+      b["markers_found"] = res.markers_found[k];
+    }
+    batches.push_back(b);
+  }
+  report["batches"] = {{"count", batches.size()}, {"replan_iterations", bcli.replan_iterations}, {"list", batches}};
+  return {report, res.executed};
+}
+
+nlohmann::json canvas_metrics(const Image& reference, const Image& canvas_at_raster) {
+  double de = 0.0;
+  for (int v = 0; v < reference.height; ++v)
+    for (int u = 0; u < reference.width; ++u) de += ciede2000(reference.pixel(u, v), canvas_at_raster.pixel(u, v));
+  de /= static_cast<double>(reference.width) * reference.height;
+  return {{"ssim", ssim(reference, canvas_at_raster)},
+          {"l1", mean_l1(reference, canvas_at_raster)},
+          {"mean_delta_e2000", de}};
+}
+
+void run_paint(const PlanCli& pcli, const ExecuteCli& cli, const BatchCli& bcli) {
+  // 1. Every option and input, before any output.
+  check_execute_options(cli, "paint");
+  if (bcli.batches < 1 || bcli.batches > 100)
+    throw InputError("sfrida paint", "--batches = " + std::to_string(bcli.batches), "must be in [1, 100]");
+  if (bcli.replan_iterations < 0 || bcli.replan_iterations > 10000)
+    throw InputError("sfrida paint", "--replan-iters = " + std::to_string(bcli.replan_iterations),
+                     "must be in [0, 10000]");
+  if (bcli.batches > 1 && !cli.resume.empty())
+    throw InputError("sfrida paint", "--resume", "works with --batches 1 only (a batched run re-plans as it goes)");
+  const PlanSetup setup = prepare_plan(pcli, "paint");
+  {
+    // The robot, brush and scene files, checked now rather than after planning.
+    Plan probe;
+    probe.canvas = setup.options.canvas;
+    probe.brush = setup.options.brush;
+    probe.palette = {Rgb{0.5, 0.5, 0.5}};
+    (void)twin_config_for(cli, probe, "sfrida paint");
+  }
+  // 2. The plan.
   const fs::path out = cli.out;
   ensure_output_dir(out);
-  if (cli.checkpoint_every > 0) fs::create_directories(out / "checkpoint");
-  const double period = cli.video_speed / cli.video_fps;
-  std::unique_ptr<sim::VideoWriter> video;
-  if (!cli.no_video)
-    video = std::make_unique<sim::VideoWriter>(out / "video.mp4", twin.config().video_width,
-                                               twin.config().video_height, cli.video_fps);
-  std::vector<std::string> log;
-  auto note = [&](const std::string& line) {
-    std::ostringstream s;
-    s << "t=" << format_number(std::round(twin.stats().sim_time * 1000.0) / 1000.0) << "s " << line;
-    log.push_back(s.str());
-  };
-  note("execute " + cli.plan + ": " + std::to_string(plan.strokes.size()) + " strokes, " +
-       std::to_string(traj.segments.size()) + " segments, robot " + cli.robot + ", brush " +
-       twin.config().brush.name + " (simulated as " + std::to_string(twin.simulated_brush().bristle_count) + " x " +
-       std::to_string(twin.simulated_brush().segments_per_bristle) + ")");
-  if (!resumed_from.empty()) note("resumed from " + resumed_from + " at segment " + std::to_string(first_segment));
-
-  const long n_strokes = static_cast<long>(plan.strokes.size());
-  ProgressBar bar(command == "paint" ? "paint" : "execute", n_strokes, progress_wanted(cli.quiet));
-  long strokes_done = 0;
-  bool stopped = false;
-  sim::TwinCallbacks cb;
-  cb.video_period = video ? period : 0.0;
-  cb.video_frame = [&](const sim::RgbFrame& f) { video->write(f); };
-  std::size_t stop_at = traj.segments.size();
-  cb.segment_done = [&](std::size_t si) {
-    const sim::TwinSegment& seg = traj.segments[si];
-    note(std::string(sim::to_word(seg.kind)) + (seg.stroke >= 0 ? " stroke " + std::to_string(seg.stroke) : "") +
-         (seg.well >= 0 ? " well " + std::to_string(seg.well) : "") + " done");
-    const bool stroke_end = seg.kind == sim::SegmentKind::stroke;
-    if (!stroke_end) return;
-    strokes_done = seg.stroke + 1;
-    bar.update(strokes_done, "stroke " + std::to_string(strokes_done) + " of " + std::to_string(n_strokes));
-    const bool checkpoint = cli.checkpoint_every > 0 && strokes_done % cli.checkpoint_every == 0;
-    if (checkpoint) {
-      twin.save_checkpoint(out / "checkpoint" / "state.bin",
-                           nlohmann::json{{"next_segment", si + 1}, {"strokes_done", strokes_done}}.dump());
-      note("checkpoint after stroke " + std::to_string(seg.stroke));
-    }
-    if (cli.stop_after > 0 && strokes_done >= cli.stop_after) stop_at = si + 1;
-  };
-  // Run segment by segment so that --stop-after can cut the run at a stroke.
-  std::size_t si = first_segment;
-  while (si < traj.segments.size()) {
-    const sim::TwinRunResult r = twin.run(traj, si, si + 1, 0.0, cb);
-    if (r.status != sim::TwinStatus::ok) {
-      note(std::string("FAILED: ") + r.message);
-      throw RuntimeFailure(r.message);
-    }
-    ++si;
-    if (si >= stop_at && si < traj.segments.size()) {
-      stopped = true;
-      break;
-    }
+  const PlanResult planned = run_planner(setup, cli.quiet);
+  write_plan_files(out, planned);
+  const nlohmann::json inputs = {{"plan", "plan.json"}};
+  sim::TwinConfig config = twin_config_for(cli, planned.plan, (out / "plan.json").string());
+  // 3. The execution.
+  nlohmann::json report;
+  Plan executed = planned.plan;
+  if (bcli.batches == 1) {
+    report = execute_plan(cli, "paint", planned.plan, std::move(config), inputs);
+  } else {
+    std::tie(report, executed) = execute_in_batches(cli, bcli, planned.plan, std::move(config), setup, inputs);
+    write_plan(out / "executed_plan.json", executed);
+    report["outputs"]["executed_plan"] = "executed_plan.json";
   }
-  bar.finish();
-  if (stopped) {
-    if (video) video.reset();  // abandons the partial video
-    throw RuntimeFailure("interrupted after stroke " + std::to_string(strokes_done - 1) +
-                         " (--stop-after); resume with --resume " + out.string());
+  report["plan_report"] = plan_report(pcli, setup, planned);
+  // 4. What was painted against what was planned (and the target), at the planner's raster.
+  const Image painted = resize_area(read_image(out / "canvas.png"), planned.planned.width, planned.planned.height);
+  nlohmann::json metrics = {{"planned_vs_canvas", canvas_metrics(planned.planned, painted)}};
+  if (bcli.batches > 1) {
+    const Image replanned = StrokeRenderer(setup.raster, setup.model).render(executed.strokes, setup.background);
+    write_png(out / "executed.png", replanned);
+    report["outputs"]["executed"] = "executed.png";
+    metrics["executed_vs_canvas"] = canvas_metrics(replanned, painted);
   }
-  long frames = 0;
-  if (video) {
-    frames = video->frames();
-    video->close();
-  }
-
-  // 3. Pictures and report.
-  const sim::RgbFrame photo = twin.photograph_top();
-  write_frame_png(out / "painted.png", photo);
-  const Image canvas = twin.canvas_image();
-  write_png(out / "canvas.png", canvas);
-  write_file_atomic(out / "scene.xml", twin.scene_xml());
-  const sim::TwinStats& st = twin.stats();
-  const double wall = seconds_since(t_start);
-  nlohmann::json report = nlohmann::json::object();
-  report["format"] = "sfrida.report";
-  report["version"] = 1;
-  report["command"] = command;
-  report["sfrida_version"] = SFRIDA_VERSION;
-  report["inputs"] = {{"plan", cli.plan}, {"robot", cli.robot}, {"brush", twin.config().brush.name}, {"routine", cli.routine},
-                      {"resumed_from", resumed_from}};
-  report["twin"] = {{"timestep_s", twin.config().scene.timestep},
-                    {"integrator", twin.config().scene.integrator},
-                    {"bristles", twin.simulated_brush().bristle_count},
-                    {"segments_per_bristle", twin.simulated_brush().segments_per_bristle},
-                    {"texel_size_m", twin.config().paint.texel_size},
-                    {"canvas_texels", {twin.paint().width(), twin.paint().height()}}};
-  report["sim_time_s"] = st.sim_time;
-  report["wall_time_s"] = wall;
-  report["physics_wall_s"] = st.wall_physics;
-  report["real_time_factor"] = wall > 0 ? st.sim_time / wall : 0.0;
-  report["physics_real_time_factor"] = st.wall_physics > 0 ? st.sim_time / st.wall_physics : 0.0;
-  report["steps"] = st.steps;
-  report["tracking_error_rad"] = {{"max", st.max_tracking_error}, {"rms", st.rms_tracking_error()}};
-  report["contacts"] = {{"canvas", st.canvas_contacts}, {"wells", st.well_contacts}, {"water", st.water_contacts},
-                        {"rag", st.rag_contacts},       {"ferrule_canvas", st.ferrule_contacts},
-                        {"max_per_step", st.max_contacts}};
-  report["paint_on_canvas_coat_m2"] = twin.paint().total_volume();
-  report["strokes"] = strokes_json(st);
-  report["video"] = {{"written", video != nullptr}, {"fps", cli.video_fps}, {"speed", cli.video_speed},
-                     {"frames", frames}, {"width", twin.config().video_width},
-                     {"height", twin.config().video_height}};
-  report["outputs"] = {{"painted", "painted.png"}, {"canvas", "canvas.png"}, {"scene", "scene.xml"},
-                       {"video", video ? "video.mp4" : ""}, {"log", "log.txt"}, {"report", "report.json"}};
-  note("done: sim " + format_number(std::round(st.sim_time * 100) / 100) + " s, wall " +
-       format_number(std::round(wall * 100) / 100) + " s");
-  std::string text;
-  for (const auto& l : log) text += l + "\n";
-  write_file_atomic(out / "log.txt", text);
+  if (setup.target) metrics["canvas_vs_target"] = canvas_metrics(*setup.target, painted);
+  report["metrics"] = metrics;
+  report["outputs"]["plan"] = "plan.json";
+  report["outputs"]["planned"] = "planned.png";
   write_json_atomic(out / "report.json", report);
-  if (!cli.quiet)
-    std::cout << command << ": " << plan.strokes.size() << " strokes in " << format_number(std::round(st.sim_time * 10) / 10)
-              << " s of sim time (" << format_number(std::round(wall * 10) / 10) << " s wall); wrote " << out.string()
-              << "\n";
-  return report;
-}
-
-void add_execute_options(CLI::App* cmd, ExecuteCli& cli) {
-  cmd->add_option("--robot", cli.robot, "xarm7 or xarm6")->capture_default_str();
-  cmd->add_option("--brush", cli.brush, "brush spec file (sfrida.brush v1); default models/brushes/<plan brush>.json");
-  cmd->add_option("--video-fps", cli.video_fps, "video frame rate")->capture_default_str();
-  cmd->add_option("--video-speed", cli.video_speed, "time-lapse factor: sim seconds per video second")
-      ->capture_default_str();
-  cmd->add_flag("--no-video", cli.no_video, "do not write video.mp4");
-  cmd->add_option("--routine", cli.routine,
-                  "joint trajectory: trajectory (the painting routine of sfrida trajectory) or twin (the twin's own)")
-      ->capture_default_str();
-  cmd->add_option("--resume", cli.resume, "continue the interrupted run whose folder is DIR (its checkpoint/)");
-  cmd->add_option("--checkpoint-every", cli.checkpoint_every, "write checkpoint/ every N strokes (0: never)")
-      ->capture_default_str();
-  cmd->add_option("--stop-after", cli.stop_after, "stop after N strokes, as if interrupted (for tests)");
-  cmd->add_flag("--quiet", cli.quiet, "no progress bar and no summary line");
-}
-
-// Runs this program's `plan` subcommand (same options, same code) and
-// returns its exit status.
-int run_plan_subcommand(const std::vector<std::string>& args) {
-  std::vector<std::string> argv_s{"/proc/self/exe", "plan"};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid{};
-  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0)
-    throw RuntimeFailure("cannot start the planner");
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
+  print_summary("paint", report, cli, executed.strokes.size());
+  if (!cli.quiet) {
+    std::cout << "paint: planned vs painted: SSIM "
+              << format_fixed(metrics["planned_vs_canvas"]["ssim"].get<double>(), 3) << ", mean dE2000 "
+              << format_fixed(metrics["planned_vs_canvas"]["mean_delta_e2000"].get<double>(), 2);
+    if (setup.target)
+      std::cout << "; painted vs target: SSIM "
+                << format_fixed(metrics["canvas_vs_target"]["ssim"].get<double>(), 3);
+    std::cout << "\n";
+  }
 }
 
 }  // namespace
 
 void add_execute_command(CLI::App& app) {
   auto cli = std::make_shared<ExecuteCli>();
+  auto plan_file = std::make_shared<std::string>();
   auto* cmd = app.add_subcommand(
       "execute",
       "Execute a plan on the MuJoCo twin (xArm + compliant brush, contact-driven paint, OSMesa\n"
       "rendering). Writes DIR/painted.png (top-camera photo), canvas.png (the paint buffer),\n"
       "video.mp4, scene.xml, report.json, log.txt and checkpoint/.");
-  cmd->add_option("--plan", cli->plan, "plan file (sfrida.plan v1)")->required();
+  cmd->add_option("--plan", *plan_file, "plan file (sfrida.plan v1)")->required();
   cmd->add_option("--out", cli->out, "output folder (created)")->required();
   add_execute_options(cmd, *cli);
-  cmd->callback([cli] { run_execute(*cli, "execute"); });
+  cmd->callback([cli, plan_file] { run_execute(*cli, *plan_file); });
 
-  auto pcli = std::make_shared<ExecuteCli>();
+  auto ecli = std::make_shared<ExecuteCli>();
+  auto bcli = std::make_shared<BatchCli>();
   auto* paint = app.add_subcommand(
       "paint",
-      "Plan and execute: `sfrida plan` with the plan options (--target, --strokes, --iters,\n"
-      "--seed, the guidance options such as --audio ...; see `sfrida plan --help`), then\n"
-      "execute on the twin, then compare planned.png with the canvas (SSIM, L1, mean CIEDE2000).");
-  paint->add_option("--out", pcli->out, "output folder (created)")->required();
-  add_execute_options(paint, *pcli);
-  paint->allow_extras();
-  paint->callback([pcli, paint] {
-    std::vector<std::string> plan_args = paint->remaining();
-    require(!pcli->out.empty(), "paint", "--out", "must name an output folder");
-    plan_args.push_back("--out");
-    plan_args.push_back(pcli->out);
-    if (pcli->quiet) plan_args.push_back("--quiet");
-    const int status = run_plan_subcommand(plan_args);
-    if (status == 2) throw InputError("sfrida paint", "plan options", "the planner rejected its input (see above)");
-    if (status != 0) throw RuntimeFailure("the planner failed (status " + std::to_string(status) + ")");
-    ExecuteCli ecli = *pcli;
-    ecli.plan = (fs::path(pcli->out) / "plan.json").string();
-    const nlohmann::json plan_report = parse_json_file(fs::path(pcli->out) / "report.json");
-    nlohmann::json report = run_execute(ecli, "paint");
-    report["plan_report"] = plan_report;
-    // Compare what was planned with what was painted, at the planned raster.
-    const Image planned = read_image(fs::path(pcli->out) / "planned.png");
-    const Image canvas = resize_area(read_image(fs::path(pcli->out) / "canvas.png"), planned.width, planned.height);
-    double de = 0.0;
-    for (int v = 0; v < planned.height; ++v)
-      for (int u = 0; u < planned.width; ++u) de += ciede2000(planned.pixel(u, v), canvas.pixel(u, v));
-    de /= static_cast<double>(planned.width) * planned.height;
-    report["metrics"] = {{"planned_vs_canvas",
-                          {{"ssim", ssim(planned, canvas)}, {"l1", mean_l1(planned, canvas)}, {"mean_delta_e2000", de}}}};
-    report["outputs"]["plan"] = "plan.json";
-    report["outputs"]["planned"] = "planned.png";
-    report["inputs"]["plan_options"] = paint->remaining();
-    write_json_atomic(fs::path(pcli->out) / "report.json", report);
-    if (!pcli->quiet)
-      std::cout << "paint: planned vs painted: SSIM " << format_number(std::round(ssim(planned, canvas) * 1000) / 1000)
-                << ", mean dE2000 " << format_number(std::round(de * 100) / 100) << "\n";
-  });
+      "Plan and execute: the planner of `sfrida plan` (same options: --target, --strokes, --iters,\n"
+      "--seed, --brush-model, the guidance options such as --audio ...), then the execution on the\n"
+      "twin, then planned.png against the canvas (SSIM, L1, mean CIEDE2000; and the canvas against\n"
+      "--target). --batches B paints in B batches and after each re-plans the remaining strokes on\n"
+      "the registered top-camera photo (FRIDA's loop).\n"
+      "Example: sfrida paint --audio assets/sounds/thunder.wav --out runs/thunder --strokes 30 --iters 100");
+  paint->add_option("--out", ecli->out, "output folder (created)")->required();
+  auto pcli = add_plan_options(paint);
+  add_execute_options(paint, *ecli);
+  paint->add_option("--batches", bcli->batches, "execute in B batches, re-planning the rest after each, 1..100")
+      ->capture_default_str();
+  paint->add_option("--replan-iters", bcli->replan_iterations, "optimisation iterations of each re-plan")
+      ->capture_default_str();
+  paint->callback([pcli, ecli, bcli] { run_paint(*pcli, *ecli, *bcli); });
 }
 
 }  // namespace sfrida::app
