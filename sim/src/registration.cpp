@@ -44,17 +44,6 @@ Registration estimate_registration(const Image& photo, const CanvasSize& canvas,
   std::vector<std::vector<cv::Point2f>> corners;
   std::vector<int> ids;
   cv::aruco::detectMarkers(gray, dict, corners, ids, params);
-  if (ids.empty()) {
-    // A mirrored view (a mirror in the optical path, or a renderer whose
-    // texture runs the other way) shows mirrored markers, which ArUco does
-    // not read: read the flipped photo and map its corners back.
-    cv::Mat flipped;
-    cv::flip(gray, flipped, 1);
-    cv::aruco::detectMarkers(flipped, dict, corners, ids, params);
-    for (auto& quad : corners)
-      for (auto& p : quad) p.x = static_cast<float>(gray.cols - 1) - p.x;
-  }
-
   // Only the layout's ids count; an id seen twice is ambiguous and dropped.
   std::map<int, int> seen;
   for (int id : ids) ++seen[id];

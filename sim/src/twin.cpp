@@ -395,12 +395,11 @@ void Twin::upload_paint() {
   if (dirty.empty()) return;
   const auto& bytes = paint_.rgb8();
   const int adr = m_->tex_adr[paint_tex_];
-  // MuJoCo's 2D texture rows run from v = 0 at the bottom of the face: the
-  // canvas's bottom edge (C's y = 0) is texture row 0, so rows are flipped.
-  const int W = paint_.width(), H = paint_.height();
-  for (int v = 0; v < H; ++v)
-    std::memcpy(m_->tex_rgb + adr + 3 * static_cast<std::size_t>(H - 1 - v) * W, bytes.data() + 3 * static_cast<std::size_t>(v) * W,
-                3 * static_cast<std::size_t>(W));
+  // The buffer's rows run like an image's (row 0 = the canvas's top edge,
+  // y = height), and so do the texture's rows as MuJoCo maps them onto the
+  // canvas face: copied as they are. (Flipping them mirrored the canvas in
+  // the renders: a straight-down photo then showed mirrored markers.)
+  std::memcpy(m_->tex_rgb + adr, bytes.data(), bytes.size());
   renderer_->upload_texture(m_, paint_tex_);
 }
 
