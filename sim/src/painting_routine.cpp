@@ -33,6 +33,81 @@ int well_of_stroke(const Plan& plan, const Stroke& stroke, int wells) {
   return ((index % wells) + wells) % wells;
 }
 
+double bristle_trail(const BrushSpec& brush, double press, const DragLead& lead) {
+  const double L = brush.tuft_length, p = std::clamp(press, 0.0, brush.tuft_length);
+  return lead.shape * std::sqrt(std::max(2.0 * L * p - p * p, 0.0));
+}
+
+std::vector<Eigen::Vector3d> drag_led_paint_points(const Stroke& stroke, const BrushSpec& brush, const DragLead& lead,
+                                                   double spacing) {
+  // Arc-length table of the centreline: t_i and the length S_i up to t_i.
+  constexpr int kArc = 512;
+  std::vector<double> S(kArc + 1, 0.0);
+  Eigen::Vector2d prev = centerline_point(stroke, 0.0);
+  for (int i = 1; i <= kArc; ++i) {
+    const Eigen::Vector2d c = centerline_point(stroke, static_cast<double>(i) / kArc);
+    S[static_cast<std::size_t>(i)] = S[static_cast<std::size_t>(i - 1)] + (c - prev).norm();
+    prev = c;
+  }
+  const double L = S.back();
+  auto t_at = [&](double s) {  // Bézier parameter at arc length s in [0, L]
+    if (L <= 0.0) return 0.0;
+    s = std::clamp(s, 0.0, L);
+    const auto it = std::upper_bound(S.begin(), S.end(), s);
+    const std::size_t i = std::min<std::size_t>(std::max<std::size_t>(static_cast<std::size_t>(it - S.begin()), 1), kArc);
+    const double a = S[i] - S[i - 1] > 0.0 ? (s - S[i - 1]) / (S[i] - S[i - 1]) : 0.0;
+    return (static_cast<double>(i - 1) + a) / kArc;
+  };
+  auto press_at = [&](double s) { return press_depth_at(stroke.z, t_at(s)) * brush.press_range; };
+  auto tangent_at = [&](double s) -> Eigen::Vector2d {
+    const Eigen::Vector2d d = centerline_tangent(stroke, t_at(s));
+    return d.norm() > 0.0 ? Eigen::Vector2d(d.normalized()) : Eigen::Vector2d(std::cos(stroke.angle), std::sin(stroke.angle));
+  };
+
+  // Fine samples over the patch position s in [0, L].
+  std::vector<Eigen::Vector3d> fine;
+  const double step = 0.1 * spacing;
+  const int n = std::max(16, static_cast<int>(std::ceil(L / step)));
+  if (!lead.enabled) {
+    for (int i = 0; i <= n; ++i) {
+      const double s = L * i / n;
+      const Eigen::Vector2d c = centerline_point(stroke, t_at(s));
+      fine.emplace_back(c.x(), c.y(), -press_at(s));
+    }
+  } else {
+    // The patch is dragged like a trailer: it moves towards the tip point, so
+    // for the patch to run along the centreline the tip leads it along the
+    // local tangent, by the trail at the local press depth.
+    const Eigen::Vector2d c0 = centerline_point(stroke, 0.0), T0 = tangent_at(0.0);
+    const double p0 = press_at(0.0), lead0 = bristle_trail(brush, p0, lead);
+    const int n0 = std::max(1, static_cast<int>(std::ceil(lead0 / step)));
+    for (int i = 0; i < n0; ++i) {  // the bristles bend back while their patch stays at the start
+      const Eigen::Vector2d c = c0 + (lead0 * i / n0) * T0;
+      fine.emplace_back(c.x(), c.y(), -p0);
+    }
+    // The lead never reaches past the end's lead: where the press ramps down
+    // faster than the patch runs out (short strokes), the tip waits at the end
+    // and the shrinking trail brings the patch there.
+    const double lead_end = bristle_trail(brush, press_at(L), lead);
+    Eigen::Vector2d tip = c0;
+    for (int i = 0; i <= n; ++i) {
+      const double s = L * i / n, p = press_at(s);
+      const Eigen::Vector2d T = tangent_at(s);
+      const double ahead = std::min(bristle_trail(brush, p, lead), lead_end + (L - s));
+      const Eigen::Vector2d next = centerline_point(stroke, t_at(s)) + ahead * T;
+      // Never backwards: where the trail shrinks faster than the patch moves, the tip waits.
+      if (i == 0 || (next - tip).dot(T) >= 0.0) tip = next;
+      fine.emplace_back(tip.x(), tip.y(), -p);
+    }
+  }
+  // Keep a point when skipping it would leave a gap over `spacing`.
+  std::vector<Eigen::Vector3d> out{fine.front()};
+  for (std::size_t i = 1; i + 1 < fine.size(); ++i)
+    if ((fine[i + 1] - out.back()).norm() > spacing) out.push_back(fine[i]);
+  out.push_back(fine.back());
+  return out;
+}
+
 namespace {
 
 using Vec3 = Eigen::Vector3d;
@@ -212,7 +287,19 @@ class Builder {
 
   void stroke(int k, const Stroke& s, bool direct) {
     const std::string what = "strokes[" + std::to_string(k) + "]";
-    const StrokeBrushPath path = stroke_brush_path(s, brush_.press_range, o_.path);
+    StrokeBrushPath path = stroke_brush_path(s, brush_.press_range, o_.path);
+    if (o_.drag.enabled) {
+      // The paint piece led against the drag, then straight up from where the tip ends.
+      Vec3 last = Vec3::Zero();
+      for (BrushPathPiece& piece : path.pieces) {
+        if (piece.kind == BrushPieceKind::paint) {
+          piece.points_C = drag_led_paint_points(s, brush_, o_.drag, o_.path.spacing);
+          last = piece.points_C.back();
+        } else if (piece.kind == BrushPieceKind::lift) {
+          piece.points_C = straight_path(last, Vec3(last.x(), last.y(), o_.path.lift_height), o_.path.spacing);
+        }
+      }
+    }
     auto to_w = [&](const std::vector<Vec3>& pts_C) {
       std::vector<Vec3> w;
       w.reserve(pts_C.size());

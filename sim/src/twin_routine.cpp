@@ -114,15 +114,23 @@ TwinTrajectory build_routine(const Plan& plan, const RobotModel& robot, const Br
     b.move_to(cv.to_world({start.x(), start.y(), o.approach}), 0.5 * o.travel_speed, o.min_move_time);
     b.begin(SegmentKind::stroke, sk, well);
     // Down to the first press depth, along the curve, and up: the press
-    // profile (0.2, z, z, 0.2) maps to tip heights -depth * press_range.
-    const double L = std::max(arc_length(s), 1e-4);
+    // profile (0.2, z, z, 0.2) maps to tip heights -depth * press_range; the
+    // tip leads the bristles' contact patch against their drag (DragLead).
+    b.move_to(cv.to_world({start.x(), start.y(), brush.tip_height(press_depth_at(s.z, 0.0))}), 0.05, 0.12);
+    const std::vector<Eigen::Vector3d> tip = drag_led_paint_points(s, brush, o.drag, 0.0005);
+    std::vector<double> along(tip.size(), 0.0);
+    for (std::size_t i = 1; i < tip.size(); ++i) along[i] = along[i - 1] + (tip[i] - tip[i - 1]).norm();
+    const double L = std::max(along.back(), 1e-4);
     const double T = L / o.stroke_speed;
     const int n = std::max(2, static_cast<int>(std::ceil(T / o.sample_period)));
-    b.move_to(cv.to_world({start.x(), start.y(), brush.tip_height(press_depth_at(s.z, 0.0))}), 0.05, 0.12);
+    std::size_t seg_i = 1;
     for (int i = 1; i <= n; ++i) {
-      const double t = min_jerk(static_cast<double>(i) / n);
-      const Eigen::Vector2d c = centerline_point(s, t);
-      b.p.push_back(cv.to_world({c.x(), c.y(), brush.tip_height(press_depth_at(s.z, t))}));
+      // Minimum-jerk timing along the tip's polyline.
+      const double u = min_jerk(static_cast<double>(i) / n) * along.back();
+      while (seg_i + 1 < tip.size() && along[seg_i] < u) ++seg_i;
+      const double len = along[seg_i] - along[seg_i - 1];
+      const double a = len > 0.0 ? std::clamp((u - along[seg_i - 1]) / len, 0.0, 1.0) : 1.0;
+      b.p.push_back(cv.to_world(tip[seg_i - 1] + a * (tip[seg_i] - tip[seg_i - 1])));
     }
     b.begin(SegmentKind::travel, sk, -1);
     b.move_to(b.p.back() + cv.normal_W() * (o.lift + brush.press_range), 0.5 * o.travel_speed, o.min_move_time);

@@ -1,6 +1,7 @@
 // The painting routine on a 20-stroke plan: joint limits everywhere (sampled),
 // the brush above the canvas plane outside strokes, the TCP on each stroke's
-// centreline, the dip and cleaning schedule, the labels, the trajectory file.
+// drag-led path, the dip and cleaning schedule, the labels, the trajectory file;
+// the drag-led path itself (the contact patch follows the centreline).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -133,12 +134,12 @@ TEST(PaintingRoutine, TwentyStrokesWithinLimitsAboveTheCanvasOnTheCentreline) {
   EXPECT_GE(lowest_outside, 0.0) << "brush below the canvas plane outside a stroke";
   EXPECT_GE(lowest_plane, -1e-9) << "brush below the canvas plane at a well, the cup or the rag";
 
-  // The TCP on each stroke's centreline during its paint piece.
+  // The TCP on each stroke's drag-led path during its paint piece.
   ASSERT_EQ(r.paint_times.size(), 20U);
   double worst_xy = 0.0, worst_z = 0.0;
   for (int k = 0; k < 20; ++k) {
     const Stroke& s = plan.strokes[k];
-    std::vector<Eigen::Vector2d> line = sample_centerline(s, 4001);
+    const std::vector<Eigen::Vector3d> line = drag_led_paint_points(s, st.brush, DragLead{}, 2e-5);
     const auto [t0, t1] = r.paint_times[k];
     for (double t = t0; t <= t1; t += 2e-3) {
       tr.at_time(t, q, qd, qdd);
@@ -148,21 +149,20 @@ TEST(PaintingRoutine, TwentyStrokesWithinLimitsAboveTheCanvasOnTheCentreline) {
       double best = 1e9;
       int best_i = 0;
       for (int i = 0; i < static_cast<int>(line.size()); ++i) {
-        const double d = (line[i] - c.head<2>()).norm();
+        const double d = (line[i] - c).norm();
         if (d < best) {
           best = d;
           best_i = i;
         }
       }
-      worst_xy = std::max(worst_xy, best);
-      const double depth = -press_depth_at(s.z, best_i / 4000.0) * st.brush.press_range;
-      worst_z = std::max(worst_z, std::abs(c.z() - depth));
+      worst_xy = std::max(worst_xy, (line[best_i] - c).head<2>().norm());
+      worst_z = std::max(worst_z, std::abs(c.z() - line[best_i].z()));
     }
   }
   EXPECT_LE(worst_xy, 2e-4);
   EXPECT_LE(worst_z, 2e-4);
   std::printf("routine: duration %.1f s, dips %d, cleanings %d, worst v %.3f a %.3f j %.3f of the limits, "
-              "centreline error %.2e m, depth error %.2e m, lowest tip over the canvas outside strokes %.4f m, "
+              "drag-led path error %.2e m, depth error %.2e m, lowest tip over the canvas outside strokes %.4f m, "
               "anywhere outside strokes %.4f m\n",
               tr.duration(), r.dips, r.cleanings, worst_v, worst_a, worst_j, worst_xy, worst_z, lowest_outside, lowest_plane);
 
@@ -192,6 +192,57 @@ TEST(PaintingRoutine, TwentyStrokesWithinLimitsAboveTheCanvasOnTheCentreline) {
   EXPECT_EQ(back.joint_names, file.joint_names);
   EXPECT_NEAR(back.samples.back().t, tr.duration(), 1e-9);
   std::filesystem::remove(path);
+}
+
+// The patch, dragged like a trailer at the trail distance behind the tip,
+// runs along the centreline at the planned press depth.
+TEST(PaintingRoutine, DragLedPathKeepsThePatchOnTheCentreline) {
+  const BrushSpec brush = load_brush(kModels, "round_8mm");
+  const DragLead lead;
+  EXPECT_EQ(bristle_trail(brush, 0.0, lead), 0.0);
+  for (double p = 0.0005; p < brush.press_range; p += 0.0005)
+    EXPECT_GT(bristle_trail(brush, p, lead), bristle_trail(brush, p - 0.0005, lead));
+  for (const Stroke& s : {Stroke{.x = 0.1, .y = 0.1, .angle = 0.4, .length = 0.05, .bend = 0.0, .z = 0.5},
+                          Stroke{.x = 0.1, .y = 0.1, .angle = -2.0, .length = 0.04, .bend = 0.012, .z = 0.8},
+                          Stroke{.x = 0.1, .y = 0.1, .angle = 1.0, .length = 0.004, .bend = 0.0, .z = 0.9}}) {
+    const double spacing = 5e-4;
+    const auto pts = drag_led_paint_points(s, brush, lead, spacing);
+    ASSERT_GE(pts.size(), 2U);
+    const Eigen::Vector2d c0 = centerline_point(s, 0.0), c1 = centerline_point(s, 1.0);
+    const Eigen::Vector2d T1 = centerline_tangent(s, 1.0).normalized();
+    const double p0 = press_depth_at(s.z, 0.0) * brush.press_range, p1 = press_depth_at(s.z, 1.0) * brush.press_range;
+    // Starts where the press piece ends; ends led by the end's trail along the end tangent.
+    EXPECT_LT((pts.front() - Eigen::Vector3d(c0.x(), c0.y(), -p0)).norm(), 1e-12);
+    const Eigen::Vector2d end = c1 + bristle_trail(brush, p1, lead) * T1;
+    EXPECT_LT((pts.back().head<2>() - end).norm(), 1e-9);
+    EXPECT_NEAR(pts.back().z(), -p1, 1e-12);
+    for (std::size_t i = 1; i < pts.size(); ++i) EXPECT_LE((pts[i] - pts[i - 1]).norm(), spacing + 1e-12);
+    // Trailer kinematics, stepped along the tip path: the patch moves towards
+    // the tip and stays on the centreline (up to the discretisation).
+    const auto fine = drag_led_paint_points(s, brush, lead, 1e-5);
+    const auto line = sample_centerline(s, 2001);
+    Eigen::Vector2d patch = c0;
+    double worst = 0.0;
+    for (const Eigen::Vector3d& tip : fine) {
+      const double trail = bristle_trail(brush, -tip.z(), lead);
+      const Eigen::Vector2d d = tip.head<2>() - patch;
+      if (d.norm() > trail) patch += (d.norm() - trail) * d.normalized();
+      double best = 1e9;
+      for (const auto& c : line) best = std::min(best, (c - patch).norm());
+      worst = std::max(worst, best);
+    }
+    EXPECT_LT(worst, 0.25e-3) << "stroke angle " << s.angle << " bend " << s.bend;
+    EXPECT_LT((patch - c1).norm(), 0.5e-3);
+    std::printf("drag-led stroke (L %.0f mm, bend %.0f mm, z %.1f): %zu points, patch within %.3f mm of the centreline\n",
+                s.length * 1e3, s.bend * 1e3, s.z, pts.size(), worst * 1e3);
+    // Without the lead: the centreline at the press profile.
+    const auto plain = drag_led_paint_points(s, brush, DragLead{.enabled = false}, spacing);
+    for (const auto& p : plain) {
+      double best = 1e9;
+      for (const auto& c : line) best = std::min(best, (c - p.head<2>()).norm());
+      EXPECT_LT(best, 1e-4);
+    }
+  }
 }
 
 TEST(PaintingRoutine, UnreachableStrokeIsAnInputError) {

@@ -72,11 +72,9 @@ TEST_P(OneStroke, PaintsWhereThePlanPutIt) {
   std::printf("one stroke (%s): centroid offset %.3f mm, IoU %.3f (painted %ld texels)\n", GetParam() ? "painting routine" : "twin routine", offset * 1000, iou, np);
   RecordProperty("centroid_offset_mm", std::to_string(offset * 1000));
   RecordProperty("iou", std::to_string(iou));
+  // Issue 5's acceptance, for both routines (the painting routine is the default).
   EXPECT_GE(iou, 0.5);
-  // The acceptance bound (2 mm) holds for the twin's routine; with the
-  // trajectory part's routine the touchdown blob shifts the centroid back
-  // by ~2.7 mm (docs/twin.md, "Known gaps"): recorded, bounded at 4 mm.
-  EXPECT_LT(offset, GetParam() ? 0.004 : 0.002);
+  EXPECT_LT(offset, 0.002);
 }
 INSTANTIATE_TEST_SUITE_P(Routines, OneStroke, ::testing::Bool());
 

@@ -7,6 +7,8 @@
 /// solved by IK (brush along the canvas's -z) and timed within the joint limits.
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "sfrida/planner/brush_path.hpp"
 #include "sfrida/planner/plan.hpp"
 #include "sfrida/sim/brush_spec.hpp"
@@ -15,6 +17,32 @@
 #include "sfrida/sim/scene_layout.hpp"
 
 namespace sfrida::sim {
+
+/// Leading the brush against its drag (docs/trajectory.md, "Bristle drag"): a
+/// pressed tuft dragged over the canvas trails its contact patch behind the
+/// tip point, by about the horizontal reach of a bristle of length L pivoting
+/// at its root with its tip pressed down by p: trail(p) = shape * sqrt(2 L p - p²).
+/// The routine moves the tip point so that the patch, not the tip point,
+/// follows the planned centreline and press profile.
+struct DragLead {
+  bool enabled{true};   ///< false: the tip point follows the centreline (the patch trails)
+  double shape{0.78};   ///< trail / rigid-bristle reach, measured on the twin (docs/trajectory.md)
+};
+
+/// Trail of the contact patch behind the tip point at press `press` [m] (>= 0) [m].
+double bristle_trail(const BrushSpec& brush, double press, const DragLead& lead);
+
+/// The paint piece of `stroke` led against the drag, tip points in frame C [m]
+/// (z = tip height), consecutive points at most `spacing` apart: first the
+/// tip moves ahead by trail(p0) at the first press depth (the patch stays at
+/// the start while the bristles bend back), then the patch position s runs
+/// over [0, arc length L] with the tip ahead of centreline point c(s) along
+/// its tangent by min(trail(p(s)), trail(p(L)) + L - s), at the press depth
+/// p(s) (a dragged patch moves towards the tip, like a trailer); the tip
+/// never moves backwards. Without `lead.enabled`: the centreline at the press
+/// profile (stroke_brush_path's paint piece).
+std::vector<Eigen::Vector3d> drag_led_paint_points(const Stroke& stroke, const BrushSpec& brush, const DragLead& lead,
+                                                   double spacing);
 
 /// Settings of the routine (in-class defaults are the project's defaults).
 struct PaintingRoutineOptions {
@@ -33,6 +61,7 @@ struct PaintingRoutineOptions {
   double rag_wipe{0.03};             ///< wipe length along W x [m]
   double free_spacing{0.002};        ///< sample spacing of Cartesian paths out of contact [m]
   BrushPathOptions path{};           ///< stroke path heights and contact sampling
+  DragLead drag{};                   ///< lead the tip against the bristles' drag
 };
 
 /// The routine and its counts.

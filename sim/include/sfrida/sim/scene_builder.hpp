@@ -25,8 +25,8 @@ struct SceneOptions {
   int offscreen_height{832};        ///< <visual><global offheight> [px]
   int texture_width{1016};          ///< canvas paint texture [texels]
   int texture_height{813};
-  double kp_per_effort{40.0};       ///< position gain = effort * this [N m/rad per N m]
-  double kv_per_effort{2.0};        ///< velocity gain = effort * this [N m s/rad per N m]
+  double kp_per_effort{160.0};      ///< position gain = effort * this [N m/rad per N m] (stiff like the xArm's servos: the tip yields ~0.15 mm under a 5 N brush load)
+  double kv_per_effort{4.0};        ///< velocity gain = effort * this [N m s/rad per N m] (about critical damping with kp)
   double arm_armature{0.1};         ///< reflected motor inertia per arm joint [kg m^2]
   double arm_damping{0.5};          ///< arm joint damping when the URDF gives none [N m s/rad]
   double top_camera_margin{1.08};   ///< top photo frames the canvas with this margin (>= 1)

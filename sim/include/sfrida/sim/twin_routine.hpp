@@ -8,6 +8,7 @@
 
 #include "sfrida/planner/plan.hpp"
 #include "sfrida/sim/brush_spec.hpp"
+#include "sfrida/sim/painting_routine.hpp"
 #include "sfrida/sim/robot_model.hpp"
 #include "sfrida/sim/scene_layout.hpp"
 #include "sfrida/sim/twin_trajectory.hpp"
@@ -28,6 +29,7 @@ struct RoutineOptions {
   double water_depth{0.008};    ///< below the water surface [m]
   double rag_depth{0.004};      ///< below the rag's top [m]
   double dwell{0.25};           ///< time in a well or the water [s]
+  DragLead drag{};              ///< lead the tip against the bristles' drag (as the painting routine)
 };
 
 /// Well colours for a plan: its palette, or else its distinct stroke colours
