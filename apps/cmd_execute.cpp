@@ -110,8 +110,6 @@ std::pair<nlohmann::json, Plan> execute_in_batches(const ExecuteCli& cli, const 
                                                    sim::TwinConfig config, const PlanSetup& setup,
                                                    const nlohmann::json& inputs) {
   TwinRun run(cli, "paint", std::move(config), static_cast<long>(plan.strokes.size()));
-  // The corner markers for registering the photos.
-  sim::print_canvas_markers(run.twin().paint(), run.twin().config().paint.hiding);
   run.open_outputs();
   RunPainter painter(run, cli, plan);
   sim::BatchPaintingOptions options;

@@ -10,19 +10,6 @@
 
 namespace sfrida::sim {
 
-void print_canvas_markers(PaintBuffer& buffer, double hiding, const MarkerLayout& layout) {
-  const CanvasRaster& raster = buffer.raster();
-  const KsColor black = ks_from_rgb({0.02, 0.02, 0.02});
-  const double area = buffer.texel_area();
-  for_each_marker_pixel(raster, layout, [&](int u, int v, double /*inside*/, double black_fraction) {
-    if (black_fraction <= 0.0) return;
-    // opacity o = 1 - exp(-hiding * amount) = coverage.
-    const double o = std::min(black_fraction, 0.999);
-    const double amount = -std::log(1.0 - o) / hiding;
-    (void)buffer.deposit(raster.to_canvas({u + 0.5, v + 0.5}), 0.0, amount * area, black);
-  });
-}
-
 Image to_image(const RgbFrame& f) {
   Image img(f.width, f.height);
   for (std::size_t i = 0; i < img.rgb.size(); ++i) img.rgb[i] = f.rgb[i] / 255.0;
@@ -36,8 +23,8 @@ TwinPainter::TwinPainter(const std::filesystem::path& brush_file, const Plan& pl
   if (!(plan.canvas == cfg.layout.canvas.size))
     throw InputError("calibration plan", "canvas", "differs from the scene's canvas");
   cfg.photo_width = options.photo_width;
+  cfg.canvas_markers = options.markers;
   twin_ = std::make_unique<Twin>(std::move(cfg));
-  print_canvas_markers(twin_->paint(), twin_->config().paint.hiding, options.markers);
 }
 
 TwinPainter::~TwinPainter() = default;

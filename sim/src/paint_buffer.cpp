@@ -93,30 +93,50 @@ double PaintBuffer::total_volume() const {
   return sum * texel_area();
 }
 
-void PaintBuffer::texel_rgb8(int u, int v, unsigned char out[3]) const {
-  const std::size_t i = index(u, v);
+void PaintBuffer::texel_over(std::size_t i, const double* ground, unsigned char out[3]) const {
+  static constexpr double kWhite[3] = {1.0, 1.0, 1.0};
+  if (ground == nullptr) ground = kWhite;
   const double a = amount_[i];
-  if (a <= 0.0) {
-    out[0] = out[1] = out[2] = 255;
-    return;
-  }
-  const double opacity = 1.0 - std::exp(-hiding_ * a);
+  const double opacity = a > 0.0 ? 1.0 - std::exp(-hiding_ * a) : 0.0;
   for (int c = 0; c < 3; ++c) {
-    const double r = (1.0 - opacity) + opacity * reflectance_from_ks(ks_sum_[3 * i + c] / a);
+    const double paint = a > 0.0 ? reflectance_from_ks(ks_sum_[3 * i + c] / a) : 0.0;
+    const double r = (1.0 - opacity) * ground[c] + opacity * paint;
     const double s = std::clamp(linear_to_srgb(r), 0.0, 1.0);
     out[c] = static_cast<unsigned char>(std::lround(s * 255.0));
   }
 }
 
+void PaintBuffer::texel_rgb8(int u, int v, unsigned char out[3]) const { texel_over(index(u, v), nullptr, out); }
+
 void PaintBuffer::refresh_rgb8(const TexelRect& r) {
   for (int v = r.v0; v < r.v1; ++v)
-    for (int u = r.u0; u < r.u1; ++u) texel_rgb8(u, v, &rgb8_[3 * index(u, v)]);
+    for (int u = r.u0; u < r.u1; ++u) {
+      const std::size_t i = index(u, v);
+      texel_over(i, nullptr, &rgb8_[3 * i]);
+      if (!ground_.empty()) texel_over(i, &ground_[3 * i], &shown_rgb8_[3 * i]);
+    }
 }
 
 const std::vector<unsigned char>& PaintBuffer::rgb8() {
   if (!rgb8_stale_.empty()) refresh_rgb8(rgb8_stale_);
   rgb8_stale_ = {};
   return rgb8_;
+}
+
+void PaintBuffer::set_ground(const Image& ground) {
+  if (ground.width != raster_.width_px || ground.height != raster_.height_px)
+    throw InputError("paint", "ground", "must be " + std::to_string(raster_.width_px) + " x " +
+                                            std::to_string(raster_.height_px) + " texels");
+  ground_.resize(ground.rgb.size());
+  for (std::size_t k = 0; k < ground.rgb.size(); ++k) ground_[k] = srgb_to_linear(std::clamp(ground.rgb[k], 0.0, 1.0));
+  shown_rgb8_.assign(ground.rgb.size(), 255);
+  rgb8_stale_ = {0, 0, raster_.width_px, raster_.height_px};
+  dirty_ = rgb8_stale_;
+}
+
+const std::vector<unsigned char>& PaintBuffer::shown_rgb8() {
+  const auto& painted = rgb8();  // refreshes both views
+  return ground_.empty() ? painted : shown_rgb8_;
 }
 
 Image PaintBuffer::image() {

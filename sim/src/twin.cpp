@@ -147,6 +147,12 @@ Twin::Twin(TwinConfig config)
   classify_geoms();
   for (const Rgb& c : config_.well_colors) well_ks_.push_back(ks_from_rgb(c));
   footprint_radius_ = bristle_footprint_radius(config_.brush) * config_.paint.footprint_scale;
+  if (config_.canvas_markers) {
+    Image ground(paint_.width(), paint_.height());
+    std::fill(ground.rgb.begin(), ground.rgb.end(), 1.0);
+    draw_canvas_markers(ground, paint_.raster(), *config_.canvas_markers);
+    paint_.set_ground(ground);
+  }
   if (!config_.home.empty()) set_arm(config_.home);
   mj_forward(m_, d_);
 }
@@ -393,7 +399,7 @@ void Twin::upload_paint() {
   if (!renderer_) renderer_ = std::make_unique<OffscreenRenderer>(m_);
   const TexelRect dirty = paint_.take_dirty();
   if (dirty.empty()) return;
-  const auto& bytes = paint_.rgb8();
+  const auto& bytes = paint_.shown_rgb8();
   const int adr = m_->tex_adr[paint_tex_];
   // The buffer's rows run like an image's (row 0 = the canvas's top edge,
   // y = height), and so do the texture's rows as MuJoCo maps them onto the

@@ -1,8 +1,8 @@
 #pragma once
 /// The MuJoCo twin as a CanvasPainter: batches of strokes executed by the
 /// painting routine on one persistent twin, photographed by its top camera.
-/// The corner markers are printed on the canvas first (black paint in the
-/// twin's paint buffer), so its photos register like a real camera's.
+/// The corner markers are printed on the canvas's ground (TwinConfig::
+/// canvas_markers), so its photos register like a real camera's.
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -16,11 +16,6 @@
 #include "sfrida/sim/twin_routine.hpp"
 
 namespace sfrida::sim {
-
-/// Prints the markers into a paint buffer: per texel, black paint of the
-/// amount whose opacity equals the texel's black coverage (anti-aliased).
-/// `hiding` is the buffer's [1/coat] (PaintParams::hiding).
-void print_canvas_markers(PaintBuffer& buffer, double hiding, const MarkerLayout& layout = {});
 
 /// Converts a twin frame to a planner image.
 Image to_image(const RgbFrame& frame);

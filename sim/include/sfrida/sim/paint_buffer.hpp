@@ -20,8 +20,11 @@ struct TexelRect {
   bool empty() const { return u1 <= u0 || v1 <= v0; }
 };
 
-/// Paint on the canvas. Displayed linear reflectance per channel:
-/// R = (1 - o) * 1 + o * R_KM(ks), o = 1 - exp(-hiding * amount).
+/// Paint on the canvas. Linear reflectance per channel over a ground of
+/// reflectance g: R = (1 - o) * g + o * R_KM(ks), o = 1 - exp(-hiding * amount).
+/// Two views: the paint over white (canvas.png: what was painted) and the
+/// paint over the canvas's own ground (the texture: white with the printed
+/// registration markers, when a ground is set).
 class PaintBuffer {
  public:
   /// `texel_size` [m] (> 0); the raster is round(width / texel_size) texels
@@ -44,8 +47,14 @@ class PaintBuffer {
 
   /// The displayed sRGB colour of one texel, 8 bits per channel.
   void texel_rgb8(int u, int v, unsigned char out[3]) const;
-  /// The whole buffer as 8-bit sRGB, rows top-down (canvas.png's bytes).
+  /// The whole buffer over white as 8-bit sRGB, rows top-down (canvas.png's bytes).
   const std::vector<unsigned char>& rgb8();
+  /// Sets the ground the paint lies on (sRGB, raster size), e.g. white with
+  /// the corner markers. Throws InputError when the size differs.
+  void set_ground(const Image& ground);
+  /// The buffer over its ground as 8-bit sRGB, rows top-down (the texture);
+  /// the same as rgb8() when no ground was set.
+  const std::vector<unsigned char>& shown_rgb8();
   /// As a planner Image (values k/255).
   Image image();
   /// Texels changed since the last call (and forgets them).
@@ -59,11 +68,14 @@ class PaintBuffer {
  private:
   std::size_t index(int u, int v) const { return static_cast<std::size_t>(v) * raster_.width_px + u; }
   void refresh_rgb8(const TexelRect& r);
+  void texel_over(std::size_t i, const double* ground, unsigned char out[3]) const;
   CanvasRaster raster_;
   double hiding_;
   std::vector<double> amount_;   // coats
   std::vector<double> ks_sum_;   // 3 per texel: sum of amount * K/S
   std::vector<unsigned char> rgb8_;
+  std::vector<double> ground_;             // 3 per texel, linear; empty: white
+  std::vector<unsigned char> shown_rgb8_;  // over the ground (when set)
   TexelRect dirty_{};       // for take_dirty()
   TexelRect rgb8_stale_{};  // rgb8_ needs refresh here
 };

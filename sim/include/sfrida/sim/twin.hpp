@@ -13,6 +13,7 @@
 #include "sfrida/planner/color.hpp"
 #include "sfrida/planner/image.hpp"
 #include "sfrida/sim/brush_spec.hpp"
+#include "sfrida/sim/markers.hpp"
 #include "sfrida/sim/offscreen_renderer.hpp"
 #include "sfrida/sim/paint_buffer.hpp"
 #include "sfrida/sim/paint_load.hpp"
@@ -49,6 +50,9 @@ struct TwinConfig {
   TuftBudget budget{};
   int video_width{640}, video_height{480};  ///< overview frames [px] (even)
   int photo_width{800};                     ///< top photo width [px]; height from the canvas aspect
+  /// ArUco markers printed at the canvas corners, under the paint (the
+  /// canvas's texture shows them, canvas.png does not); nullopt: plain white.
+  std::optional<MarkerLayout> canvas_markers{MarkerLayout{}};
 };
 
 /// Outcome of running segments. Never thrown from the step loop.
