@@ -24,6 +24,7 @@ add_library(sfrida_planner
   src/rmsprop.cpp
   src/stroke_init.cpp
   # guidance
+  src/guidance_frame.cpp
   src/audio_clip.cpp
   src/audio_features.cpp
   src/embedding.cpp

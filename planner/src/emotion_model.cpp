@@ -7,6 +7,7 @@
 #include <string>
 
 #include "guidance_autodiff.hpp"
+#include "guidance_frame.hpp"
 #include "sfrida/planner/error.hpp"
 
 namespace sfrida {
@@ -186,11 +187,8 @@ EmotionVector ColourEmotionModel::predict(const Image& image) const {
   return from_descriptors(compute_descriptors(image));
 }
 
-EmotionVector ColourEmotionModel::predict_backward(const Image& image, const EmbeddingLossGrad& loss_grad, double scale,
-                                                   std::span<double> grad_image) const {
-  const auto lab_ptr = to_lab_image_shared(image);
-  const LabImage& lab = *lab_ptr;
-  const ImageDescriptors desc = compute_descriptors(lab);
+EmotionVector ColourEmotionModel::descriptor_backward(const ImageDescriptors& desc, const EmbeddingLossGrad& loss_grad,
+                                                      std::array<double, kDescriptorCount>& ddesc) {
   const auto vars = detail::seed<kDescriptorCount>(desc.values);
   const auto pad = pad_head(vars);
   std::array<detail::Ad<kDescriptorCount>, 5> hue;
@@ -199,12 +197,25 @@ EmotionVector ColourEmotionModel::predict_backward(const Image& image, const Emb
   std::vector<double> value(kEmotionCount);
   for (int k = 0; k < kEmotionCount; ++k) value[k] = out[k].value();
   const std::vector<double> dvalue = loss_grad(value);
-  std::array<double, kDescriptorCount> ddesc{};
   for (int k = 0; k < kEmotionCount; ++k)
     for (int j = 0; j < kDescriptorCount; ++j) ddesc[j] += dvalue[k] * out[k].derivatives()[j];
-  descriptors_backward(lab, ddesc, scale, grad_image);
   EmotionVector e{};
   std::copy(value.begin(), value.end(), e.begin());
+  return e;
+}
+
+EmotionVector ColourEmotionModel::predict_backward(const Image& image, const EmbeddingLossGrad& loss_grad, double scale,
+                                                   std::span<double> grad_image) const {
+  // The descriptors of the shared analysis frame (docs/guidance.md, "Speed").
+  const auto frame = detail::analysis_frame(image);
+  const LabImage& lab = frame->lab;
+  std::array<double, kDescriptorCount> ddesc{};
+  const EmotionVector e = descriptor_backward(compute_descriptors(lab), loss_grad, ddesc);
+  if (scale == 0.0) return e;
+  const std::size_t n = lab.pixels();
+  const auto dL = detail::scratch(0, n), da = detail::scratch(1, n), db = detail::scratch(2, n);
+  detail::descriptors_lab_gradient(lab, ddesc, dL, da, db);
+  detail::frame_backward(*frame, dL, da, db, scale, grad_image);
   return e;
 }
 

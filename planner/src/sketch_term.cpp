@@ -4,29 +4,43 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "image_filters.hpp"
+#include "guidance_frame.hpp"
 #include "sfrida/planner/lab_image.hpp"
 
 namespace sfrida {
 namespace {
 
-constexpr double kSigma = 1.0;
 constexpr double kEdgeK = 0.05;
 
+// The forward pass on the full-resolution lightness: blurred map b, its
+// central differences gx, gy and the soft edge map e (per-thread buffers).
 struct EdgePass {
-  detail::Map gx, gy, e;
+  std::vector<double> y, b, gx, gy, e;
 };
 
-EdgePass edges(const LabImage& lab) {
-  detail::Map y(lab.L.size());
-  for (std::size_t i = 0; i < y.size(); ++i) y[i] = lab.L[i] / 100.0;
-  const detail::Map b = detail::blur(y, lab.width, lab.height, kSigma);
-  EdgePass p{detail::diff_x(b, lab.width, lab.height), detail::diff_y(b, lab.width, lab.height), {}};
-  p.e.resize(y.size());
-  for (std::size_t i = 0; i < y.size(); ++i) {
-    const double g2 = p.gx[i] * p.gx[i] + p.gy[i] * p.gy[i];
-    p.e[i] = g2 / (g2 + kEdgeK * kEdgeK);
-  }
+void edges(const std::vector<double>& L, int w, int h, EdgePass& p) {
+  const std::size_t n = L.size();
+  p.y.resize(n);
+  p.b.resize(n);
+  p.gx.assign(n, 0.0);
+  p.gy.assign(n, 0.0);
+  p.e.resize(n);
+  for (std::size_t i = 0; i < n; ++i) p.y[i] = L[i] / 100.0;
+  detail::blur_sigma1(p.y, p.b, w, h, false);
+  const double k2 = kEdgeK * kEdgeK;
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      // Central differences, zero on the border column / row.
+      if (u > 0 && u + 1 < w) p.gx[i] = 0.5 * (p.b[i + 1] - p.b[i - 1]);
+      if (v > 0 && v + 1 < h) p.gy[i] = 0.5 * (p.b[i + w] - p.b[i - w]);
+      const double g2 = p.gx[i] * p.gx[i] + p.gy[i] * p.gy[i];
+      p.e[i] = g2 / (g2 + k2);
+    }
+}
+
+EdgePass& thread_pass() {
+  thread_local EdgePass p;
   return p;
 }
 
@@ -46,7 +60,21 @@ std::vector<char> binarise_dilate(const std::vector<double>& e, int w, int h, in
 
 }  // namespace
 
-std::vector<double> soft_edge_map(const Image& image) { return edges(to_lab_image(image)).e; }
+std::vector<double> soft_edge_map(const Image& image) {
+  EdgePass& p = thread_pass();
+  edges(to_lab_image(image).L, image.width, image.height, p);
+  return p.e;
+}
+
+namespace {
+// The edge map the term compares: on the analysis frame.
+std::vector<double> frame_edge_map(const Image& image) {
+  const auto frame = detail::analysis_frame(image);
+  EdgePass& p = thread_pass();
+  edges(frame->lab.L, frame->lab.width, frame->lab.height, p);
+  return p.e;
+}
+}  // namespace
 
 double edge_f1(const Image& painting, const Image& sketch, int tolerance_px) {
   if (painting.width != sketch.width || painting.height != sketch.height)
@@ -70,33 +98,44 @@ double edge_f1(const Image& painting, const Image& sketch, int tolerance_px) {
 }
 
 SketchTerm::SketchTerm(const Image& sketch)
-    : width_(sketch.width), height_(sketch.height), target_(soft_edge_map(sketch)) {}
+    : width_(sketch.width), height_(sketch.height), target_(frame_edge_map(sketch)) {}
 
 double SketchTerm::image_loss(const Image& painting, double scale, std::span<double> grad_image) const {
   if (painting.width != width_ || painting.height != height_)
     throw std::invalid_argument("SketchTerm: painting size differs from the sketch");
-  const auto lab_ptr = to_lab_image_shared(painting);
-  const LabImage& lab = *lab_ptr;
-  const EdgePass p = edges(lab);
+  // Compared on the analysis frame, as the sketch's own map (docs/guidance.md, "Speed").
+  const auto frame = detail::analysis_frame(painting);
+  EdgePass& p = thread_pass();
+  const int w = frame->lab.width, h = frame->lab.height;
+  edges(frame->lab.L, w, h, p);
   const std::size_t n = p.e.size();
+  const double k2 = kEdgeK * kEdgeK;
   double loss = 0.0;
-  detail::Map dgx(n), dgy(n);
+  // Reuse the pass's buffers: gx, gy become d(loss)/d(gx), d(loss)/d(gy).
   for (std::size_t i = 0; i < n; ++i) {
     const double d = p.e[i] - target_[i];
     loss += d * d;
     const double g2 = p.gx[i] * p.gx[i] + p.gy[i] * p.gy[i];
-    const double k2 = kEdgeK * kEdgeK;
     const double de_dg2 = k2 / ((g2 + k2) * (g2 + k2));
     const double dl = 2.0 * d / static_cast<double>(n) * de_dg2;
-    dgx[i] = dl * 2.0 * p.gx[i];
-    dgy[i] = dl * 2.0 * p.gy[i];
+    p.gx[i] *= dl * 2.0;
+    p.gy[i] *= dl * 2.0;
   }
-  detail::Map db = detail::diff_x_backward(dgx, width_, height_);
-  const detail::Map dby = detail::diff_y_backward(dgy, width_, height_);
-  for (std::size_t i = 0; i < n; ++i) db[i] += dby[i];
-  detail::Map dL = detail::blur_backward(db, width_, height_, kSigma);
-  for (double& v : dL) v /= 100.0;
-  lab_backward(lab, dL, {}, {}, scale, grad_image);
+  if (scale == 0.0) return loss / static_cast<double>(n);
+  // Transpose of the central differences (d(loss)/d(gx) is zero on the border).
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      double s = 0.0;
+      if (u > 0) s += 0.5 * p.gx[i - 1];
+      if (u + 1 < w) s -= 0.5 * p.gx[i + 1];
+      if (v > 0) s += 0.5 * p.gy[i - w];
+      if (v + 1 < h) s -= 0.5 * p.gy[i + w];
+      p.b[i] = s;
+    }
+  detail::blur_sigma1(p.b, p.y, w, h, true);
+  for (double& v : p.y) v /= 100.0;
+  detail::frame_backward(*frame, p.y, {}, {}, scale, grad_image);
   return loss / static_cast<double>(n);
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "guidance_autodiff.hpp"
+#include "guidance_frame.hpp"
 
 namespace sfrida {
 namespace {
@@ -72,8 +73,9 @@ std::vector<double> CrossModalImageEncoder::encode(const Image& image) const {
 
 std::vector<double> CrossModalImageEncoder::encode_backward(const Image& image, const EmbeddingLossGrad& loss_grad,
                                                             double scale, std::span<double> grad_image) const {
-  const auto lab_ptr = to_lab_image_shared(image);
-  const LabImage& lab = *lab_ptr;
+  // The descriptors of the shared analysis frame (docs/guidance.md, "Speed").
+  const auto frame = detail::analysis_frame(image);
+  const LabImage& lab = frame->lab;
   const ImageDescriptors desc = compute_descriptors(lab);
   const auto vars = detail::seed<kDescriptorCount>(desc.values);
   const auto out = image_head(vars);
@@ -83,7 +85,10 @@ std::vector<double> CrossModalImageEncoder::encode_backward(const Image& image, 
   std::array<double, kDescriptorCount> ddesc{};
   for (int k = 0; k < kSharedAxes; ++k)
     for (int j = 0; j < kDescriptorCount; ++j) ddesc[j] += dvalue[k] * out[k].derivatives()[j];
-  descriptors_backward(lab, ddesc, scale, grad_image);
+  const std::size_t n = lab.pixels();
+  const auto dL = detail::scratch(0, n), da = detail::scratch(1, n), db = detail::scratch(2, n);
+  detail::descriptors_lab_gradient(lab, ddesc, dL, da, db);
+  detail::frame_backward(*frame, dL, da, db, scale, grad_image);
   return value;
 }
 

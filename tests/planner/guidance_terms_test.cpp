@@ -120,6 +120,24 @@ TEST(GuidanceGradient, StyleTerm) {
   check_gradient("style", of(StyleTerm(random_image(32, 26, 8))), random_image(32, 26, 9), 2e-5);
 }
 
+// Images 256 px and wider are read on a 2x2 area-averaged analysis frame;
+// odd sizes give partial boxes at the right and bottom edges. The checks
+// cover the box average's adjoint as well as the terms.
+TEST(GuidanceGradient, TermsOnTheAnalysisFrame) {
+  const int w = 263, h = 17;  // frame 132 x 9, last column and row partial
+  const auto model = std::make_shared<ColourEmotionModel>();
+  check_gradient("audio 2x", of(SoundTerm({-0.8, -0.5, 0.7, 0.9, -0.6, 0.2, -0.9}, std::make_shared<CrossModalImageEncoder>())),
+                 random_image(w, h, 12));
+  check_gradient("emotion 2x", of(EmotionTerm(parse_emotion_name("fear"), model)), random_image(w, h, 13));
+  EmotionVector tone{};
+  tone[3] = 1.0;
+  check_gradient("speech 2x", of(SpeechTerm("a happy green tree on a yellow field", tone, model)), random_image(w, h, 14));
+  Image sketch(w, h);
+  for (int u = 10; u < 250; ++u) sketch.at(u, 8, 0) = sketch.at(u, 8, 1) = sketch.at(u, 8, 2) = 0.1;
+  check_gradient("sketch 2x", of(SketchTerm(sketch)), random_image(w, h, 15));
+  check_gradient("style 2x", of(StyleTerm(random_image(w, h, 16))), random_image(w, h, 17), 2e-5);
+}
+
 Image flat(const Rgb& c) { return Image(48, 40, c); }
 
 TEST(ImageEmotion, OrdersImagesOfKnownColourStatistics) {

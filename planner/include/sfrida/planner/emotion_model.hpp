@@ -62,6 +62,11 @@ class ColourEmotionModel final : public ImageEmotionModel {
   EmotionVector predict_backward(const Image& image, const EmbeddingLossGrad& loss_grad, double scale,
                                  std::span<double> grad_image) const override;
   static EmotionVector from_descriptors(const ImageDescriptors& d);
+  /// Scores from descriptors; asks `loss_grad` for d(loss)/d(scores) and adds
+  /// d(loss)/d(descriptors) into `d_descriptors` (lets terms that share the
+  /// descriptors run one backward pass over the pixels).
+  static EmotionVector descriptor_backward(const ImageDescriptors& d, const EmbeddingLossGrad& loss_grad,
+                                           std::array<double, kDescriptorCount>& d_descriptors);
   static Pad pad_from_descriptors(const ImageDescriptors& d);
 };
 

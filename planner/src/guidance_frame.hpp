@@ -1,0 +1,68 @@
+#pragma once
+// Private: the work the guidance terms share within one objective
+// evaluation. The global-statistics terms (shared-space descriptors, E_img,
+// colour goals, style statistics) read the painting on an *analysis frame*,
+// an area-averaged copy 128..255 px wide (an integer box factor; like CLIP's
+// fixed input size). The frame is built once per painting (keyed by the
+// painting's bytes) with
+// table-driven sRGB -> CIELAB (cubic Hermite tables of the sRGB decoding and
+// of the CIELAB f(t); value error < 1e-8 L* units, and the derivative is the
+// exact derivative of the tabulated function, so gradients stay consistent).
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "sfrida/planner/image.hpp"
+#include "sfrida/planner/image_descriptors.hpp"
+#include "sfrida/planner/lab_image.hpp"
+
+namespace sfrida::detail {
+
+/// Width the analysis frame aims at [px].
+inline constexpr int kAnalysisWidth = 128;
+
+/// Integer box factor for an image `width` px wide: max(1, width / 128).
+int analysis_factor(int width);
+
+/// CIELAB of one sRGB pixel (clamped to [0, 1], zero slope outside) through
+/// the tables; `jacobian` (may be null) receives d(L,a,b)/d(r,g,b) row-major.
+void table_lab(const double* rgb, double& L, double& a, double& b, double* jacobian);
+
+/// The analysis frame of a painting.
+struct AnalysisFrame {
+  int full_width{}, full_height{};
+  int factor{1};   ///< box size in full-resolution pixels
+  LabImage lab;    ///< the frame in CIELAB (ceil(W/f) x ceil(H/f)); edge boxes may be partial
+  std::vector<double> inv_count;  ///< 1 / (full pixels in each box), per frame pixel
+};
+
+/// The frame of `painting`, shared by every term of one evaluation on this
+/// thread (the last painting's frame is kept).
+std::shared_ptr<const AnalysisFrame> analysis_frame(const Image& painting);
+
+/// Adds `scale` * (box average)^T J^T (dL, da, db) into the full-resolution
+/// `grad_rgb`: the gradient of each frame pixel spread evenly over its box.
+/// Empty spans count as zero.
+void frame_backward(const AnalysisFrame& frame, std::span<const double> dL, std::span<const double> da,
+                    std::span<const double> db, double scale, std::span<double> grad_rgb);
+
+/// d(descriptors)/d(L, a, b) contracted with `d_values`, written (not added)
+/// into dL, da, db (each lab.pixels() long). The forward pass of the same
+/// conversion is reused when it is still cached.
+void descriptors_lab_gradient(const LabImage& lab, std::span<const double, kDescriptorCount> d_values,
+                              std::span<double> dL, std::span<double> da, std::span<double> db);
+
+/// A per-thread scratch buffer of `n` doubles, zeroed; `slot` picks one of a
+/// few independent buffers (so a caller can hold several at once).
+std::span<double> scratch(int slot, std::size_t n);
+
+}  // namespace sfrida::detail
+
+namespace sfrida::detail {
+
+/// Gaussian blur with sigma 1 px (7 taps), renormalised at the borders (the
+/// blur of image_filters.hpp, separable, without allocations); with
+/// `transpose`, its exact adjoint. `x` and `out` are w x h and distinct.
+void blur_sigma1(std::span<const double> x, std::span<double> out, int w, int h, bool transpose);
+
+}  // namespace sfrida::detail
