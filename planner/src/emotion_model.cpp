@@ -213,7 +213,8 @@ EmotionVector ColourEmotionModel::predict_backward(const Image& image, const Emb
   const EmotionVector e = descriptor_backward(compute_descriptors(lab), loss_grad, ddesc);
   if (scale == 0.0) return e;
   const std::size_t n = lab.pixels();
-  const auto dL = detail::scratch(0, n), da = detail::scratch(1, n), db = detail::scratch(2, n);
+  // Written in full by descriptors_lab_gradient: no need to zero them.
+  const auto dL = detail::scratch(0, n, false), da = detail::scratch(1, n, false), db = detail::scratch(2, n, false);
   detail::descriptors_lab_gradient(lab, ddesc, dL, da, db);
   detail::frame_backward(*frame, dL, da, db, scale, grad_image);
   return e;

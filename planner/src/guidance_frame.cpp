@@ -15,69 +15,80 @@ constexpr double kM[3][3] = {{0.4124564, 0.3575761, 0.1804375},
                              {0.0193339, 0.1191920, 0.9503041}};
 constexpr double kWhite[3] = {0.95047, 1.0, 1.08883};
 constexpr double kDelta = 6.0 / 29.0;
+// kM[r][c] / kWhite[r].
+constexpr double kMw[3][3] = {{kM[0][0] / kWhite[0], kM[0][1] / kWhite[0], kM[0][2] / kWhite[0]},
+                              {kM[1][0] / kWhite[1], kM[1][1] / kWhite[1], kM[1][2] / kWhite[1]},
+                              {kM[2][0] / kWhite[2], kM[2][1] / kWhite[2], kM[2][2] / kWhite[2]}};
 
-// A cubic Hermite table of a smooth function on [0, hi]: values and slopes
+// A cubic Hermite table of a smooth function on [lo, hi]: values and slopes
 // at N + 1 knots. The interpolant is C1; eval() returns its value and its
 // own exact derivative.
 template <int N>
 struct HermiteTable {
-  double hi{}, inv_step{}, step{};
-  std::array<double, N + 1> y{}, m{};  // m: slope * step
+  double lo{}, inv_step{};
+  // Per interval, the cubic c0 + c1 t + c2 t^2 + c3 t^3 in t in [0, 1].
+  std::array<std::array<double, 4>, N> c{};
 
   template <class F>
-  HermiteTable(double hi_, F f) : hi(hi_), inv_step(N / hi_), step(hi_ / N) {
-    for (int i = 0; i <= N; ++i) {
-      double v = 0.0, d = 0.0;
-      f(i * step, v, d);
-      y[i] = v;
-      m[i] = d * step;
+  HermiteTable(double lo_, double hi, F f) : lo(lo_), inv_step(N / (hi - lo_)) {
+    const double step = (hi - lo) / N;
+    double y0 = 0.0, d0 = 0.0;
+    f(lo, y0, d0);
+    for (int i = 0; i < N; ++i) {
+      double y1 = 0.0, d1 = 0.0;
+      f(lo + (i + 1) * step, y1, d1);
+      const double m0 = d0 * step, m1 = d1 * step;  // slopes in t
+      c[i] = {y0, m0, 3.0 * (y1 - y0) - 2.0 * m0 - m1, 2.0 * (y0 - y1) + m0 + m1};
+      y0 = y1;
+      d0 = d1;
     }
   }
-  // x in [0, hi] (callers clamp).
+  // x in [lo, hi] (callers clamp).
   inline void eval(double x, double& v, double& dv) const {
-    const double s = x * inv_step;
-    int i = static_cast<int>(s);
-    i = std::min(std::max(i, 0), N - 1);
-    const double t = s - i, t2 = t * t, t3 = t2 * t;
-    const double y0 = y[i], y1 = y[i + 1], m0 = m[i], m1 = m[i + 1];
-    v = (2 * t3 - 3 * t2 + 1) * y0 + (t3 - 2 * t2 + t) * m0 + (-2 * t3 + 3 * t2) * y1 + (t3 - t2) * m1;
-    dv = ((6 * t2 - 6 * t) * y0 + (3 * t2 - 4 * t + 1) * m0 + (-6 * t2 + 6 * t) * y1 + (3 * t2 - 2 * t) * m1) * inv_step;
+    const double s = (x - lo) * inv_step;
+    const int i = std::min(static_cast<int>(s), N - 1);
+    const double t = s - i;
+    const auto& k = c[static_cast<std::size_t>(i)];
+    v = ((k[3] * t + k[2]) * t + k[1]) * t + k[0];
+    dv = ((3.0 * k[3] * t + 2.0 * k[2]) * t + k[1]) * inv_step;
   }
 };
 
-// sRGB decoding on [0, 1] (built once at start-up: no guard on the hot path).
-const HermiteTable<1024> kDecode(1.0, [](double c, double& lin, double& d) {
-    if (c <= 0.04045) {
-      lin = c / 12.92;
-      d = 1.0 / 12.92;
-    } else {
-      lin = std::pow((c + 0.055) / 1.055, 2.4);
-      d = 2.4 / 1.055 * std::pow((c + 0.055) / 1.055, 1.4);
-    }
-  });
-
-// CIELAB f(t) on [0, 1.0625] (t = X/Xn etc. is at most 1 for sRGB in [0, 1]).
-const HermiteTable<2048> kF(1.0625, [](double x, double& f, double& d) {
-    if (x > kDelta * kDelta * kDelta) {
-      f = std::cbrt(x);
-      d = 1.0 / (3.0 * f * f);
-    } else {
-      f = x / (3.0 * kDelta * kDelta) + 4.0 / 29.0;
-      d = 1.0 / (3.0 * kDelta * kDelta);
-    }
-  });
+// The curved parts only: the linear segments below the sRGB and CIELAB
+// break points are exact, and the tables start at the break points, where
+// the slope of the sRGB decoding jumps slightly (built once at start-up: no
+// guard on the hot path).
+constexpr double kSrgbBreak = 0.04045;
+constexpr double kLabBreak = kDelta * kDelta * kDelta;
+const HermiteTable<1024> kDecode(kSrgbBreak, 1.0, [](double c, double& lin, double& d) {
+  lin = std::pow((c + 0.055) / 1.055, 2.4);
+  d = 2.4 / 1.055 * std::pow((c + 0.055) / 1.055, 1.4);
+});
+// CIELAB f(t) (t = X/Xn etc. is at most 1 for sRGB in [0, 1]).
+const HermiteTable<2048> kF(kLabBreak, 1.0625, [](double x, double& f, double& d) {
+  f = std::cbrt(x);
+  d = 1.0 / (3.0 * f * f);
+});
 
 inline void decode(double c, double& lin, double& d) {
   if (c <= 0.0 || c >= 1.0) {  // the clamp of lab_image.cpp: zero slope outside
     lin = c <= 0.0 ? 0.0 : 1.0;
     d = 0.0;
-    return;
+  } else if (c <= kSrgbBreak) {
+    lin = c / 12.92;
+    d = 1.0 / 12.92;
+  } else {
+    kDecode.eval(c, lin, d);
   }
-  kDecode.eval(c, lin, d);
 }
 
 inline void lab_f(double t, double& f, double& d) {
-  kF.eval(std::min(std::max(t, 0.0), 1.0625), f, d);
+  if (t <= kLabBreak) {
+    f = t / (3.0 * kDelta * kDelta) + 4.0 / 29.0;
+    d = 1.0 / (3.0 * kDelta * kDelta);
+  } else {
+    kF.eval(std::min(t, 1.0625), f, d);
+  }
 }
 
 std::uint64_t next_id() {
@@ -153,7 +164,7 @@ void table_lab(const double* rgb, double& L, double& a, double& b, double* J) {
   for (int c = 0; c < 3; ++c) decode(rgb[c], lin[c], dlin[c]);
   double f[3], df[3];
   for (int r = 0; r < 3; ++r) {
-    const double t = (kM[r][0] * lin[0] + kM[r][1] * lin[1] + kM[r][2] * lin[2]) / kWhite[r];
+    const double t = kMw[r][0] * lin[0] + kMw[r][1] * lin[1] + kMw[r][2] * lin[2];
     lab_f(t, f[r], df[r]);
   }
   L = 116.0 * f[1] - 16.0;
@@ -162,7 +173,7 @@ void table_lab(const double* rgb, double& L, double& a, double& b, double* J) {
   if (!J) return;
   double dfd[3][3];
   for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) dfd[r][c] = df[r] * kM[r][c] / kWhite[r] * dlin[c];
+    for (int c = 0; c < 3; ++c) dfd[r][c] = df[r] * kMw[r][c] * dlin[c];
   for (int c = 0; c < 3; ++c) {
     J[c] = 116.0 * dfd[1][c];
     J[3 + c] = 500.0 * (dfd[0][c] - dfd[1][c]);
@@ -233,10 +244,13 @@ void frame_backward(const AnalysisFrame& fr, std::span<const double> dL, std::sp
   }
 }
 
-std::span<double> scratch(int slot, std::size_t n) {
+std::span<double> scratch(int slot, std::size_t n, bool zero) {
   thread_local std::array<std::vector<double>, 12> buffers;
   auto& b = buffers.at(static_cast<std::size_t>(slot));
-  b.assign(n, 0.0);
+  if (zero)
+    b.assign(n, 0.0);
+  else
+    b.resize(n);
   return b;
 }
 

@@ -1,13 +1,14 @@
 #pragma once
 // Private: the work the guidance terms share within one objective
-// evaluation. The global-statistics terms (shared-space descriptors, E_img,
-// colour goals, style statistics) read the painting on an *analysis frame*,
-// an area-averaged copy 128..255 px wide (an integer box factor; like CLIP's
-// fixed input size). The frame is built once per painting (keyed by the
-// painting's bytes) with
-// table-driven sRGB -> CIELAB (cubic Hermite tables of the sRGB decoding and
-// of the CIELAB f(t); value error < 1e-8 L* units, and the derivative is the
-// exact derivative of the tabulated function, so gradients stay consistent).
+// evaluation. Every image-side guidance term (shared-space descriptors,
+// E_img, colour goals, sketch edges, style statistics) reads the painting on
+// an *analysis frame*: an area-averaged copy 128..255 px wide (integer box
+// factor max(1, width / 128); like CLIP's fixed input size). The frame is
+// built once per painting (keyed by the painting's bytes) with table-driven
+// sRGB -> CIELAB: cubic Hermite tables of the curved parts of the sRGB
+// decoding and of the CIELAB f(t) (max error against lab_image.cpp's exact
+// conversion 1e-6 in L*, 3e-6 in a*, b*), whose derivative is the exact
+// derivative of the tabulated function, so gradients stay consistent.
 #include <memory>
 #include <span>
 #include <vector>
@@ -52,9 +53,10 @@ void frame_backward(const AnalysisFrame& frame, std::span<const double> dL, std:
 void descriptors_lab_gradient(const LabImage& lab, std::span<const double, kDescriptorCount> d_values,
                               std::span<double> dL, std::span<double> da, std::span<double> db);
 
-/// A per-thread scratch buffer of `n` doubles, zeroed; `slot` picks one of a
-/// few independent buffers (so a caller can hold several at once).
-std::span<double> scratch(int slot, std::size_t n);
+/// A per-thread scratch buffer of `n` doubles, zeroed unless `zero` is false;
+/// `slot` (0..11) picks one of a few independent buffers (so a caller can hold
+/// several at once).
+std::span<double> scratch(int slot, std::size_t n, bool zero = true);
 
 }  // namespace sfrida::detail
 

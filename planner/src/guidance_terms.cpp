@@ -121,7 +121,7 @@ double text_and_tone_loss(const TextMeaning& meaning, const EmotionVector* tone,
             return g;
           },
           ddesc);
-    const auto eL = detail::scratch(6, n), ea = detail::scratch(7, n), eb = detail::scratch(8, n);
+    const auto eL = detail::scratch(6, n, false), ea = detail::scratch(7, n, false), eb = detail::scratch(8, n, false);
     detail::descriptors_lab_gradient(lab, ddesc, eL, ea, eb);
     for (std::size_t i = 0; i < n; ++i) {
       dL[i] += eL[i];

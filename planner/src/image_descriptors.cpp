@@ -236,7 +236,7 @@ void descriptors_lab_gradient(const LabImage& lab, std::span<const double, kDesc
 void descriptors_backward(const LabImage& lab, std::span<const double, kDescriptorCount> dv, double scale,
                           std::span<double> grad_rgb) {
   const std::size_t n = lab.pixels();
-  const auto dL = detail::scratch(3, n), da = detail::scratch(4, n), db = detail::scratch(5, n);
+  const auto dL = detail::scratch(3, n, false), da = detail::scratch(4, n, false), db = detail::scratch(5, n, false);
   detail::descriptors_lab_gradient(lab, dv, dL, da, db);
   lab_backward(lab, dL, da, db, scale, grad_rgb);
 }

@@ -86,7 +86,8 @@ std::vector<double> CrossModalImageEncoder::encode_backward(const Image& image, 
   for (int k = 0; k < kSharedAxes; ++k)
     for (int j = 0; j < kDescriptorCount; ++j) ddesc[j] += dvalue[k] * out[k].derivatives()[j];
   const std::size_t n = lab.pixels();
-  const auto dL = detail::scratch(0, n), da = detail::scratch(1, n), db = detail::scratch(2, n);
+  // Written in full by descriptors_lab_gradient: no need to zero them.
+  const auto dL = detail::scratch(0, n, false), da = detail::scratch(1, n, false), db = detail::scratch(2, n, false);
   detail::descriptors_lab_gradient(lab, ddesc, dL, da, db);
   detail::frame_backward(*frame, dL, da, db, scale, grad_image);
   return value;

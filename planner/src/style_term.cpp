@@ -160,9 +160,10 @@ Pass& forward(const Image& image) {
     sc.w = w;
     sc.h = h;
     responses(sc);
-    // G = F^T F / n.
-    Eigen::Matrix<double, kStyleChannels, kStyleChannels> G;
-    G.noalias() = sc.F.transpose() * sc.F;
+    // G = F^T F / n as a symmetric rank update (half the products).
+    Eigen::Matrix<double, kStyleChannels, kStyleChannels> G = Eigen::Matrix<double, kStyleChannels, kStyleChannels>::Zero();
+    G.selfadjointView<Eigen::Lower>().rankUpdate(sc.F.transpose());
+    G = G.selfadjointView<Eigen::Lower>();
     G /= static_cast<double>(sc.F.rows());
     for (int a = 0; a < kStyleChannels; ++a)
       for (int b = 0; b < kStyleChannels; ++b) p.stats.gram[s][a * kStyleChannels + b] = G(a, b);
@@ -254,7 +255,8 @@ double StyleTerm::image_loss(const Image& painting, double scale, std::span<doub
   const LabImage& lab = p.frame->lab;
   const std::size_t n = lab.pixels();
   std::array<const std::vector<double>*, 3> ch = {&lab.L, &lab.a, &lab.b};
-  std::array<std::span<double>, 3> dlab = {detail::scratch(0, n), detail::scratch(1, n), detail::scratch(2, n)};
+  std::array<std::span<double>, 3> dlab = {detail::scratch(0, n, false), detail::scratch(1, n, false),
+                                           detail::scratch(2, n, false)};
   for (int c = 0; c < 3; ++c) {
     const double m = p.stats.colour[c], sd = p.stats.colour[3 + c];
     const double gm = 2.0 * (m - target_.colour[c]);

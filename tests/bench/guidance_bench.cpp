@@ -29,16 +29,17 @@ void BM_AudioFeatures(benchmark::State& state) {
 }
 BENCHMARK(BM_AudioFeatures)->Unit(benchmark::kMillisecond);
 
-// A plan's state mid-optimisation: 100 random strokes on a 256-px raster.
+// A plan's state mid-optimisation: random strokes on the default 256-px
+// raster; the argument is the stroke count (100, and sfrida plan's default 400).
 struct IterationSetup {
   CanvasRaster raster = CanvasRaster::with_width(CanvasSize{}, 256);
   std::vector<Stroke> strokes;
   Image background{raster.width_px, raster.height_px};
   Image target{raster.width_px, raster.height_px};
-  IterationSetup() {
+  explicit IterationSetup(int count = 100) {
     std::mt19937_64 rng(5);
     std::uniform_real_distribution<double> u(0.0, 1.0);
-    for (int i = 0; i < 100; ++i) {
+    for (int i = 0; i < count; ++i) {
       Stroke s;
       s.x = u(rng) * raster.canvas.width;
       s.y = u(rng) * raster.canvas.height;
@@ -54,6 +55,7 @@ struct IterationSetup {
   }
 };
 
+// sfrida plan --target: L2 (weight 1) and the multi-scale structure term.
 void add_image_terms(Objective& o, const IterationSetup& s) {
   o.add(std::make_shared<TargetL2Term>(s.target), 1.0);
   o.add(std::make_shared<TargetStructureTerm>(s.target), 0.05);
@@ -91,21 +93,21 @@ void run_iterations(benchmark::State& state, const Objective& objective, const I
 }
 
 void BM_PlannerIterationImageOnly(benchmark::State& state) {
-  const IterationSetup s;
+  const IterationSetup s(static_cast<int>(state.range(0)));
   Objective o;
   add_image_terms(o, s);
   run_iterations(state, o, s);
 }
-BENCHMARK(BM_PlannerIterationImageOnly)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlannerIterationImageOnly)->Arg(100)->Arg(400)->Unit(benchmark::kMillisecond);
 
 void BM_PlannerIterationAllGuidance(benchmark::State& state) {
-  const IterationSetup s;
+  const IterationSetup s(static_cast<int>(state.range(0)));
   Objective o;
   add_image_terms(o, s);
   add_guidance_terms(o, s);
   run_iterations(state, o, s);
 }
-BENCHMARK(BM_PlannerIterationAllGuidance)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlannerIterationAllGuidance)->Arg(100)->Arg(400)->Unit(benchmark::kMillisecond);
 
 // The guidance terms alone, without rendering, to see where the time goes.
 void BM_GuidanceTermsOnly(benchmark::State& state) {
