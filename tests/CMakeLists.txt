@@ -50,6 +50,7 @@ sfrida_add_test(cli_kin_test SOURCES apps/kin_cli_test.cpp apps/cli_test_util.cp
 # twin
 sfrida_add_test(twin_paint_test SOURCES sim/twin_paint_test.cpp LIBS sfrida::sim mujoco::mujoco LABELS twin)
 sfrida_add_test(execute_cli_test SOURCES apps/execute_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::planner nlohmann_json::nlohmann_json LABELS twin)
+sfrida_add_test(paint_cli_test SOURCES apps/paint_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::planner nlohmann_json::nlohmann_json LABELS twin TIMEOUT 900)
 # calibrate
 sfrida_add_test(calibration_registration_test SOURCES sim/calibration_registration_test.cpp LIBS sfrida::sim)
 sfrida_add_test(calibration_fit_test SOURCES sim/calibration_fit_test.cpp LIBS sfrida::sim)
