@@ -47,7 +47,7 @@ nlohmann::json execute_plan(const ExecuteCli& cli, const std::string& command, c
   const sim::TwinTrajectory traj = routine_trajectory(cli, plan, config);
   TwinRun run(cli, command, std::move(config), static_cast<long>(plan.strokes.size()));
   const std::size_t first = cli.resume.empty() ? 0 : run.resume(cli.resume, traj.segments.size());
-  run.open_outputs();
+  run.open_outputs(true);
   run.note(command + ": " + describe_run(plan, traj, run, cli));
   if (!run.run(traj, first, 0.0, true)) interrupted(cli);
   return run.finish(inputs);
@@ -110,7 +110,7 @@ std::pair<nlohmann::json, Plan> execute_in_batches(const ExecuteCli& cli, const 
                                                    sim::TwinConfig config, const PlanSetup& setup,
                                                    const nlohmann::json& inputs) {
   TwinRun run(cli, "paint", std::move(config), static_cast<long>(plan.strokes.size()));
-  run.open_outputs();
+  run.open_outputs(false);  // a batched run re-plans as it goes: no checkpoints
   RunPainter painter(run, cli, plan);
   sim::BatchPaintingOptions options;
   options.batches = static_cast<int>(bcli.batches);
@@ -154,8 +154,9 @@ void run_paint(const PlanCli& pcli, const ExecuteCli& cli, const BatchCli& bcli)
   if (bcli.replan_iterations < 0 || bcli.replan_iterations > 10000)
     throw InputError("sfrida paint", "--replan-iters = " + std::to_string(bcli.replan_iterations),
                      "must be in [0, 10000]");
-  if (bcli.batches > 1 && !cli.resume.empty())
-    throw InputError("sfrida paint", "--resume", "works with --batches 1 only (a batched run re-plans as it goes)");
+  if (bcli.batches > 1 && (!cli.resume.empty() || cli.stop_after > 0))
+    throw InputError("sfrida paint", cli.resume.empty() ? "--stop-after" : "--resume",
+                     "works with --batches 1 only (a batched run re-plans as it goes and keeps no checkpoints)");
   const PlanSetup setup = prepare_plan(pcli, "paint");
   {
     // The robot, brush and scene files, checked now rather than after planning.

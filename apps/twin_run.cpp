@@ -108,9 +108,9 @@ TwinRun::TwinRun(const ExecuteCli& cli, std::string command, sim::TwinConfig con
       total_strokes_(total_strokes),
       start_(Clock::now()) {}
 
-void TwinRun::open_outputs() {
+void TwinRun::open_outputs(bool checkpoints) {
   ensure_output_dir(out_);
-  if (cli_.checkpoint_every > 0) fs::create_directories(out_ / "checkpoint");
+  if (checkpoints && cli_.checkpoint_every > 0) fs::create_directories(out_ / "checkpoint");
   if (!cli_.no_video)
     video_ = std::make_unique<sim::VideoWriter>(out_ / "video.mp4", twin_.config().video_width,
                                                 twin_.config().video_height, cli_.video_fps);

@@ -49,9 +49,9 @@ class TwinRun {
   /// Builds the twin (writes nothing yet). `total_strokes` sizes the progress bar.
   TwinRun(const ExecuteCli& cli, std::string command, sim::TwinConfig config, long total_strokes);
   ~TwinRun();
-  /// Creates the run folder (and checkpoint/) and starts the video: call it
-  /// once every input has been read and checked.
-  void open_outputs();
+  /// Creates the run folder (and checkpoint/ when `checkpoints`) and starts
+  /// the video: call it once every input has been read and checked.
+  void open_outputs(bool checkpoints);
 
   sim::Twin& twin() { return twin_; }
   /// Adds a line to log.txt, stamped with the sim time.
