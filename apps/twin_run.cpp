@@ -37,7 +37,6 @@ nlohmann::json strokes_json(const sim::TwinStats& s) {
   return a;
 }
 
-double rounded(double v, double unit) { return std::round(v / unit) * unit; }
 
 }  // namespace
 
@@ -120,7 +119,7 @@ TwinRun::~TwinRun() = default;
 
 void TwinRun::note(const std::string& line) {
   std::ostringstream s;
-  s << "t=" << format_number(rounded(twin_.stats().sim_time, 0.001)) << "s " << line;
+  s << "t=" << format_fixed(twin_.stats().sim_time, 3) << "s " << line;
   log_.push_back(s.str());
 }
 
@@ -217,7 +216,7 @@ nlohmann::json TwinRun::finish(const nlohmann::json& inputs) {
                      {"frames", frames}, {"width", cfg.video_width}, {"height", cfg.video_height}};
   report["outputs"] = {{"painted", "painted.png"}, {"canvas", "canvas.png"}, {"scene", "scene.xml"},
                        {"video", video_ ? "video.mp4" : ""}, {"log", "log.txt"}, {"report", "report.json"}};
-  note("done: sim " + format_number(rounded(st.sim_time, 0.01)) + " s, wall " + format_number(rounded(wall, 0.01)) +
+  note("done: sim " + format_fixed(st.sim_time, 2) + " s, wall " + format_fixed(wall, 2) +
        " s");
   std::string text;
   for (const auto& l : log_) text += l + "\n";
