@@ -37,7 +37,6 @@ nlohmann::json strokes_json(const sim::TwinStats& s) {
   return a;
 }
 
-
 }  // namespace
 
 void add_execute_options(CLI::App* cmd, ExecuteCli& cli) {
