@@ -4,7 +4,23 @@
 #include <string>
 #include <string_view>
 
+#include <nlohmann/json.hpp>
+
+#include "sfrida/planner/error.hpp"
+
 namespace sfrida::app {
+
+/// Runs `read` (a reader of the JSON file `file`) and turns every JSON library
+/// error it lets through (nlohmann reports some malformed numbers such as
+/// 1e999 as out_of_range, not parse_error) into an InputError naming the file.
+template <class Read>
+auto read_json_input(const std::string& file, Read&& read) {
+  try {
+    return read();
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(file, "", std::string("not valid JSON (") + e.what() + ")");
+  }
+}
 
 /// `value` with `decimals` digits after the point, for summary lines.
 std::string format_fixed(double value, int decimals);

@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "cli_common.hpp"
 #include "commands.hpp"
 #include "sfrida/planner/atomic_file.hpp"
 #include "sfrida/planner/brush_model.hpp"
@@ -16,18 +17,6 @@ namespace sfrida::app {
 namespace {
 
 namespace fs = std::filesystem;
-
-// nlohmann reports some malformed numbers (1e999) as out_of_range rather
-// than parse_error, which parse_json_file lets through: turn every JSON
-// library error of an input file into an InputError that names the file.
-template <class Read>
-auto read_json_input(const std::string& file, Read&& read) {
-  try {
-    return read();
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(file, "", std::string("not valid JSON (") + e.what() + ")");
-  }
-}
 
 struct RenderCli {
   std::string plan, out, brush_model_file;

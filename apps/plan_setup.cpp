@@ -17,18 +17,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// nlohmann reports some malformed numbers (1e999) as out_of_range rather
-// than parse_error, which parse_json_file lets through: turn every JSON
-// library error of an input file into an InputError that names the file.
-template <class Read>
-auto read_json_input(const std::string& file, Read&& read) {
-  try {
-    return read();
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(file, "", std::string("not valid JSON (") + e.what() + ")");
-  }
-}
-
 struct OptionChecker {
   std::string command;
   void require(bool ok, const std::string& option, const std::string& value, const std::string& reason) const {
