@@ -40,7 +40,8 @@ struct ImageDescriptors {
 
 /// Descriptors of an image already converted to Lab.
 ImageDescriptors compute_descriptors(const LabImage& lab);
-/// Converts and computes.
+/// Descriptors of an image's analysis frame (the image area-averaged to
+/// 128..255 px wide, as the guidance terms see it; docs/guidance.md).
 ImageDescriptors compute_descriptors(const Image& image);
 
 /// Backward pass: adds `scale` * sum_k d_values[k] * d(descriptor k)/d(rgb)

@@ -18,7 +18,8 @@ std::vector<double> soft_edge_map(const Image& image);
 /// (a painted edge within the tolerance of a sketch edge counts, and back).
 double edge_f1(const Image& painting, const Image& sketch, int tolerance_px = 2);
 
-/// Loss: mean (e_painting - e_sketch)^2 over pixels ("sketch").
+/// Loss: mean (e_painting - e_sketch)^2 over the pixels of the analysis frame
+/// (the painting area-averaged to 128..255 px wide; docs/guidance.md) ("sketch").
 class SketchTerm final : public ObjectiveTerm {
  public:
   /// `sketch` at the painting's size.

@@ -16,7 +16,8 @@ namespace sfrida {
 inline constexpr int kStyleScales = 3;
 inline constexpr int kStyleChannels = 10;  ///< 5 oriented filters x (positive, negative part)
 
-/// Texture and colour statistics of an image.
+/// Texture and colour statistics of an image, on its analysis frame (the
+/// image area-averaged to 128..255 px wide; docs/guidance.md).
 struct StyleStatistics {
   std::array<std::array<double, kStyleChannels * kStyleChannels>, kStyleScales> gram{};
   std::array<double, 6> colour{};  ///< mean L*, a*, b* then their std, all / 100
