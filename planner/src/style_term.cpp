@@ -222,7 +222,10 @@ StyleTerm::StyleTerm(const Image& style) : target_(style_statistics(style)) {}
 double StyleTerm::image_loss(const Image& painting, double scale, std::span<double> grad_image) const {
   Pass& p = forward(painting);
   const double loss = texture_distance(p.stats, target_) + colour_distance(p.stats, target_);
-  if (scale == 0.0) return loss;
+  if (scale == 0.0) {
+    p.frame.reset();  // so the next painting's frame can reuse the storage
+    return loss;
+  }
   // Texture: back through the Gram matrices, rectifiers, filters and pyramid.
   const double inv = 1.0 / gram_norm2(target_);
   thread_local std::vector<double> from_coarser;
