@@ -20,52 +20,18 @@ constexpr double kMw[3][3] = {{kM[0][0] / kWhite[0], kM[0][1] / kWhite[0], kM[0]
                               {kM[1][0] / kWhite[1], kM[1][1] / kWhite[1], kM[1][2] / kWhite[1]},
                               {kM[2][0] / kWhite[2], kM[2][1] / kWhite[2], kM[2][2] / kWhite[2]}};
 
-// A cubic Hermite table of a smooth function on [lo, hi]: values and slopes
-// at N + 1 knots. The interpolant is C1; eval() returns its value and its
-// own exact derivative.
-template <int N>
-struct HermiteTable {
-  double lo{}, inv_step{};
-  // Per interval, the cubic c0 + c1 t + c2 t^2 + c3 t^3 in t in [0, 1].
-  std::array<std::array<double, 4>, N> c{};
-
-  template <class F>
-  HermiteTable(double lo_, double hi, F f) : lo(lo_), inv_step(N / (hi - lo_)) {
-    const double step = (hi - lo) / N;
-    double y0 = 0.0, d0 = 0.0;
-    f(lo, y0, d0);
-    for (int i = 0; i < N; ++i) {
-      double y1 = 0.0, d1 = 0.0;
-      f(lo + (i + 1) * step, y1, d1);
-      const double m0 = d0 * step, m1 = d1 * step;  // slopes in t
-      c[i] = {y0, m0, 3.0 * (y1 - y0) - 2.0 * m0 - m1, 2.0 * (y0 - y1) + m0 + m1};
-      y0 = y1;
-      d0 = d1;
-    }
-  }
-  // x in [lo, hi] (callers clamp).
-  inline void eval(double x, double& v, double& dv) const {
-    const double s = (x - lo) * inv_step;
-    const int i = std::min(static_cast<int>(s), N - 1);
-    const double t = s - i;
-    const auto& k = c[static_cast<std::size_t>(i)];
-    v = ((k[3] * t + k[2]) * t + k[1]) * t + k[0];
-    dv = ((3.0 * k[3] * t + 2.0 * k[2]) * t + k[1]) * inv_step;
-  }
-};
-
 // The curved parts only: the linear segments below the sRGB and CIELAB
 // break points are exact, and the tables start at the break points, where
 // the slope of the sRGB decoding jumps slightly (built once at start-up: no
 // guard on the hot path).
 constexpr double kSrgbBreak = 0.04045;
 constexpr double kLabBreak = kDelta * kDelta * kDelta;
-const HermiteTable<1024> kDecode(kSrgbBreak, 1.0, [](double c, double& lin, double& d) {
+const CubicTable<1024> kDecode(kSrgbBreak, 1.0, [](double c, double& lin, double& d) {
   lin = std::pow((c + 0.055) / 1.055, 2.4);
   d = 2.4 / 1.055 * std::pow((c + 0.055) / 1.055, 1.4);
 });
 // CIELAB f(t) (t = X/Xn etc. is at most 1 for sRGB in [0, 1]).
-const HermiteTable<2048> kF(kLabBreak, 1.0625, [](double x, double& f, double& d) {
+const CubicTable<2048> kF(kLabBreak, 1.0625, [](double x, double& f, double& d) {
   f = std::cbrt(x);
   d = 1.0 / (3.0 * f * f);
 });

@@ -9,6 +9,8 @@
 // decoding and of the CIELAB f(t) (max error against lab_image.cpp's exact
 // conversion 1e-6 in L*, 3e-6 in a*, b*), whose derivative is the exact
 // derivative of the tabulated function, so gradients stay consistent.
+#include <algorithm>
+#include <array>
 #include <memory>
 #include <span>
 #include <vector>
@@ -18,6 +20,40 @@
 #include "sfrida/planner/lab_image.hpp"
 
 namespace sfrida::detail {
+
+/// A cubic Hermite table of a smooth function on [lo, hi]: values and slopes
+/// at N + 1 knots. The interpolant is C1; eval() returns its value and its
+/// own exact derivative (so a gradient through it is consistent with its values).
+template <int N>
+struct CubicTable {
+  double lo{}, inv_step{};
+  // Per interval, the cubic c0 + c1 t + c2 t^2 + c3 t^3 in t in [0, 1].
+  std::array<std::array<double, 4>, N> c{};
+
+  template <class F>
+  CubicTable(double lo_, double hi, F f) : lo(lo_), inv_step(N / (hi - lo_)) {
+    const double step = (hi - lo) / N;
+    double y0 = 0.0, d0 = 0.0;
+    f(lo, y0, d0);
+    for (int i = 0; i < N; ++i) {
+      double y1 = 0.0, d1 = 0.0;
+      f(lo + (i + 1) * step, y1, d1);
+      const double m0 = d0 * step, m1 = d1 * step;  // slopes in t
+      c[i] = {y0, m0, 3.0 * (y1 - y0) - 2.0 * m0 - m1, 2.0 * (y0 - y1) + m0 + m1};
+      y0 = y1;
+      d0 = d1;
+    }
+  }
+  // x in [lo, hi] (callers clamp).
+  inline void eval(double x, double& v, double& dv) const {
+    const double s = (x - lo) * inv_step;
+    const int i = std::min(static_cast<int>(s), N - 1);
+    const double t = s - i;
+    const auto& k = c[static_cast<std::size_t>(i)];
+    v = ((k[3] * t + k[2]) * t + k[1]) * t + k[0];
+    dv = ((3.0 * k[3] * t + 2.0 * k[2]) * t + k[1]) * inv_step;
+  }
+};
 
 /// Width the analysis frame aims at [px].
 inline constexpr int kAnalysisWidth = 128;

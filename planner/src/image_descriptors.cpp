@@ -19,6 +19,13 @@ constexpr double kChromaHalf = 20.0; // chroma at which a hue counts half
 constexpr std::array<double, 5> kHueDeg = {35.0, 90.0, 145.0, 275.0, 330.0};
 constexpr int kFirstHue = static_cast<int>(Descriptor::hue_red);
 
+// The hue membership's von Mises factor exp(kappa (cos - 1)) on cos in
+// [-1, 1], tabulated (error < 1e-9; its slope is the table's own).
+const detail::CubicTable<512> kVonMises(-1.0, 1.0, [](double c, double& v, double& d) {
+  v = std::exp(kHueKappa * (c - 1.0));
+  d = kHueKappa * v;
+});
+
 int block_size(int width) { return std::max(1, static_cast<int>(std::lround(width / 16.0))); }
 
 
@@ -72,12 +79,13 @@ void run_forward(const LabImage& lab, Pass& p) {
     for (int k = 0; k < 5; ++k) {
       const double dot = a * axis[k][0] + b * axis[k][1];
       const double cosine = dot * inv_c;
-      const double e = std::exp(kHueKappa * (cosine - 1.0));
+      double e = 0.0, de = 0.0;  // the factor and its slope in cos
+      kVonMises.eval(std::min(1.0, std::max(-1.0, cosine)), e, de);
       hue[k] += sat * e;
       const double dcos_a = (axis[k][0] - cosine * dCa) * inv_c;
       const double dcos_b = (axis[k][1] - cosine * dCb) * inv_c;
-      p.hda[k * n + i] = dsat * dCa * e + sat * e * kHueKappa * dcos_a;
-      p.hdb[k * n + i] = dsat * dCb * e + sat * e * kHueKappa * dcos_b;
+      p.hda[k * n + i] = dsat * dCa * e + sat * de * dcos_a;
+      p.hdb[k * n + i] = dsat * dCb * e + sat * de * dcos_b;
     }
   }
   const double mean_l = sl * inv_n;
