@@ -33,6 +33,7 @@ nlohmann::json to_json(const BrushSpec& b) {
   j["tuft_mass"] = b.tuft_mass;
   j["press_range"] = b.press_range;
   j["paint_capacity"] = b.paint_capacity;
+  j["drag_trail_scale"] = b.drag_trail_scale;
   return j;
 }
 
@@ -56,6 +57,9 @@ BrushSpec brush_spec_from_json(const nlohmann::json& j, const std::string& file)
   b.press_range = r.number("press_range", 0.0, 0.05, "m");
   if (b.press_range > b.tuft_length) r.fail("press_range", "must not exceed tuft_length");
   b.paint_capacity = r.number("paint_capacity", 0.0, 1e-5, "m^3");
+  // Optional, so files written before it existed stay valid and keep the
+  // drag lead they were painted with.
+  b.drag_trail_scale = r.number_or("drag_trail_scale", kDragTrailScaleUnmeasured, 0.0, 2.0);
   r.finish();
   return b;
 }

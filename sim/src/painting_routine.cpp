@@ -35,7 +35,8 @@ int well_of_stroke(const Plan& plan, const Stroke& stroke, int wells) {
 
 double bristle_trail(const BrushSpec& brush, double press, const DragLead& lead) {
   const double L = brush.tuft_length, p = std::clamp(press, 0.0, brush.tuft_length);
-  return lead.shape * std::sqrt(std::max(2.0 * L * p - p * p, 0.0));
+  const double scale = std::max(lead.scale.value_or(brush.drag_trail_scale), 0.0);
+  return scale * std::sqrt(std::max(2.0 * L * p - p * p, 0.0));
 }
 
 std::vector<Eigen::Vector3d> drag_led_paint_points(const Stroke& stroke, const BrushSpec& brush, const DragLead& lead,
@@ -90,14 +91,28 @@ std::vector<Eigen::Vector3d> drag_led_paint_points(const Stroke& stroke, const B
     // and the shrinking trail brings the patch there.
     const double lead_end = bristle_trail(brush, press_at(L), lead);
     Eigen::Vector2d tip = c0;
-    for (int i = 0; i <= n; ++i) {
-      const double s = L * i / n, p = press_at(s);
+    // The tip at patch position s (first: no previous tip to wait at).
+    auto tip_at = [&](double s, bool first) -> Eigen::Vector3d {
+      const double p = press_at(s);
       const Eigen::Vector2d T = tangent_at(s);
       const double ahead = std::min(bristle_trail(brush, p, lead), lead_end + (L - s));
       const Eigen::Vector2d next = centerline_point(stroke, t_at(s)) + ahead * T;
       // Never backwards: where the trail shrinks faster than the patch moves, the tip waits.
-      if (i == 0 || (next - tip).dot(T) >= 0.0) tip = next;
-      fine.emplace_back(tip.x(), tip.y(), -p);
+      const Eigen::Vector2d at = first || (next - tip).dot(T) >= 0.0 ? next : tip;
+      return {at.x(), at.y(), -p};
+    };
+    fine.push_back(tip_at(0.0, true));
+    tip = fine.back().head<2>();
+    for (int i = 1; i <= n; ++i) {
+      const double s0 = L * (i - 1) / n, s1 = L * i / n;
+      // Where the press ramps steeply the lead (and the tip) runs faster than
+      // the patch: subdivide so the tip moves at most about `step` a sample.
+      const double jump = (tip_at(s1, false) - fine.back()).norm();
+      const int m = std::clamp(static_cast<int>(std::ceil(jump / step)), 1, 1000);
+      for (int j = 1; j <= m; ++j) {
+        fine.push_back(tip_at(s0 + (s1 - s0) * j / m, false));
+        tip = fine.back().head<2>();
+      }
     }
   }
   // Keep a point when skipping it would leave a gap over `spacing`.

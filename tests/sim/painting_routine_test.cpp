@@ -9,6 +9,7 @@
 #include <random>
 
 #include "sfrida/planner/error.hpp"
+#include "sfrida/planner/json_io.hpp"
 #include "sfrida/planner/stroke.hpp"
 #include "sfrida/planner/trajectory_file.hpp"
 #include "sfrida/sim/brush_spec.hpp"
@@ -243,6 +244,48 @@ TEST(PaintingRoutine, DragLedPathKeepsThePatchOnTheCentreline) {
       EXPECT_LT(best, 1e-4);
     }
   }
+}
+
+// The trail is the brush's: its spec's drag_trail_scale (absent from a file:
+// 0.78), overridable in DragLead; each shipped brush carries its own value.
+TEST(PaintingRoutine, DragTrailIsThePropertyOfTheBrush) {
+  BrushSpec brush = load_brush(kModels, "round_8mm");
+  const double p = 0.004, reach = std::sqrt(2.0 * brush.tuft_length * p - p * p);
+  EXPECT_NEAR(bristle_trail(brush, p, DragLead{}), brush.drag_trail_scale * reach, 1e-15);
+  brush.drag_trail_scale = 0.2;
+  EXPECT_NEAR(bristle_trail(brush, p, DragLead{}), 0.2 * reach, 1e-15);
+  EXPECT_NEAR(bristle_trail(brush, p, DragLead{.scale = 0.5}), 0.5 * reach, 1e-15);
+  // The lead follows the brush: a shorter trail, a shorter lead at the end.
+  const Stroke s{.x = 0.1, .y = 0.1, .angle = 0.0, .length = 0.05, .bend = 0.0, .z = 0.5};
+  const double end_soft = drag_led_paint_points(s, brush, DragLead{.scale = 0.9}, 5e-4).back().x();
+  const double end_stiff = drag_led_paint_points(s, brush, DragLead{}, 5e-4).back().x();
+  const double p1 = press_depth_at(s.z, 1.0) * brush.press_range;
+  const double reach1 = std::sqrt(2.0 * brush.tuft_length * p1 - p1 * p1);
+  EXPECT_NEAR(end_soft - end_stiff, (0.9 - 0.2) * reach1, 1e-9);
+
+  // The field: optional (absent = 0.78), round trips, range checked.
+  nlohmann::json j = to_json(BrushSpec{});
+  j.erase("drag_trail_scale");
+  EXPECT_EQ(brush_spec_from_json(j, "old.json").drag_trail_scale, kDragTrailScaleUnmeasured);
+  EXPECT_EQ(kDragTrailScaleUnmeasured, 0.78);  // the model before the field: old files keep their lead
+  j["drag_trail_scale"] = 0.3;
+  EXPECT_EQ(brush_spec_from_json(j, "b.json").drag_trail_scale, 0.3);
+  j["drag_trail_scale"] = -0.1;
+  EXPECT_THROW(brush_spec_from_json(j, "b.json"), InputError);
+  j["drag_trail_scale"] = "big";
+  EXPECT_THROW(brush_spec_from_json(j, "b.json"), InputError);
+
+  // Every shipped brush states its measured value (docs/twin.md, "Drag trail per brush").
+  for (const auto& e : std::filesystem::directory_iterator(kModels / "brushes")) {
+    if (e.path().extension() != ".json") continue;
+    const nlohmann::json f = parse_json_file(e.path());
+    EXPECT_TRUE(f.contains("drag_trail_scale")) << e.path();
+    const BrushSpec b = read_brush_spec(e.path());
+    EXPECT_GT(b.drag_trail_scale, 0.0) << e.path();
+  }
+  // The stiff tuft hardly folds back (docs/twin.md): far less trail than the default.
+  EXPECT_LT(load_brush(kModels, "round_8mm_stiff").drag_trail_scale, 0.5 * BrushSpec{}.drag_trail_scale);
+  EXPECT_EQ(load_brush(kModels, "round_8mm"), BrushSpec{});
 }
 
 TEST(PaintingRoutine, UnreachableStrokeIsAnInputError) {

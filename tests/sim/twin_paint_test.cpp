@@ -1,5 +1,6 @@
 // The twin paints where the plan says, only through contact, and the brush's
 // paint load follows dips and cleaning.
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -77,6 +78,49 @@ TEST_P(OneStroke, PaintsWhereThePlanPutIt) {
   EXPECT_LT(offset, 0.002);
 }
 INSTANTIATE_TEST_SUITE_P(Routines, OneStroke, ::testing::Bool());
+
+// The drag trail is the brush's (its spec's drag_trail_scale): the stiff tuft
+// hardly folds back, so led by its own measured trail its stroke lands where
+// planned, and led by the default brush's trail it lands ahead of the plan.
+TEST_F(TwinTest, StiffBrushLandsWithItsOwnDragTrail) {
+  Plan plan = one_stroke_plan();
+  plan.brush = "round_8mm_stiff";
+  auto run = [&](const DragLead& lead) {
+    Twin twin(config_for(plan));
+    const auto& c = twin.config();
+    JointVector home(c.robot.dof());
+    for (int j = 0; j < c.robot.dof(); ++j) home[j] = c.home[static_cast<std::size_t>(j)];
+    PaintingRoutineOptions o;
+    o.drag = lead;
+    const TwinTrajectory traj = sample_for_twin(build_painting_routine(plan, c.robot, c.layout, c.brush, home, o).trajectory, 0.004);
+    const TwinRunResult r = twin.run(traj, 0, traj.segments.size(), 0.0);
+    EXPECT_EQ(r.status, TwinStatus::ok) << r.message;
+    const CanvasRaster& raster = twin.paint().raster();
+    std::vector<char> painted(static_cast<std::size_t>(raster.width_px) * raster.height_px, 0);
+    for (int v = 0; v < raster.height_px; ++v)
+      for (int u = 0; u < raster.width_px; ++u)
+        painted[static_cast<std::size_t>(v) * raster.width_px + u] = twin.paint().amount(u, v) > 0.05;
+    const auto planned = planned_mask(plan.strokes[0], raster);
+    long inter = 0, uni = 0;
+    for (std::size_t i = 0; i < painted.size(); ++i) {
+      inter += painted[i] && planned[i];
+      uni += painted[i] || planned[i];
+    }
+    const Eigen::Vector2d d = centroid(painted, raster) - centroid(planned, raster);
+    const Eigen::Vector2d dir(std::cos(plan.strokes[0].angle), std::sin(plan.strokes[0].angle));
+    return std::array<double, 3>{d.norm(), d.dot(dir), uni > 0 ? static_cast<double>(inter) / static_cast<double>(uni) : 0.0};
+  };
+  const BrushSpec stiff = load_brush(SFRIDA_SOURCE_DIR "/models", "round_8mm_stiff");
+  const auto own = run(DragLead{});
+  const auto other = run(DragLead{.scale = BrushSpec{}.drag_trail_scale});
+  std::printf("round_8mm_stiff, its trail scale %.2f: offset %.3f mm (along %.3f), IoU %.3f; round_8mm's %.2f: %.3f mm (along %.3f), IoU %.3f\n",
+              stiff.drag_trail_scale, own[0] * 1e3, own[1] * 1e3, own[2], BrushSpec{}.drag_trail_scale, other[0] * 1e3,
+              other[1] * 1e3, other[2]);
+  EXPECT_LT(own[0], 0.002);
+  EXPECT_GE(own[2], 0.5);
+  EXPECT_GT(other[1], 0.0015);  // led too far: the paint lands ahead
+  EXPECT_LT(own[0], other[0]);
+}
 
 TEST_F(TwinTest, NoPaintWithoutContact) {
   const Plan plan = one_stroke_plan();

@@ -10,6 +10,11 @@
 
 namespace sfrida::sim {
 
+/// drag_trail_scale of a spec file without the field: the one-constant model
+/// the drag lead had before the trail was measured per brush (round_8mm's
+/// trail with the tip on the centreline), so older files keep their behaviour.
+inline constexpr double kDragTrailScaleUnmeasured = 0.78;
+
 /// One brush. Lengths are along the tool axis, the flange's +z.
 struct BrushSpec {
   std::string name{"round_8mm"};   ///< file stem in models/brushes/
@@ -25,6 +30,11 @@ struct BrushSpec {
   double tuft_mass{0.002};         ///< whole tuft [kg]
   double press_range{0.008};       ///< tip travel below the canvas at press depth 1 [m]
   double paint_capacity{5e-8};     ///< paint the tuft holds when loaded [m^3]
+  /// Trail of the dragged contact patch behind the tip point over the reach of
+  /// a rigid bristle pivoting at its root, sqrt(2 L p - p²) (L tuft_length, p
+  /// press) [-], in [0, 2]; measured per brush on the twin (docs/twin.md,
+  /// "Drag trail per brush"). Optional in the file: absent = kDragTrailScaleUnmeasured.
+  double drag_trail_scale{0.83};
   bool operator==(const BrushSpec&) const = default;
 
   /// Flange face to the bristle tip: ferrule_length + tuft_length [m].

@@ -5,6 +5,7 @@
 /// `clean_every` strokes (FRIDA's defaults) -> home. Travel moves are OTG
 /// joint moves at a safe height; strokes and tool actions are Cartesian paths
 /// solved by IK (brush along the canvas's -z) and timed within the joint limits.
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -21,15 +22,17 @@ namespace sfrida::sim {
 /// Leading the brush against its drag (docs/trajectory.md, "Bristle drag"): a
 /// pressed tuft dragged over the canvas trails its contact patch behind the
 /// tip point, by about the horizontal reach of a bristle of length L pivoting
-/// at its root with its tip pressed down by p: trail(p) = shape * sqrt(2 L p - p²).
+/// at its root with its tip pressed down by p, times the brush's measured
+/// scale: trail(p) = brush.drag_trail_scale * sqrt(2 L p - p²).
 /// The routine moves the tip point so that the patch, not the tip point,
 /// follows the planned centreline and press profile.
 struct DragLead {
-  bool enabled{true};   ///< false: the tip point follows the centreline (the patch trails)
-  double shape{0.78};   ///< trail / rigid-bristle reach, measured on the twin (docs/trajectory.md)
+  bool enabled{true};            ///< false: the tip point follows the centreline (the patch trails)
+  std::optional<double> scale{}; ///< overrides the brush's drag_trail_scale (>= 0); unset: the brush's value
 };
 
-/// Trail of the contact patch behind the tip point at press `press` [m] (>= 0) [m].
+/// Trail of the contact patch behind the tip point at press `press` [m] (>= 0) [m]:
+/// (lead.scale or brush.drag_trail_scale) * sqrt(2 L p - p²), p clamped to [0, L].
 double bristle_trail(const BrushSpec& brush, double press, const DragLead& lead);
 
 /// The paint piece of `stroke` led against the drag, tip points in frame C [m]
