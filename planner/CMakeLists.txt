@@ -35,7 +35,6 @@ add_library(sfrida_planner
   src/speech_prosody.cpp
   src/text_lexicon.cpp
   src/transcriber.cpp
-  src/image_filters.cpp
   src/sketch_term.cpp
   src/style_term.cpp
   src/guidance_terms.cpp

@@ -98,8 +98,8 @@ std::span<double> scratch(int slot, std::size_t n, bool zero = true);
 
 namespace sfrida::detail {
 
-/// Gaussian blur with sigma 1 px (7 taps), renormalised at the borders (the
-/// blur of image_filters.hpp, separable, without allocations); with
+/// Gaussian blur with sigma 1 px (7 taps), renormalised at the borders
+/// (separable, without allocations); with
 /// `transpose`, its exact adjoint. `x` and `out` are w x h and distinct.
 void blur_sigma1(std::span<const double> x, std::span<double> out, int w, int h, bool transpose);
 

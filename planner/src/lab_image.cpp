@@ -77,22 +77,6 @@ LabImage to_lab_image(const Image& image) {
   return lab;
 }
 
-std::shared_ptr<const LabImage> to_lab_image_shared(const Image& image) {
-  struct Cache {
-    int width{-1}, height{-1};
-    std::vector<double> rgb;
-    std::shared_ptr<const LabImage> lab;
-  };
-  thread_local Cache cache;
-  if (cache.lab && cache.width == image.width && cache.height == image.height && cache.rgb == image.rgb)
-    return cache.lab;
-  cache.lab = std::make_shared<const LabImage>(to_lab_image(image));
-  cache.width = image.width;
-  cache.height = image.height;
-  cache.rgb = image.rgb;
-  return cache.lab;
-}
-
 void lab_backward(const LabImage& lab, std::span<const double> dL, std::span<const double> da,
                   std::span<const double> db, double scale, std::span<double> grad_rgb) {
   const std::size_t n = lab.pixels();

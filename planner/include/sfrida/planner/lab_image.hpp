@@ -4,7 +4,6 @@
 /// sRGB through the per-pixel 3x3 Jacobian kept here.
 #include <array>
 #include <cstdint>
-#include <memory>
 #include <span>
 #include <vector>
 
@@ -22,11 +21,6 @@ struct LabImage {
 
 /// Converts an image (values clamped to [0, 1]; the clamp has zero slope).
 LabImage to_lab_image(const Image& image);
-
-/// The same, shared: the last conversion on this thread is kept and returned
-/// again for an identical image, so the guidance terms of one objective
-/// evaluation convert the painting once.
-std::shared_ptr<const LabImage> to_lab_image_shared(const Image& image);
 
 /// Adds `scale` * J^T (dL, da, db) of every pixel into `grad_rgb` (Image::rgb layout).
 /// Any of the three spans may be empty (treated as zero).
