@@ -6,15 +6,14 @@
 #include <cmath>
 #include <cstring>
 
+#include "sfrida/planner/cielab_constants.hpp"
+
 namespace sfrida::detail {
 namespace {
 
-// IEC 61966-2-1 sRGB primaries, D65 white (the same as lab_image.cpp).
-constexpr double kM[3][3] = {{0.4124564, 0.3575761, 0.1804375},
-                             {0.2126729, 0.7151522, 0.0721750},
-                             {0.0193339, 0.1191920, 0.9503041}};
-constexpr double kWhite[3] = {0.95047, 1.0, 1.08883};
-constexpr double kDelta = 6.0 / 29.0;
+constexpr auto& kM = cielab::kSrgbToXyz;
+constexpr auto& kWhite = cielab::kD65White;
+constexpr double kDelta = cielab::kDelta;
 // kM[r][c] / kWhite[r].
 constexpr double kMw[3][3] = {{kM[0][0] / kWhite[0], kM[0][1] / kWhite[0], kM[0][2] / kWhite[0]},
                               {kM[1][0] / kWhite[1], kM[1][1] / kWhite[1], kM[1][2] / kWhite[1]},

@@ -3,15 +3,14 @@
 #include <atomic>
 #include <cmath>
 
+#include "sfrida/planner/cielab_constants.hpp"
+
 namespace sfrida {
 namespace {
 
-// IEC 61966-2-1 sRGB primaries, D65 white (the same matrix as color.cpp).
-constexpr double kM[3][3] = {{0.4124564, 0.3575761, 0.1804375},
-                             {0.2126729, 0.7151522, 0.0721750},
-                             {0.0193339, 0.1191920, 0.9503041}};
-constexpr double kWhite[3] = {0.95047, 1.0, 1.08883};
-constexpr double kDelta = 6.0 / 29.0;
+constexpr auto& kM = cielab::kSrgbToXyz;
+constexpr auto& kWhite = cielab::kD65White;
+constexpr double kDelta = cielab::kDelta;
 
 void lab_f(double t, double& f, double& df) {
   if (t > kDelta * kDelta * kDelta) {
