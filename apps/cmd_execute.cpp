@@ -21,6 +21,7 @@
 #include "sfrida/planner/render.hpp"
 #include "sfrida/sim/batch_painting.hpp"
 #include "sfrida/sim/calibrate_twin.hpp"
+#include "sfrida/sim/twin_routine.hpp"
 
 namespace sfrida::app {
 namespace {
@@ -158,21 +159,19 @@ void run_paint(const PlanCli& pcli, const ExecuteCli& cli, const BatchCli& bcli)
     throw InputError("sfrida paint", cli.resume.empty() ? "--stop-after" : "--resume",
                      "works with --batches 1 only (a batched run re-plans as it goes and keeps no checkpoints)");
   const PlanSetup setup = prepare_plan(pcli, "paint");
-  {
-    // The robot, brush and scene files, checked now rather than after planning.
-    Plan probe;
-    probe.canvas = setup.options.canvas;
-    probe.brush = setup.options.brush;
-    probe.palette = {Rgb{0.5, 0.5, 0.5}};
-    (void)twin_config_for(cli, probe, "sfrida paint");
-  }
+  // The robot, brush and scene files are read now, not after planning; only
+  // the wells wait for the planned palette.
+  Plan unplanned;
+  unplanned.canvas = setup.options.canvas;
+  unplanned.brush = setup.options.brush;
+  sim::TwinConfig config = twin_config_for(cli, unplanned, "sfrida paint");
   // 2. The plan.
   const fs::path out = cli.out;
   ensure_output_dir(out);
   const PlanResult planned = run_planner(setup, cli.quiet);
   write_plan_files(out, planned);
   const nlohmann::json inputs = {{"plan", "plan.json"}};
-  sim::TwinConfig config = twin_config_for(cli, planned.plan, (out / "plan.json").string());
+  config.well_colors = sim::plan_well_colors(planned.plan, config.layout.palette.wells.size());
   // 3. The execution.
   nlohmann::json report;
   Plan executed = planned.plan;
