@@ -11,6 +11,7 @@ endif()
 
 include(cmake/SfridaOptions.cmake)
 include(cmake/SfridaDependencies.cmake)
+include(cmake/SfridaLibrary.cmake)
 
 add_subdirectory(planner)
 add_subdirectory(sim)

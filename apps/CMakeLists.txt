@@ -1,17 +1,13 @@
-# The sfrida program: thin wiring of the libraries into subcommands.
+# The sfrida program: main, and one folder per command family. Thin wiring of
+# the libraries; process orchestration (sweeps) lives here, not in a library.
 add_executable(sfrida
   main.cpp
-  cli_common.cpp
-  guidance_options.cpp
-  plan_setup.cpp
-  cmd_plan.cpp
-  cmd_render.cpp
-  cmd_kin.cpp
-  cmd_otg.cpp
-  cmd_trajectory.cpp
-  twin_run.cpp
-  cmd_execute.cpp
-  cmd_calibrate.cpp
-  cmd_encode.cpp
+  common/cli_common.cpp
+  plan/guidance_options.cpp plan/plan_setup.cpp plan/cmd_plan.cpp plan/cmd_render.cpp
+  encode/cmd_encode.cpp
+  motion/cmd_kin.cpp motion/cmd_otg.cpp motion/cmd_trajectory.cpp
+  paint/twin_run.cpp paint/cmd_execute.cpp
+  calibrate/cmd_calibrate.cpp calibrate/sweep.cpp
 )
+target_include_directories(sfrida PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sfrida PRIVATE sfrida::sim sfrida::planner CLI11::CLI11 sfrida_warnings)

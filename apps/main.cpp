@@ -6,8 +6,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "commands.hpp"
-#include "sfrida/planner/error.hpp"
+#include "common/commands.hpp"
+#include "sfrida/core/error.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{

@@ -34,3 +34,12 @@ endif()
 if(SFRIDA_BUILD_BENCH)
   find_package(benchmark REQUIRED)
 endif()
+
+# OpenCV and urdfdom ship variables, not targets: wrap each in one interface
+# target whose headers are SYSTEM (their warnings are not ours).
+add_library(sfrida_opencv INTERFACE)
+target_include_directories(sfrida_opencv SYSTEM INTERFACE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(sfrida_opencv INTERFACE ${OpenCV_LIBS})
+add_library(sfrida_urdfdom INTERFACE)
+target_include_directories(sfrida_urdfdom SYSTEM INTERFACE ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(sfrida_urdfdom INTERFACE ${urdfdom_LIBRARIES})

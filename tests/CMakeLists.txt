@@ -24,48 +24,44 @@ function(sfrida_add_test name)
   endif()
 endfunction()
 
+# Suites mirror the libraries: tests/<library>/<stage>/, each linking only the
+# stage it tests (so a suite also checks that its stage stands on its own).
+
 # planner
-sfrida_add_test(planner_core_test SOURCES planner/stroke_test.cpp planner/files_test.cpp planner/color_test.cpp LIBS sfrida::planner)
-# render
-sfrida_add_test(planner_render_test SOURCES planner/render_test.cpp planner/render_gradient_test.cpp LIBS sfrida::planner)
-sfrida_add_test(planner_image_losses_test SOURCES planner/image_losses_test.cpp LIBS sfrida::planner)
-# objective
-# optimize
-sfrida_add_test(planner_palette_test SOURCES planner/palette_test.cpp LIBS sfrida::planner)
-sfrida_add_test(planner_optimize_test SOURCES planner/optimize_test.cpp LIBS sfrida::planner)
-# guidance
-sfrida_add_test(guidance_terms_test SOURCES planner/guidance_terms_test.cpp LIBS sfrida::planner)
-sfrida_add_test(guidance_audio_test SOURCES planner/guidance_audio_test.cpp LIBS sfrida::planner)
-sfrida_add_test(guidance_speech_test SOURCES planner/guidance_speech_test.cpp LIBS sfrida::planner)
-sfrida_add_test(guidance_planning_test SOURCES planner/guidance_planning_test.cpp LIBS sfrida::planner)
-sfrida_add_test(encode_cli_test SOURCES apps/encode_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::planner nlohmann_json::nlohmann_json)
-# trajectory
-sfrida_add_test(otg_random_test SOURCES planner/otg_random_test.cpp LIBS sfrida::planner TIMEOUT 300 LABELS trajectory)
-sfrida_add_test(otg_test SOURCES planner/otg_test.cpp LIBS sfrida::planner TIMEOUT 300 LABELS trajectory)
-sfrida_add_test(otg_cli_test SOURCES apps/otg_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::planner LABELS trajectory)
-sfrida_add_test(trajectory_file_test SOURCES planner/trajectory_file_test.cpp LIBS sfrida::planner LABELS trajectory)
-sfrida_add_test(painting_routine_test SOURCES sim/painting_routine_test.cpp LIBS sfrida::sim TIMEOUT 300 LABELS trajectory)
+sfrida_add_test(planner_core_test SOURCES planner/core/color_test.cpp planner/stroke/stroke_test.cpp planner/stroke/files_test.cpp LIBS sfrida::stroke)
+sfrida_add_test(planner_render_test SOURCES planner/stroke/render_test.cpp planner/stroke/render_gradient_test.cpp LIBS sfrida::stroke)
+sfrida_add_test(planner_palette_test SOURCES planner/stroke/palette_test.cpp LIBS sfrida::stroke)
+sfrida_add_test(planner_image_losses_test SOURCES planner/objective/image_losses_test.cpp LIBS sfrida::objective)
+sfrida_add_test(planner_optimize_test SOURCES planner/optimize/optimize_test.cpp LIBS sfrida::optimize)
+sfrida_add_test(guidance_terms_test SOURCES planner/guidance/guidance_terms_test.cpp LIBS sfrida::guidance)
+sfrida_add_test(guidance_audio_test SOURCES planner/guidance/guidance_audio_test.cpp LIBS sfrida::guidance)
+sfrida_add_test(guidance_speech_test SOURCES planner/guidance/guidance_speech_test.cpp LIBS sfrida::guidance)
+sfrida_add_test(guidance_planning_test SOURCES planner/guidance/guidance_planning_test.cpp LIBS sfrida::guidance sfrida::optimize)
 
-# sim
-sfrida_add_test(sim_runtime_test SOURCES sim/mujoco_runtime_test.cpp LIBS sfrida::sim)
-# robot
-sfrida_add_test(robot_test SOURCES sim/kinematics_test.cpp sim/ik_test.cpp sim/reach_test.cpp LIBS sfrida::sim)
-sfrida_add_test(cli_kin_test SOURCES apps/kin_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::planner)
-# twin
-sfrida_add_test(twin_paint_test SOURCES sim/twin_paint_test.cpp LIBS sfrida::sim mujoco::mujoco LABELS twin)
-sfrida_add_test(execute_cli_test SOURCES apps/execute_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::planner nlohmann_json::nlohmann_json LABELS twin)
-sfrida_add_test(paint_cli_test SOURCES apps/paint_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::planner nlohmann_json::nlohmann_json LABELS twin TIMEOUT 900)
-# calibrate
-sfrida_add_test(calibration_registration_test SOURCES sim/calibration_registration_test.cpp LIBS sfrida::sim)
-sfrida_add_test(calibration_fit_test SOURCES sim/calibration_fit_test.cpp LIBS sfrida::sim)
-sfrida_add_test(calibration_twin_test SOURCES sim/calibration_twin_test.cpp LIBS sfrida::sim LABELS calibration twin)
-sfrida_add_test(calibrate_cli_test SOURCES apps/calibrate_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::planner)
+# sim: otg (a leaf: the suite links nothing else of ours)
+sfrida_add_test(otg_random_test SOURCES sim/otg/otg_random_test.cpp LIBS sfrida::otg TIMEOUT 300 LABELS trajectory)
+sfrida_add_test(otg_test SOURCES sim/otg/otg_test.cpp LIBS sfrida::otg TIMEOUT 300 LABELS trajectory)
+# sim: robot, motion
+sfrida_add_test(robot_test SOURCES sim/robot/kinematics_test.cpp sim/robot/ik_test.cpp sim/robot/reach_test.cpp LIBS sfrida::robot sfrida::render)
+sfrida_add_test(trajectory_file_test SOURCES sim/motion/trajectory_file_test.cpp LIBS sfrida::motion LABELS trajectory)
+sfrida_add_test(painting_routine_test SOURCES sim/motion/painting_routine_test.cpp LIBS sfrida::motion TIMEOUT 300 LABELS trajectory)
+# sim: render, capture, twin, calibration
+sfrida_add_test(sim_runtime_test SOURCES sim/render/mujoco_runtime_test.cpp LIBS sfrida::render)
+sfrida_add_test(calibration_registration_test SOURCES sim/capture/calibration_registration_test.cpp LIBS sfrida::capture)
+sfrida_add_test(twin_paint_test SOURCES sim/twin/twin_paint_test.cpp LIBS sfrida::twin LABELS twin)
+sfrida_add_test(calibration_fit_test SOURCES sim/calibration/calibration_fit_test.cpp LIBS sfrida::calibration)
+sfrida_add_test(calibration_twin_test SOURCES sim/calibration/calibration_twin_test.cpp LIBS sfrida::calibration LABELS calibration twin)
 
-# apps (the CLI end to end)
-sfrida_add_test(cli_bad_input_test SOURCES apps/bad_input_test.cpp apps/cli_test_util.cpp LIBS sfrida::planner)
-# cli
-sfrida_add_test(plan_cli_test SOURCES apps/plan_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::planner)
-sfrida_add_test(plan_e2e_test SOURCES apps/plan_e2e_test.cpp apps/cli_test_util.cpp LIBS sfrida::planner)
+# apps: the sfrida program end to end (cli_test_util runs it and reads its files)
+sfrida_add_test(encode_cli_test SOURCES apps/encode_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::core)
+sfrida_add_test(otg_cli_test SOURCES apps/otg_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::motion LABELS trajectory)
+sfrida_add_test(cli_kin_test SOURCES apps/kin_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::stroke)
+sfrida_add_test(execute_cli_test SOURCES apps/execute_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::core LABELS twin)
+sfrida_add_test(paint_cli_test SOURCES apps/paint_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::core LABELS twin TIMEOUT 900)
+sfrida_add_test(calibrate_cli_test SOURCES apps/calibrate_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::stroke)
+sfrida_add_test(cli_bad_input_test SOURCES apps/bad_input_test.cpp apps/cli_test_util.cpp LIBS sfrida::core)
+sfrida_add_test(plan_cli_test SOURCES apps/plan_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::core)
+sfrida_add_test(plan_e2e_test SOURCES apps/plan_e2e_test.cpp apps/cli_test_util.cpp LIBS sfrida::core)
 
 if(SFRIDA_BUILD_BENCH)
   add_subdirectory(bench)

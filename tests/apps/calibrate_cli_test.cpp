@@ -17,8 +17,8 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/cli_test_util.hpp"
-#include "sfrida/planner/brush_model.hpp"
-#include "sfrida/planner/json_io.hpp"
+#include "sfrida/stroke/brush_model.hpp"
+#include "sfrida/core/json_io.hpp"
 
 extern char** environ;
 

@@ -103,7 +103,7 @@ TEST(ExecuteCli, UnreachableStrokeExitsTwo) {
   const fs::path models = fresh_dir("far_models");
   fs::copy(source_path("models/xarm7.urdf"), models / "xarm7.urdf");
   fs::copy(source_path("models/brushes"), models / "brushes", fs::copy_options::recursive);
-  std::string scene = slurp(source_path("tests/sim/testdata/far_scene.json"));
+  std::string scene = slurp(source_path("tests/sim/robot/testdata/far_scene.json"));
   write_text(models / "scene.json", scene);
   const fs::path plan = plan_file("unreachable");
   const fs::path out = plan.parent_path() / "out";

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "apps/cli_test_util.hpp"
-#include "sfrida/planner/plan.hpp"
+#include "sfrida/stroke/plan.hpp"
 
 namespace sfrida::test {
 namespace {

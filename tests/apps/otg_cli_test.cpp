@@ -6,9 +6,9 @@
 #include <sstream>
 
 #include "apps/cli_test_util.hpp"
-#include "sfrida/planner/otg.hpp"
-#include "sfrida/planner/plan.hpp"
-#include "sfrida/planner/trajectory_file.hpp"
+#include "sfrida/otg/otg.hpp"
+#include "sfrida/stroke/plan.hpp"
+#include "sfrida/motion/trajectory_file.hpp"
 
 namespace sfrida::test {
 namespace {

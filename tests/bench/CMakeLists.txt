@@ -8,13 +8,13 @@ function(sfrida_add_bench name)
 endfunction()
 
 # render
-sfrida_add_bench(render_bench SOURCES render_bench.cpp LIBS sfrida::planner)
+sfrida_add_bench(render_bench SOURCES render_bench.cpp LIBS sfrida::objective)
 # robot
-sfrida_add_bench(robot_bench SOURCES robot_bench.cpp LIBS sfrida::sim)
+sfrida_add_bench(robot_bench SOURCES robot_bench.cpp LIBS sfrida::robot)
 # otg
-sfrida_add_bench(otg_bench SOURCES otg_bench.cpp LIBS sfrida::planner)
-sfrida_add_bench(painting_routine_bench SOURCES painting_routine_bench.cpp LIBS sfrida::sim)
+sfrida_add_bench(otg_bench SOURCES otg_bench.cpp LIBS sfrida::otg)
+sfrida_add_bench(painting_routine_bench SOURCES painting_routine_bench.cpp LIBS sfrida::motion)
 # guidance
-sfrida_add_bench(guidance_bench SOURCES guidance_bench.cpp LIBS sfrida::planner)
+sfrida_add_bench(guidance_bench SOURCES guidance_bench.cpp LIBS sfrida::guidance sfrida::optimize)
 # twin
-sfrida_add_bench(twin_bench SOURCES twin_bench.cpp LIBS sfrida::sim)
+sfrida_add_bench(twin_bench SOURCES twin_bench.cpp LIBS sfrida::twin)

@@ -5,15 +5,15 @@
 
 #include <random>
 
-#include "sfrida/planner/audio_clip.hpp"
-#include "sfrida/planner/audio_features.hpp"
-#include "sfrida/planner/emotion_model.hpp"
-#include "sfrida/planner/guidance_terms.hpp"
-#include "sfrida/planner/image_losses.hpp"
-#include "sfrida/planner/render.hpp"
-#include "sfrida/planner/sketch_term.hpp"
-#include "sfrida/planner/sound_encoder.hpp"
-#include "sfrida/planner/style_term.hpp"
+#include "sfrida/guidance/audio_clip.hpp"
+#include "sfrida/guidance/audio_features.hpp"
+#include "sfrida/guidance/emotion_model.hpp"
+#include "sfrida/guidance/guidance_terms.hpp"
+#include "sfrida/objective/image_losses.hpp"
+#include "sfrida/stroke/render.hpp"
+#include "sfrida/guidance/sketch_term.hpp"
+#include "sfrida/guidance/sound_encoder.hpp"
+#include "sfrida/guidance/style_term.hpp"
 
 namespace sfrida {
 namespace {

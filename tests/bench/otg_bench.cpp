@@ -4,8 +4,8 @@
 
 #include <vector>
 
-#include "planner/otg_random_cases.hpp"
-#include "sfrida/planner/otg.hpp"
+#include "sim/otg/otg_random_cases.hpp"
+#include "sfrida/otg/otg.hpp"
 
 namespace {
 

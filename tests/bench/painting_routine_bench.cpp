@@ -5,10 +5,10 @@
 #include <filesystem>
 #include <random>
 
-#include "sfrida/sim/brush_spec.hpp"
-#include "sfrida/sim/painting_routine.hpp"
-#include "sfrida/sim/robot_model.hpp"
-#include "sfrida/sim/scene_layout.hpp"
+#include "sfrida/robot/brush_spec.hpp"
+#include "sfrida/motion/painting_routine.hpp"
+#include "sfrida/robot/robot_model.hpp"
+#include "sfrida/robot/scene_layout.hpp"
 
 namespace {
 

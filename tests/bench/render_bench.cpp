@@ -7,8 +7,8 @@
 #include <random>
 #include <vector>
 
-#include "sfrida/planner/image_losses.hpp"
-#include "sfrida/planner/render.hpp"
+#include "sfrida/objective/image_losses.hpp"
+#include "sfrida/stroke/render.hpp"
 
 namespace sfrida {
 namespace {

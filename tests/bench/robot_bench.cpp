@@ -6,11 +6,11 @@
 #include <random>
 #include <vector>
 
-#include "sfrida/sim/brush_spec.hpp"
-#include "sfrida/sim/ik.hpp"
-#include "sfrida/sim/kinematics.hpp"
-#include "sfrida/sim/robot_model.hpp"
-#include "sim/robot_random.hpp"
+#include "sfrida/robot/brush_spec.hpp"
+#include "sfrida/robot/ik.hpp"
+#include "sfrida/robot/kinematics.hpp"
+#include "sfrida/robot/robot_model.hpp"
+#include "sim/robot/robot_random.hpp"
 
 namespace sfrida::sim {
 namespace {

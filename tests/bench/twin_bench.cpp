@@ -6,10 +6,10 @@
 
 #include <chrono>
 
-#include "sfrida/sim/mujoco_runtime.hpp"
-#include "sfrida/sim/painting_routine.hpp"
-#include "sfrida/sim/twin.hpp"
-#include "sfrida/sim/twin_routine.hpp"
+#include "sfrida/render/mujoco_runtime.hpp"
+#include "sfrida/motion/painting_routine.hpp"
+#include "sfrida/twin/twin.hpp"
+#include "sfrida/motion/twin_routine.hpp"
 
 namespace sfrida::sim {
 namespace {

@@ -1,0 +1,203 @@
+// `sfrida calibrate`: Real2Sim2Real calibration of the planner's stroke model
+// for one brush; `sfrida sweep`: calibration over a grid of brush specs, one
+// process per job. Thin: parsing, then the sim library (calibrate.hpp, sweep.hpp).
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "common/cli_common.hpp"
+#include "common/commands.hpp"
+#include "sfrida/core/atomic_file.hpp"
+#include "sfrida/stroke/brush_model.hpp"
+#include "sfrida/core/error.hpp"
+#include "sfrida/stroke/plan.hpp"
+#include "sfrida/robot/brush_spec.hpp"
+#include "sfrida/calibration/calibrate.hpp"
+#include "sfrida/calibration/calibrate_strokes.hpp"
+#include "sfrida/calibration/calibrate_twin.hpp"
+#include "sfrida/robot/robot_model.hpp"
+#include "calibrate/sweep.hpp"
+
+namespace sfrida::app {
+namespace {
+
+namespace fs = std::filesystem;
+using sim::CalibrationGrid;
+
+struct CalibrateCli {
+  std::string brush, out, robot{"xarm7"}, scene, models, set, grid_size{"4x3x4"}, initial_model, painter{"twin"},
+      truth_model, write_set;
+  long long batch{16}, width{512}, iterations{30}, photo_width{1000};
+  double heldout{0.25};
+  std::uint64_t seed{1};
+  bool quiet{false};
+};
+
+[[noreturn]] void bad(const std::string& option, const std::string& value, const std::string& reason) {
+  throw InputError("sfrida calibrate", option + " = " + value, reason);
+}
+
+/// "LxBxZ": how many lengths, bends and depths; the values spread over the default ranges.
+CalibrationGrid grid_from_size(const std::string& text) {
+  int L = 0, B = 0, Z = 0;
+  char x1 = 0, x2 = 0;
+  std::string rest;
+  if (std::sscanf(text.c_str(), "%d%c%d%c%d", &L, &x1, &B, &x2, &Z) != 5 || x1 != 'x' || x2 != 'x' || L < 1 ||
+      L > 8 || B < 1 || B > 5 || Z < 1 || Z > 8)
+    bad("--grid-size", text, "must be LxBxZ with 1..8 lengths, 1..5 bends, 1..8 depths (e.g. 4x3x4)");
+  auto spread = [](int n, double lo, double hi) {
+    std::vector<double> v;
+    for (int i = 0; i < n; ++i) v.push_back(n == 1 ? 0.5 * (lo + hi) : lo + (hi - lo) * i / (n - 1));
+    return v;
+  };
+  CalibrationGrid g;
+  g.lengths = spread(L, 0.015, 0.045);
+  g.bends = B == 1 ? std::vector<double>{0.0} : spread(B, -0.006, 0.006);
+  g.depths = spread(Z, 0.2, 0.95);
+  return g;
+}
+
+void run_calibrate(const CalibrateCli& c) {
+  using namespace sfrida::sim;
+  if (c.batch < 1 || c.batch > 1000) bad("--batch", std::to_string(c.batch), "must be in [1, 1000]");
+  if (c.width < 128 || c.width > 2048) bad("--width", std::to_string(c.width), "must be in [128, 2048]");
+  if (c.iterations < 0 || c.iterations > 500) bad("--iterations", std::to_string(c.iterations), "must be in [0, 500]");
+  if (!(c.heldout > 0.0 && c.heldout < 1.0)) bad("--heldout", format_number(c.heldout), "must be in (0, 1)");
+  if (c.photo_width < 200 || c.photo_width > 4000)
+    bad("--photo-width", std::to_string(c.photo_width), "must be in [200, 4000]");
+  const fs::path models = c.models.empty() ? find_models_dir() : fs::path(c.models);
+
+  Plan plan;
+  if (!c.set.empty()) {
+    plan = read_plan(c.set);
+  } else {
+    plan = make_calibration_plan(grid_from_size(c.grid_size));
+  }
+  if (!c.write_set.empty()) {
+    write_plan(c.write_set, plan);
+    return;
+  }
+  if (c.brush.empty()) bad("--brush", "", "is required");
+  if (c.out.empty()) bad("--out", "", "is required");
+  const BrushSpec spec = read_brush_spec(c.brush);
+  plan.brush = spec.name;
+  BrushModel initial;
+  if (!c.initial_model.empty()) initial = read_brush_model(c.initial_model);
+  else if (fs::exists(models / "brush_model.json")) initial = read_brush_model(models / "brush_model.json");
+  initial.brush = spec.name;
+  initial.calibration.reset();
+
+  std::unique_ptr<CanvasPainter> painter;
+  if (c.painter == "twin") {
+    TwinPainterOptions o;
+    o.robot = c.robot;
+    o.models_dir = models;
+    o.photo_width = static_cast<int>(c.photo_width);
+    painter = std::make_unique<TwinPainter>(c.brush, plan, o);
+  } else if (c.painter == "model") {
+    if (c.truth_model.empty()) bad("--truth-model", "", "is required with --painter model");
+    BrushModel truth = read_brush_model(c.truth_model);
+    PinholeCamera cam;  // slightly off-centre and tilted, as a real camera
+    cam.centre_C = {0.15, 0.085, 0.36};
+    cam.width = static_cast<int>(c.photo_width);
+    cam.height = static_cast<int>(c.photo_width * 4 / 5);
+    cam.focal_px = 0.9 * c.photo_width;
+    painter = std::make_unique<ModelPainter>(plan.canvas, truth, cam, 1016, 0.01, c.seed);
+  } else {
+    bad("--painter", c.painter, "must be twin or model");
+  }
+  ensure_output_dir(c.out);
+
+  CalibrationOptions opt;
+  opt.width_px = static_cast<int>(c.width);
+  opt.batch_size = static_cast<int>(c.batch);
+  opt.fit.max_iterations = static_cast<int>(c.iterations);
+  opt.fit.heldout_fraction = c.heldout;
+  opt.fit.seed = c.seed;
+  opt.failed_photo = fs::path(c.out) / "unregistered_photo.png";
+  ProgressBar paint_bar("paint", static_cast<long>(plan.strokes.size()), progress_wanted(c.quiet));
+  const CalibrationRun run = run_calibration(*painter, plan, initial, opt, [&](const std::string& stage, int done, int) {
+    if (stage == "paint") paint_bar.update(done);
+    else paint_bar.finish();
+  });
+  write_calibration_outputs(c.out, run);
+  if (!c.quiet)
+    std::printf("held-out mean IoU %.3f -> %.3f, SSIM %.3f -> %.3f (%zu fitted, %zu held out); %s/brush_model.json\n",
+                run.fit.mean_iou_before, run.fit.mean_iou_after, run.fit.mean_ssim_before, run.fit.mean_ssim_after,
+                run.fit.fit.size(), run.fit.heldout.size(), c.out.c_str());
+}
+
+struct SweepCli {
+  std::string grid, out;
+  long long jobs{1};
+  bool quiet{false};
+};
+
+void run_sweep_command(const SweepCli& c) {
+  using namespace sfrida::sim;
+  if (c.jobs < 1 || c.jobs > 64) throw InputError("sfrida sweep", "--jobs = " + std::to_string(c.jobs), "must be in [1, 64]");
+  const SweepGrid grid = read_sweep_grid(c.grid);
+  SweepOptions opt;
+  opt.jobs = static_cast<int>(c.jobs);
+  const auto results = run_sweep(grid, c.out, opt, [&](const SweepJobResult& r, bool started) {
+    if (c.quiet) return;
+    if (started) std::fprintf(stderr, "%s: started\n", r.job.name.c_str());
+    else if (r.status == JobStatus::failed)
+      std::fprintf(stderr, "%s: failed (exit %d): %s\n", r.job.name.c_str(), r.exit_code, r.error.c_str());
+    else std::fprintf(stderr, "%s: %s (%.1f s)\n", r.job.name.c_str(), to_word(r.status), r.seconds);
+  });
+  int failed = 0;
+  for (const auto& r : results) failed += r.status == JobStatus::failed ? 1 : 0;
+  if (!c.quiet)
+    std::printf("%zu jobs, %d failed; %s/sweep.csv\n", results.size(), failed, c.out.c_str());
+  if (failed > 0) throw RuntimeFailure(std::to_string(failed) + " of " + std::to_string(results.size()) +
+                                       " sweep jobs failed (see sweep.csv and the jobs' log.txt)");
+}
+
+}  // namespace
+
+void add_calibrate_command(CLI::App& app) {
+  auto cal = std::make_shared<CalibrateCli>();
+  auto* cmd = app.add_subcommand(
+      "calibrate",
+      "Real2Sim2Real: paint the calibration stroke set on the twin, photograph and register the canvas,\n"
+      "cut the strokes out, fit the stroke model (brush_model.json) and score it on held-out strokes.\n"
+      "Writes DIR/brush_model.json, report.json, plan.json, photos/, width_vs_depth.png, heldout_error.png.");
+  cmd->add_option("--brush", cal->brush, "brush spec (models/brushes/NAME.json)");
+  cmd->add_option("--out", cal->out, "output folder");
+  cmd->add_option("--robot", cal->robot, "xarm7 or xarm6")->capture_default_str();
+  cmd->add_option("--models", cal->models, "models folder with scene.json (default: found from the program)");
+  cmd->add_option("--set", cal->set, "calibration stroke set (a plan file, e.g. assets/calibration/grid48.json)");
+  cmd->add_option("--grid-size", cal->grid_size, "generated set when no --set: lengths x bends x depths")
+      ->capture_default_str();
+  cmd->add_option("--batch", cal->batch, "strokes painted between two photos")->capture_default_str();
+  cmd->add_option("--width", cal->width, "raster width of registration and fit [px]")->capture_default_str();
+  cmd->add_option("--photo-width", cal->photo_width, "top camera photo width [px]")->capture_default_str();
+  cmd->add_option("--iterations", cal->iterations, "Levenberg-Marquardt iterations")->capture_default_str();
+  cmd->add_option("--heldout", cal->heldout, "share of strokes held out of the fit")->capture_default_str();
+  cmd->add_option("--seed", cal->seed, "picks the held-out strokes")->capture_default_str();
+  cmd->add_option("--initial-model", cal->initial_model, "model before the fit (default: models/brush_model.json)");
+  cmd->add_option("--painter", cal->painter, "twin (MuJoCo) or model (renderer with --truth-model, a dry run)")
+      ->capture_default_str();
+  cmd->add_option("--truth-model", cal->truth_model, "brush_model.json the model painter paints with");
+  cmd->add_option("--write-set", cal->write_set, "write the calibration stroke set to this plan file and exit");
+  cmd->add_flag("--quiet", cal->quiet, "no progress or summary");
+  cmd->callback([cal] { run_calibrate(*cal); });
+
+  auto sw = std::make_shared<SweepCli>();
+  auto* scmd = app.add_subcommand(
+      "sweep",
+      "Calibration over a grid of brush specs (sfrida.sweep file): one `sfrida calibrate` process per job in\n"
+      "DIR/job_NNN/; failed jobs are reported and do not stop the others; a rerun skips finished jobs.\n"
+      "Writes DIR/sweep.csv (one row per job), sweep.json and sweep_iou.png. Exit 1 when a job failed.");
+  scmd->add_option("--grid", sw->grid, "sweep grid file")->required();
+  scmd->add_option("--out", sw->out, "output folder")->required();
+  scmd->add_option("--jobs", sw->jobs, "jobs run at once")->capture_default_str();
+  scmd->add_flag("--quiet", sw->quiet, "no progress");
+  scmd->callback([sw] { run_sweep_command(*sw); });
+}
+
+}  // namespace sfrida::app

@@ -1,0 +1,273 @@
+// sfrida kin fk|ik|reach: forward and inverse kinematics of the arm on CSV
+// files, and the reachability check of a plan. Thin: parsing and printing only.
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "common/commands.hpp"
+#include "sfrida/core/atomic_file.hpp"
+#include "sfrida/core/error.hpp"
+#include "sfrida/stroke/plan.hpp"
+#include "sfrida/robot/brush_spec.hpp"
+#include "sfrida/robot/ik.hpp"
+#include "sfrida/robot/kinematics.hpp"
+#include "sfrida/robot/reachability.hpp"
+#include "sfrida/robot/robot_model.hpp"
+#include "sfrida/robot/scene_layout.hpp"
+
+namespace sfrida::app {
+namespace {
+
+using sim::JointVector;
+
+struct KinOptions {
+  std::string robot{"xarm7"};
+  std::string urdf;    // overrides models/<robot>.urdf
+  std::string models;  // overrides the models folder
+  std::string in, out;
+  std::string seed_joints;
+  int restarts{20};
+  std::string plan, brush, scene;
+};
+
+std::filesystem::path models_dir(const KinOptions& o) {
+  return o.models.empty() ? sim::find_models_dir() : std::filesystem::path(o.models);
+}
+
+sim::RobotModel load_robot(const KinOptions& o) {
+  const auto urdf = o.urdf.empty() ? sim::robot_urdf_path(models_dir(o), o.robot) : std::filesystem::path(o.urdf);
+  return sim::load_robot_model(urdf);
+}
+
+std::string trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  return std::string(s);
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cell;
+  std::istringstream ss(line);
+  while (std::getline(ss, cell, ',')) out.push_back(trim(cell));
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+/// A numeric CSV file with a fixed header; every error names the file and the line.
+struct CsvTable {
+  std::vector<std::vector<double>> rows;
+  std::vector<int> line_numbers;
+};
+
+CsvTable read_csv(const std::string& file, const std::vector<std::string>& header) {
+  const std::string text = read_file(file);
+  std::istringstream in(text);
+  std::string line;
+  int number = 0;
+  std::string expected;
+  for (std::size_t i = 0; i < header.size(); ++i) expected += (i ? "," : "") + header[i];
+  if (!std::getline(in, line)) throw InputError(file, "line 1", "empty file; expected the header " + expected);
+  ++number;
+  const auto head = split(trim(line));
+  if (head != header) {
+    throw InputError(file, "line 1",
+                     "header has " + std::to_string(head.size()) + " columns '" + trim(line) + "'; expected " +
+                         std::to_string(header.size()) + ": " + expected);
+  }
+  CsvTable t;
+  while (std::getline(in, line)) {
+    ++number;
+    const std::string body = trim(line);
+    const std::string where = "line " + std::to_string(number);
+    if (body.empty()) {
+      if (in.peek() == std::char_traits<char>::eof()) break;  // a final empty line is fine
+      throw InputError(file, where, "empty row");
+    }
+    const auto cells = split(body);
+    if (cells.size() != header.size())
+      throw InputError(file, where,
+                       "has " + std::to_string(cells.size()) + " values, expected " + std::to_string(header.size()) +
+                           " (" + expected + ")");
+    std::vector<double> row(cells.size());
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      const std::string& s = cells[c];
+      double v = 0.0;
+      const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+      if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size())
+        throw InputError(file, where + ": " + header[c] + " = '" + s + "'", "not a number");
+      if (!std::isfinite(v)) throw InputError(file, where + ": " + header[c] + " = " + s, "not a finite number");
+      row[c] = v;
+    }
+    t.rows.push_back(std::move(row));
+    t.line_numbers.push_back(number);
+  }
+  if (t.rows.empty()) throw InputError(file, "", "no data rows after the header");
+  return t;
+}
+
+std::string num(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+std::vector<std::string> joint_header(const sim::RobotModel& robot) {
+  std::vector<std::string> h;
+  for (int i = 0; i < robot.dof(); ++i) h.push_back("q" + std::to_string(i + 1));
+  return h;
+}
+
+void check_limits(const sim::RobotModel& robot, const JointVector& q, const std::string& file, int line) {
+  for (int i = 0; i < robot.dof(); ++i) {
+    const auto& j = robot.joints[static_cast<std::size_t>(i)];
+    if (q[i] < j.lower || q[i] > j.upper)
+      throw InputError(file, "line " + std::to_string(line) + ": q" + std::to_string(i + 1) + " = " + num(q[i]),
+                       "outside the limits [" + num(j.lower) + ", " + num(j.upper) + "] rad of " + j.name);
+  }
+}
+
+void run_fk(const KinOptions& o) {
+  const sim::RobotModel robot = load_robot(o);
+  const auto table = read_csv(o.in, joint_header(robot));
+  sim::KinematicsData data(robot);
+  std::string out = "x,y,z,qw,qx,qy,qz\n";
+  for (std::size_t r = 0; r < table.rows.size(); ++r) {
+    JointVector q(robot.dof());
+    for (int i = 0; i < robot.dof(); ++i) q[i] = table.rows[r][static_cast<std::size_t>(i)];
+    check_limits(robot, q, o.in, table.line_numbers[r]);
+    sim::forward_kinematics(robot, data, q);
+    const Eigen::Vector3d p = data.X_WF.translation();
+    const Eigen::Quaterniond qu = sim::canonical_quaternion(data.X_WF.linear());
+    out += num(p.x()) + "," + num(p.y()) + "," + num(p.z()) + "," + num(qu.w()) + "," + num(qu.x()) + "," +
+           num(qu.y()) + "," + num(qu.z()) + "\n";
+  }
+  write_file_atomic(o.out, out);
+}
+
+JointVector parse_seed(const KinOptions& o, const sim::RobotModel& robot) {
+  JointVector q(robot.dof());
+  if (o.seed_joints.empty()) {
+    const auto scene = sim::read_scene_layout(o.scene.empty() ? models_dir(o) / "scene.json" : std::filesystem::path(o.scene));
+    const auto& home = scene.home_of(robot.name);
+    if (static_cast<int>(home.size()) != robot.dof())
+      throw InputError("scene", "home." + robot.name, "has " + std::to_string(home.size()) + " joints, expected " +
+                                                         std::to_string(robot.dof()));
+    for (int i = 0; i < robot.dof(); ++i) q[i] = home[static_cast<std::size_t>(i)];
+    return q;
+  }
+  const auto cells = split(o.seed_joints);
+  if (static_cast<int>(cells.size()) != robot.dof())
+    throw InputError("", "--seed-joints = " + o.seed_joints,
+                     "has " + std::to_string(cells.size()) + " values, expected " + std::to_string(robot.dof()));
+  for (int i = 0; i < robot.dof(); ++i) {
+    const std::string& s = cells[static_cast<std::size_t>(i)];
+    double v = 0.0;
+    const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size() || !std::isfinite(v))
+      throw InputError("", "--seed-joints = " + o.seed_joints, "value " + std::to_string(i + 1) + " is not a finite number");
+    q[i] = v;
+  }
+  if (!sim::within_limits(robot, q))
+    throw InputError("", "--seed-joints = " + o.seed_joints, "outside the joint limits of " + robot.name);
+  return q;
+}
+
+void run_ik(const KinOptions& o) {
+  sim::RobotModel robot = load_robot(o);
+  robot.X_FT.setIdentity();  // the poses are flange poses, as `kin fk` writes them
+  const auto table = read_csv(o.in, {"x", "y", "z", "qw", "qx", "qy", "qz"});
+  const JointVector seed = parse_seed(o, robot);
+  sim::IkOptions opt;
+  opt.restarts = o.restarts;
+  sim::IkSolver ik(robot, opt);
+  ik.set_rest(seed);
+  std::string out;
+  for (const auto& h : joint_header(robot)) out += h + ",";
+  out += "status\n";
+  JointVector path_seed = seed;
+  int failed = 0;
+  for (std::size_t r = 0; r < table.rows.size(); ++r) {
+    const auto& v = table.rows[r];
+    Eigen::Quaterniond qu(v[3], v[4], v[5], v[6]);
+    const double norm = qu.norm();
+    if (std::abs(norm - 1.0) > 1e-6)
+      throw InputError(o.in, "line " + std::to_string(table.line_numbers[r]),
+                       "quaternion (qw, qx, qy, qz) has norm " + num(norm) + ", must be 1 (within 1e-6)");
+    qu.normalize();
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = qu.toRotationMatrix();
+    X.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
+    // Rows are solved as a path: each from the previous solution.
+    const sim::IkResult res = ik.solve(X, path_seed);
+    if (res.ok()) path_seed = res.q;
+    else ++failed;
+    for (int i = 0; i < robot.dof(); ++i) out += num(res.q[i]) + ",";
+    out += res.ok() ? "ok\n" : "not_converged\n";
+  }
+  write_file_atomic(o.out, out);
+  if (failed > 0) std::cerr << "sfrida: kin ik: " << failed << " of " << table.rows.size() << " poses did not converge\n";
+}
+
+void run_reach(const KinOptions& o) {
+  const Plan plan = read_plan(o.plan);
+  sim::RobotModel robot = load_robot(o);
+  const auto dir = models_dir(o);
+  const sim::BrushSpec brush = sim::load_brush(dir, o.brush.empty() ? plan.brush : o.brush);
+  sim::attach_brush(robot, brush);
+  const auto scene = sim::read_scene_layout(o.scene.empty() ? dir / "scene.json" : std::filesystem::path(o.scene));
+  const auto rep = sim::require_plan_reachable(plan, o.plan, robot, brush, scene);
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "reachable: %d strokes, %d brush points, robot %s, brush %s; min manipulability %.4g, min joint-limit "
+                "margin %.3f rad\n",
+                rep.strokes_checked, rep.points_checked, robot.name.c_str(), brush.name.c_str(),
+                rep.min_manipulability, rep.min_limit_margin);
+  std::cout << buf;
+}
+
+void add_common(CLI::App* c, KinOptions& o) {
+  c->add_option("--robot", o.robot, "xarm7 or xarm6")->capture_default_str();
+  c->add_option("--urdf", o.urdf, "URDF file (default: models/<robot>.urdf)");
+  c->add_option("--models", o.models, "models folder (default: found next to the program, or $SFRIDA_MODELS_DIR)");
+}
+
+}  // namespace
+
+void add_kin_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("kin", "Robot kinematics: forward, inverse, reachability of a plan");
+  cmd->require_subcommand(1);
+  auto o = std::make_shared<KinOptions>();
+
+  auto* fk = cmd->add_subcommand("fk", "Flange poses of joint configurations (CSV q1..qN -> x,y,z,qw,qx,qy,qz)");
+  add_common(fk, *o);
+  fk->add_option("--joints-file", o->in, "CSV with header q1,...,qN, one configuration a row [rad]")->required();
+  fk->add_option("--out", o->out, "CSV x,y,z,qw,qx,qy,qz: flange pose in the base frame [m], qw >= 0")->required();
+  fk->callback([o] { run_fk(*o); });
+
+  auto* ik = cmd->add_subcommand("ik", "Joint configurations of flange poses (CSV x,y,z,qw,qx,qy,qz -> q1..qN,status)");
+  add_common(ik, *o);
+  ik->add_option("--poses-file", o->in, "CSV with header x,y,z,qw,qx,qy,qz (flange poses in the base frame)")->required();
+  ik->add_option("--out", o->out, "CSV q1,...,qN,status (status ok or not_converged)")->required();
+  ik->add_option("--seed-joints", o->seed_joints,
+                 "comma-separated seed of the first row [rad] (default: the scene's home); later rows start from the "
+                 "previous solution");
+  ik->add_option("--restarts", o->restarts, "random restarts for a pose the seed misses")->capture_default_str()
+      ->check(CLI::Range(0, 1000));
+  ik->add_option("--scene", o->scene, "scene layout for the home seed (default: models/scene.json)");
+  ik->callback([o] { run_ik(*o); });
+
+  auto* reach = cmd->add_subcommand("reach", "Check that every stroke of a plan is reachable with the brush normal to the canvas");
+  add_common(reach, *o);
+  reach->add_option("--plan", o->plan, "plan.json")->required();
+  reach->add_option("--brush", o->brush, "brush spec name (default: the plan's brush)");
+  reach->add_option("--scene", o->scene, "scene layout (default: models/scene.json)");
+  reach->callback([o] { run_reach(*o); });
+}
+
+}  // namespace sfrida::app

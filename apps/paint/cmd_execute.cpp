@@ -1,0 +1,247 @@
+// `sfrida execute`: runs a plan on the MuJoCo twin and leaves a run folder
+// (painted.png, canvas.png, video.mp4, scene.xml, report.json, log.txt,
+// checkpoint/). `sfrida paint`: the planner of `sfrida plan` (same options,
+// same code, in this process), then the execution, optionally in batches
+// with re-planning on the photographed canvas, then planned vs painted.
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "common/cli_common.hpp"
+#include "common/commands.hpp"
+#include "plan/plan_setup.hpp"
+#include "paint/twin_run.hpp"
+#include "sfrida/core/atomic_file.hpp"
+#include "sfrida/core/color_difference.hpp"
+#include "sfrida/core/error.hpp"
+#include "sfrida/objective/image_losses.hpp"
+#include "sfrida/stroke/plan.hpp"
+#include "sfrida/stroke/render.hpp"
+#include "sfrida/calibration/batch_painting.hpp"
+#include "sfrida/calibration/calibrate_twin.hpp"
+#include "sfrida/motion/twin_routine.hpp"
+
+namespace sfrida::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string describe_run(const Plan& plan, const sim::TwinTrajectory& traj, TwinRun& run, const ExecuteCli& cli) {
+  const sim::Twin& twin = run.twin();
+  return std::to_string(plan.strokes.size()) + " strokes, " + std::to_string(traj.segments.size()) +
+         " segments, robot " + cli.robot + ", brush " + twin.config().brush.name + " (simulated as " +
+         std::to_string(twin.simulated_brush().bristle_count) + " x " +
+         std::to_string(twin.simulated_brush().segments_per_bristle) + ")";
+}
+
+[[noreturn]] void interrupted(const ExecuteCli& cli) {
+  throw RuntimeFailure("interrupted after stroke " + std::to_string(cli.stop_after - 1) +
+                       " (--stop-after); resume with --resume " + cli.out);
+}
+
+// Runs the whole plan as one trajectory (resumable); returns the report.
+nlohmann::json execute_plan(const ExecuteCli& cli, const std::string& command, const Plan& plan,
+                            sim::TwinConfig config, const nlohmann::json& inputs) {
+  // The routine first: an unreachable stroke is an input error, before any output.
+  const sim::TwinTrajectory traj = routine_trajectory(cli, plan, config);
+  TwinRun run(cli, command, std::move(config), static_cast<long>(plan.strokes.size()));
+  const std::size_t first = cli.resume.empty() ? 0 : run.resume(cli.resume, traj.segments.size());
+  run.open_outputs(true);
+  run.note(command + ": " + describe_run(plan, traj, run, cli));
+  if (!run.run(traj, first, 0.0, true)) interrupted(cli);
+  return run.finish(inputs);
+}
+
+void print_summary(const std::string& command, const nlohmann::json& report, const ExecuteCli& cli,
+                   std::size_t strokes) {
+  if (cli.quiet) return;
+  std::cout << command << ": " << strokes << " strokes in "
+            << format_fixed(report["sim_time_s"].get<double>(), 1) << " s of sim time ("
+            << format_fixed(report["wall_time_s"].get<double>(), 1) << " s wall); wrote " << cli.out
+            << "\n";
+}
+
+void run_execute(const ExecuteCli& cli, const std::string& plan_file) {
+  check_execute_options(cli, "execute");
+  const Plan plan = read_plan(plan_file);
+  sim::TwinConfig config = twin_config_for(cli, plan, plan_file);
+  nlohmann::json report = execute_plan(cli, "execute", plan, std::move(config), {{"plan", plan_file}});
+  write_json_atomic(fs::path(cli.out) / "report.json", report);
+  print_summary("execute", report, cli, plan.strokes.size());
+}
+
+struct BatchCli {
+  long long batches{1}, replan_iterations{150};
+};
+
+// The twin run as the painter of FRIDA's batch loop: each batch is its own
+// routine from home to home (the arm leaves the camera's view), the video
+// and the log run on across batches.
+class RunPainter : public sim::CanvasPainter {
+ public:
+  RunPainter(TwinRun& run, const ExecuteCli& cli, const Plan& plan) : run_(run), cli_(cli), plan_(plan) {}
+  void paint(std::span<const Stroke> strokes) override {
+    if (strokes.empty()) return;
+    Plan batch = plan_;
+    batch.strokes.assign(strokes.begin(), strokes.end());
+    const sim::TwinTrajectory traj =
+        routine_trajectory(cli_, batch, run_.twin().config(), static_cast<int>(next_stroke_));
+    run_.note("batch of strokes " + std::to_string(next_stroke_) + ".." +
+              std::to_string(next_stroke_ + strokes.size() - 1) + ": " + describe_run(batch, traj, run_, cli_));
+    if (!run_.run(traj, 0, t0_, false)) interrupted(cli_);
+    t0_ += traj.duration() + traj.dt;
+    next_stroke_ += strokes.size();
+  }
+  Image photograph() override { return sim::to_image(run_.twin().photograph_top()); }
+  std::string describe() const override { return "twin " + cli_.robot; }
+
+ private:
+  TwinRun& run_;
+  const ExecuteCli& cli_;
+  Plan plan_;  // palette and canvas
+  std::size_t next_stroke_{0};
+  double t0_{0.0};
+};
+
+// Executes `plan` in batches, re-planning the rest after each; returns the
+// report and the plan as it was finally painted.
+std::pair<nlohmann::json, Plan> execute_in_batches(const ExecuteCli& cli, const BatchCli& bcli, const Plan& plan,
+                                                   sim::TwinConfig config, const PlanSetup& setup,
+                                                   const nlohmann::json& inputs) {
+  TwinRun run(cli, "paint", std::move(config), static_cast<long>(plan.strokes.size()));
+  run.open_outputs(false);  // a batched run re-plans as it goes: no checkpoints
+  RunPainter painter(run, cli, plan);
+  sim::BatchPaintingOptions options;
+  options.batches = static_cast<int>(bcli.batches);
+  options.replan_iterations = static_cast<int>(bcli.replan_iterations);
+  const sim::BatchPaintingResult res =
+      sim::paint_in_batches(painter, plan, setup.objective, setup.model, setup.options, options,
+                            [&](int done, int total) {
+                              run.note("batch " + std::to_string(done) + " of " + std::to_string(total) + " painted");
+                            });
+  nlohmann::json report = run.finish(inputs);
+  auto batches = nlohmann::json::array();
+  for (std::size_t k = 0; k + 1 < res.batch_starts.size(); ++k) {
+    nlohmann::json b = {{"first_stroke", res.batch_starts[k]}, {"end_stroke", res.batch_starts[k + 1]}};
+    if (k < res.registered.size()) {
+      const std::string name = "batch" + std::to_string(k + 1) + "_registered.png";
+      write_png(fs::path(cli.out) / name, res.registered[k]);
+      b["registered_photo"] = name;
+      b["markers_found"] = res.markers_found[k];
+    }
+    batches.push_back(b);
+  }
+  report["batches"] = {{"count", batches.size()}, {"replan_iterations", bcli.replan_iterations}, {"list", batches}};
+  return {report, res.executed};
+}
+
+nlohmann::json canvas_metrics(const Image& reference, const Image& canvas_at_raster) {
+  double de = 0.0;
+  for (int v = 0; v < reference.height; ++v)
+    for (int u = 0; u < reference.width; ++u) de += ciede2000(reference.pixel(u, v), canvas_at_raster.pixel(u, v));
+  de /= static_cast<double>(reference.width) * reference.height;
+  return {{"ssim", ssim(reference, canvas_at_raster)},
+          {"l1", mean_l1(reference, canvas_at_raster)},
+          {"mean_delta_e2000", de}};
+}
+
+void run_paint(const PlanCli& pcli, const ExecuteCli& cli, const BatchCli& bcli) {
+  // 1. Every option and input, before any output.
+  check_execute_options(cli, "paint");
+  if (bcli.batches < 1 || bcli.batches > 100)
+    throw InputError("sfrida paint", "--batches = " + std::to_string(bcli.batches), "must be in [1, 100]");
+  if (bcli.replan_iterations < 0 || bcli.replan_iterations > 10000)
+    throw InputError("sfrida paint", "--replan-iters = " + std::to_string(bcli.replan_iterations),
+                     "must be in [0, 10000]");
+  if (bcli.batches > 1 && (!cli.resume.empty() || cli.stop_after > 0))
+    throw InputError("sfrida paint", cli.resume.empty() ? "--stop-after" : "--resume",
+                     "works with --batches 1 only (a batched run re-plans as it goes and keeps no checkpoints)");
+  const PlanSetup setup = prepare_plan(pcli, "paint");
+  // The robot, brush and scene files are read now, not after planning; only
+  // the wells wait for the planned palette.
+  Plan unplanned;
+  unplanned.canvas = setup.options.canvas;
+  unplanned.brush = setup.options.brush;
+  sim::TwinConfig config = twin_config_for(cli, unplanned, "sfrida paint");
+  // 2. The plan.
+  const fs::path out = cli.out;
+  ensure_output_dir(out);
+  const PlanResult planned = run_planner(setup, cli.quiet);
+  write_plan_files(out, planned);
+  const nlohmann::json inputs = {{"plan", "plan.json"}};
+  config.well_colors = sim::plan_well_colors(planned.plan, config.layout.palette.wells.size());
+  // 3. The execution.
+  nlohmann::json report;
+  Plan executed = planned.plan;
+  if (bcli.batches == 1) {
+    report = execute_plan(cli, "paint", planned.plan, std::move(config), inputs);
+  } else {
+    std::tie(report, executed) = execute_in_batches(cli, bcli, planned.plan, std::move(config), setup, inputs);
+    write_plan(out / "executed_plan.json", executed);
+    report["outputs"]["executed_plan"] = "executed_plan.json";
+  }
+  report["plan_report"] = plan_report(pcli, setup, planned);
+  // 4. What was painted against what was planned (and the target), at the planner's raster.
+  const Image painted = resize_area(read_image(out / "canvas.png"), planned.planned.width, planned.planned.height);
+  nlohmann::json metrics = {{"planned_vs_canvas", canvas_metrics(planned.planned, painted)}};
+  if (bcli.batches > 1) {
+    const Image replanned = StrokeRenderer(setup.raster, setup.model).render(executed.strokes, setup.background);
+    write_png(out / "executed.png", replanned);
+    report["outputs"]["executed"] = "executed.png";
+    metrics["executed_vs_canvas"] = canvas_metrics(replanned, painted);
+  }
+  if (setup.target) metrics["canvas_vs_target"] = canvas_metrics(*setup.target, painted);
+  report["metrics"] = metrics;
+  report["outputs"]["plan"] = "plan.json";
+  report["outputs"]["planned"] = "planned.png";
+  write_json_atomic(out / "report.json", report);
+  print_summary("paint", report, cli, executed.strokes.size());
+  if (!cli.quiet) {
+    std::cout << "paint: planned vs painted: SSIM "
+              << format_fixed(metrics["planned_vs_canvas"]["ssim"].get<double>(), 3) << ", mean dE2000 "
+              << format_fixed(metrics["planned_vs_canvas"]["mean_delta_e2000"].get<double>(), 2);
+    if (setup.target)
+      std::cout << "; painted vs target: SSIM "
+                << format_fixed(metrics["canvas_vs_target"]["ssim"].get<double>(), 3);
+    std::cout << "\n";
+  }
+}
+
+}  // namespace
+
+void add_execute_command(CLI::App& app) {
+  auto cli = std::make_shared<ExecuteCli>();
+  auto plan_file = std::make_shared<std::string>();
+  auto* cmd = app.add_subcommand(
+      "execute",
+      "Execute a plan on the MuJoCo twin (xArm + compliant brush, contact-driven paint, OSMesa\n"
+      "rendering). Writes DIR/painted.png (top-camera photo), canvas.png (the paint buffer),\n"
+      "video.mp4, scene.xml, report.json, log.txt and checkpoint/.");
+  cmd->add_option("--plan", *plan_file, "plan file (sfrida.plan v1)")->required();
+  cmd->add_option("--out", cli->out, "output folder (created)")->required();
+  add_execute_options(cmd, *cli);
+  cmd->callback([cli, plan_file] { run_execute(*cli, *plan_file); });
+
+  auto ecli = std::make_shared<ExecuteCli>();
+  auto bcli = std::make_shared<BatchCli>();
+  auto* paint = app.add_subcommand(
+      "paint",
+      "Plan and execute: the planner of `sfrida plan` (same options: --target, --strokes, --iters,\n"
+      "--seed, --brush-model, the guidance options such as --audio ...), then the execution on the\n"
+      "twin, then planned.png against the canvas (SSIM, L1, mean CIEDE2000; and the canvas against\n"
+      "--target). --batches B paints in B batches and after each re-plans the remaining strokes on\n"
+      "the registered top-camera photo (FRIDA's loop).\n"
+      "Example: sfrida paint --audio assets/sounds/thunder.wav --out runs/thunder --strokes 30 --iters 100");
+  paint->add_option("--out", ecli->out, "output folder (created)")->required();
+  auto pcli = add_plan_options(paint);
+  add_execute_options(paint, *ecli);
+  paint->add_option("--batches", bcli->batches, "execute in B batches, re-planning the rest after each, 1..100")
+      ->capture_default_str();
+  paint->add_option("--replan-iters", bcli->replan_iterations, "optimisation iterations of each re-plan")
+      ->capture_default_str();
+  paint->callback([pcli, ecli, bcli] { run_paint(*pcli, *ecli, *bcli); });
+}
+
+}  // namespace sfrida::app

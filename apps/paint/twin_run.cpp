@@ -1,0 +1,226 @@
+// The execution shared by `sfrida execute` and `sfrida paint`.
+#include "paint/twin_run.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "sfrida/core/atomic_file.hpp"
+#include "sfrida/core/error.hpp"
+#include "sfrida/core/json_io.hpp"
+#include "sfrida/calibration/calibrate_twin.hpp"
+#include "sfrida/motion/painting_routine.hpp"
+#include "sfrida/robot/robot_model.hpp"
+#include "sfrida/motion/twin_routine.hpp"
+
+namespace sfrida::app {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+void require(bool ok, const std::string& cmd, const std::string& option, const std::string& reason) {
+  if (!ok) throw InputError("sfrida " + cmd, option, reason);
+}
+
+nlohmann::json strokes_json(const sim::TwinStats& s) {
+  auto a = nlohmann::json::array();
+  for (const auto& r : s.strokes)
+    a.push_back({{"stroke", r.stroke},
+                 {"t_start_s", r.t_start},
+                 {"t_end_s", r.t_end},
+                 {"contact_steps", r.contact_steps},
+                 {"max_force_n", r.max_force},
+                 {"deposited_coat_m2", r.deposited},
+                 {"load_before_coat_m2", r.load_before},
+                 {"load_after_coat_m2", r.load_after}});
+  return a;
+}
+
+}  // namespace
+
+void add_execute_options(CLI::App* cmd, ExecuteCli& cli) {
+  cmd->add_option("--robot", cli.robot, "xarm7 or xarm6")->capture_default_str();
+  cmd->add_option("--brush", cli.brush, "brush spec file (sfrida.brush v1); default models/brushes/<plan brush>.json");
+  cmd->add_option("--video-fps", cli.video_fps, "video frame rate")->capture_default_str();
+  cmd->add_option("--video-speed", cli.video_speed, "time-lapse factor: sim seconds per video second")
+      ->capture_default_str();
+  cmd->add_flag("--no-video", cli.no_video, "do not write video.mp4");
+  cmd->add_option("--routine", cli.routine,
+                  "joint trajectory: trajectory (the painting routine of sfrida trajectory) or twin (the twin's own)")
+      ->capture_default_str();
+  cmd->add_option("--resume", cli.resume, "continue the interrupted run whose folder is DIR (its checkpoint/)");
+  cmd->add_option("--checkpoint-every", cli.checkpoint_every, "write checkpoint/ every N strokes (0: never)")
+      ->capture_default_str();
+  cmd->add_option("--stop-after", cli.stop_after, "stop after N strokes, as if interrupted (for tests)");
+  cmd->add_flag("--quiet", cli.quiet, "no progress bar and no summary line");
+}
+
+void check_execute_options(const ExecuteCli& cli, const std::string& command) {
+  require(!cli.out.empty(), command, "--out", "must name an output folder");
+  require(cli.routine == "trajectory" || cli.routine == "twin", command, "--routine = " + cli.routine,
+          "must be trajectory or twin");
+  require(cli.robot == "xarm7" || cli.robot == "xarm6", command, "--robot = " + cli.robot, "must be xarm7 or xarm6");
+  require(std::isfinite(cli.video_fps) && cli.video_fps > 0 && cli.video_fps <= 240, command,
+          "--video-fps = " + format_number(cli.video_fps), "must be in (0, 240]");
+  require(std::isfinite(cli.video_speed) && cli.video_speed > 0 && cli.video_speed <= 1000, command,
+          "--video-speed = " + format_number(cli.video_speed), "must be in (0, 1000]");
+  require(cli.checkpoint_every >= 0 && cli.checkpoint_every <= 100000, command,
+          "--checkpoint-every = " + std::to_string(cli.checkpoint_every), "must be in [0, 100000]");
+  require(cli.stop_after >= 0, command, "--stop-after = " + std::to_string(cli.stop_after), "must be >= 0");
+}
+
+sim::TwinConfig twin_config_for(const ExecuteCli& cli, const Plan& plan, const std::string& plan_file) {
+  sim::TwinConfig config =
+      sim::make_twin_config(sim::find_models_dir(), cli.robot, cli.brush, plan.brush, sim::plan_well_colors(plan, 12));
+  if (!(plan.canvas == config.layout.canvas.size))
+    throw InputError(plan_file, "canvas", "the plan's canvas size differs from the scene's (" +
+                                              format_number(config.layout.canvas.size.width) + " x " +
+                                              format_number(config.layout.canvas.size.height) + " m)");
+  return config;
+}
+
+sim::TwinTrajectory routine_trajectory(const ExecuteCli& cli, const Plan& plan, const sim::TwinConfig& config,
+                                       int first_stroke) {
+  sim::TwinTrajectory traj;
+  if (cli.routine == "twin") {
+    traj = sim::build_routine(plan, config.robot, config.brush, config.layout, config.home);
+  } else {
+    sim::JointVector home(config.robot.dof());
+    for (int j = 0; j < config.robot.dof(); ++j) home[j] = config.home[static_cast<std::size_t>(j)];
+    const sim::PaintingRoutine routine =
+        sim::build_painting_routine(plan, config.robot, config.layout, config.brush, home);
+    traj = sim::sample_for_twin(routine.trajectory, 0.004);
+  }
+  for (auto& seg : traj.segments)
+    if (seg.stroke >= 0) seg.stroke += first_stroke;
+  return traj;
+}
+
+TwinRun::TwinRun(const ExecuteCli& cli, std::string command, sim::TwinConfig config, long total_strokes)
+    : cli_(cli),
+      command_(std::move(command)),
+      out_(cli.out),
+      twin_(std::move(config)),
+      bar_(command_, total_strokes, progress_wanted(cli.quiet)),
+      total_strokes_(total_strokes),
+      start_(Clock::now()) {}
+
+void TwinRun::open_outputs(bool checkpoints) {
+  ensure_output_dir(out_);
+  if (checkpoints && cli_.checkpoint_every > 0) fs::create_directories(out_ / "checkpoint");
+  if (!cli_.no_video)
+    video_ = std::make_unique<sim::VideoWriter>(out_ / "video.mp4", twin_.config().video_width,
+                                                twin_.config().video_height, cli_.video_fps);
+}
+
+TwinRun::~TwinRun() = default;
+
+void TwinRun::note(const std::string& line) {
+  std::ostringstream s;
+  s << "t=" << format_fixed(twin_.stats().sim_time, 3) << "s " << line;
+  log_.push_back(s.str());
+}
+
+std::size_t TwinRun::resume(const std::string& dir, std::size_t segments) {
+  const fs::path cp = fs::path(dir) / "checkpoint" / "state.bin";
+  if (!fs::exists(cp)) throw InputError(cp.string(), "", "no checkpoint to resume from");
+  const std::string extra = twin_.load_checkpoint(cp);
+  const auto j = nlohmann::json::parse(extra, nullptr, false);
+  if (!j.is_object() || !j.contains("next_segment") || !j["next_segment"].is_number_unsigned())
+    throw InputError(cp.string(), "next_segment", "missing in the checkpoint");
+  const auto first = j["next_segment"].get<std::size_t>();
+  if (first > segments) throw InputError(cp.string(), "next_segment", "beyond the plan");
+  note("resumed from " + dir + " at segment " + std::to_string(first));
+  return first;
+}
+
+bool TwinRun::run(const sim::TwinTrajectory& traj, std::size_t first, double t0, bool checkpoints) {
+  sim::TwinCallbacks cb;
+  cb.video_period = video_ ? cli_.video_speed / cli_.video_fps : 0.0;
+  cb.video_frame = [&](const sim::RgbFrame& f) { video_->write(f); };
+  bool stop = false;
+  cb.segment_done = [&](std::size_t si) {
+    const sim::TwinSegment& seg = traj.segments[si];
+    note(std::string(sim::to_word(seg.kind)) + (seg.stroke >= 0 ? " stroke " + std::to_string(seg.stroke) : "") +
+         (seg.well >= 0 ? " well " + std::to_string(seg.well) : "") + " done");
+    if (seg.kind != sim::SegmentKind::stroke) return;
+    const long done = seg.stroke + 1;
+    bar_.update(done, "stroke " + std::to_string(done) + " of " + std::to_string(total_strokes_));
+    if (checkpoints && cli_.checkpoint_every > 0 && done % cli_.checkpoint_every == 0) {
+      twin_.save_checkpoint(out_ / "checkpoint" / "state.bin",
+                            nlohmann::json{{"next_segment", si + 1}, {"strokes_done", done}}.dump());
+      note("checkpoint after stroke " + std::to_string(seg.stroke));
+    }
+    if (cli_.stop_after > 0 && done >= cli_.stop_after) stop = true;
+  };
+  // Segment by segment, so that --stop-after can cut the run at a stroke.
+  for (std::size_t si = first; si < traj.segments.size(); ++si) {
+    const sim::TwinRunResult r = twin_.run(traj, si, si + 1, t0, cb);
+    if (r.status != sim::TwinStatus::ok) {
+      note(std::string("FAILED: ") + r.message);
+      throw RuntimeFailure(r.message);
+    }
+    if (stop && si + 1 < traj.segments.size()) {
+      bar_.finish();
+      video_.reset();  // abandons the partial video
+      return false;
+    }
+  }
+  return true;
+}
+
+nlohmann::json TwinRun::finish(const nlohmann::json& inputs) {
+  bar_.finish();
+  long frames = 0;
+  if (video_) {
+    frames = video_->frames();
+    video_->close();
+  }
+  write_png(out_ / "painted.png", sim::to_image(twin_.photograph_top()));
+  write_png(out_ / "canvas.png", twin_.canvas_image());
+  write_file_atomic(out_ / "scene.xml", twin_.scene_xml());
+  const sim::TwinStats& st = twin_.stats();
+  const double wall = std::chrono::duration<double>(Clock::now() - start_).count();
+  const sim::TwinConfig& cfg = twin_.config();
+  nlohmann::json report = nlohmann::json::object();
+  report["format"] = "sfrida.report";
+  report["version"] = 1;
+  report["command"] = command_;
+  report["sfrida_version"] = SFRIDA_VERSION;
+  report["inputs"] = inputs;
+  report["inputs"]["robot"] = cli_.robot;
+  report["inputs"]["brush"] = cfg.brush.name;
+  report["inputs"]["routine"] = cli_.routine;
+  report["inputs"]["resumed_from"] = cli_.resume;
+  report["twin"] = {{"timestep_s", cfg.scene.timestep},
+                    {"integrator", cfg.scene.integrator},
+                    {"bristles", twin_.simulated_brush().bristle_count},
+                    {"segments_per_bristle", twin_.simulated_brush().segments_per_bristle},
+                    {"texel_size_m", cfg.paint.texel_size},
+                    {"canvas_texels", {twin_.paint().width(), twin_.paint().height()}}};
+  report["sim_time_s"] = st.sim_time;
+  report["wall_time_s"] = wall;
+  report["physics_wall_s"] = st.wall_physics;
+  report["real_time_factor"] = wall > 0 ? st.sim_time / wall : 0.0;
+  report["physics_real_time_factor"] = st.wall_physics > 0 ? st.sim_time / st.wall_physics : 0.0;
+  report["steps"] = st.steps;
+  report["tracking_error_rad"] = {{"max", st.max_tracking_error}, {"rms", st.rms_tracking_error()}};
+  report["contacts"] = {{"canvas", st.canvas_contacts}, {"wells", st.well_contacts}, {"water", st.water_contacts},
+                        {"rag", st.rag_contacts},       {"ferrule_canvas", st.ferrule_contacts},
+                        {"max_per_step", st.max_contacts}};
+  report["paint_on_canvas_coat_m2"] = twin_.paint().total_volume();
+  report["strokes"] = strokes_json(st);
+  report["video"] = {{"written", video_ != nullptr}, {"fps", cli_.video_fps}, {"speed", cli_.video_speed},
+                     {"frames", frames}, {"width", cfg.video_width}, {"height", cfg.video_height}};
+  report["outputs"] = {{"painted", "painted.png"}, {"canvas", "canvas.png"}, {"scene", "scene.xml"},
+                       {"video", video_ ? "video.mp4" : ""}, {"log", "log.txt"}, {"report", "report.json"}};
+  note("done: sim " + format_fixed(st.sim_time, 2) + " s, wall " + format_fixed(wall, 2) +
+       " s");
+  std::string text;
+  for (const auto& l : log_) text += l + "\n";
+  write_file_atomic(out_ / "log.txt", text);
+  return report;
+}
+
+}  // namespace sfrida::app

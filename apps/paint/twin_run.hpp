@@ -1,0 +1,83 @@
+#pragma once
+/// One execution on the MuJoCo twin into a run folder, as `sfrida execute`
+/// and `sfrida paint` share it: the execute options, the twin built for a
+/// plan, trajectories run segment by segment with the overview video, the
+/// log, the progress bar and checkpoints, then painted.png, canvas.png,
+/// scene.xml, log.txt and the execution part of report.json.
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "common/cli_common.hpp"
+#include "sfrida/stroke/plan.hpp"
+#include "sfrida/twin/twin.hpp"
+#include "sfrida/render/video_writer.hpp"
+
+namespace sfrida::app {
+
+/// Option values of the execution (shared by execute and paint).
+struct ExecuteCli {
+  std::string out, robot{"xarm7"}, brush, resume, routine{"trajectory"};
+  double video_fps{30.0}, video_speed{4.0};
+  bool no_video{false}, quiet{false};
+  long long checkpoint_every{10}, stop_after{0};
+};
+
+/// Adds the execute options (all but --plan and --out) to `cmd`.
+void add_execute_options(CLI::App* cmd, ExecuteCli& cli);
+
+/// Checks the option values (InputError naming the option).
+void check_execute_options(const ExecuteCli& cli, const std::string& command);
+
+/// The twin for `plan`: robot, brush spec (--brush or the plan's brush), scene
+/// and the plan's palette in the wells. Throws InputError for a bad file or a
+/// plan whose canvas is not the scene's (`plan_file` names the plan).
+sim::TwinConfig twin_config_for(const ExecuteCli& cli, const Plan& plan, const std::string& plan_file);
+
+/// The painting routine (dip, stroke, clean) for every stroke of `plan`, as a
+/// joint trajectory: the trajectory part's (--routine trajectory, default) or
+/// the twin's own Cartesian one. Stroke indices are numbered from `first_stroke`.
+sim::TwinTrajectory routine_trajectory(const ExecuteCli& cli, const Plan& plan, const sim::TwinConfig& config,
+                                       int first_stroke = 0);
+
+class TwinRun {
+ public:
+  /// Builds the twin (writes nothing yet). `total_strokes` sizes the progress bar.
+  TwinRun(const ExecuteCli& cli, std::string command, sim::TwinConfig config, long total_strokes);
+  ~TwinRun();
+  /// Creates the run folder (and checkpoint/ when `checkpoints`) and starts
+  /// the video: call it once every input has been read and checked.
+  void open_outputs(bool checkpoints);
+
+  sim::Twin& twin() { return twin_; }
+  /// Adds a line to log.txt, stamped with the sim time.
+  void note(const std::string& line);
+  /// Restores --resume DIR's checkpoint; returns the first segment to run.
+  /// Throws InputError naming the checkpoint when it is missing or corrupt.
+  std::size_t resume(const std::string& dir, std::size_t segments);
+  /// Runs segments [first, end) of `traj`, whose time origin is `t0` [s sim].
+  /// Writes a checkpoint every --checkpoint-every strokes when `checkpoints`.
+  /// Returns false when --stop-after cut the run. Throws RuntimeFailure
+  /// naming the stroke when the twin fails.
+  bool run(const sim::TwinTrajectory& traj, std::size_t first, double t0, bool checkpoints);
+  /// Closes the video, writes painted.png, canvas.png, scene.xml, log.txt;
+  /// returns the execution report (not yet written).
+  nlohmann::json finish(const nlohmann::json& inputs);
+
+ private:
+  ExecuteCli cli_;
+  std::string command_;
+  std::filesystem::path out_;
+  sim::Twin twin_;
+  std::unique_ptr<sim::VideoWriter> video_;
+  std::vector<std::string> log_;
+  ProgressBar bar_;
+  long total_strokes_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace sfrida::app

@@ -1,0 +1,142 @@
+// The guidance options of `sfrida plan` and `sfrida paint`: each input given
+// becomes a weighted term of the objective, w_a L_{NS|S} + sum w_i l_i.
+#include "plan/guidance_options.hpp"
+
+#include <cmath>
+#include <iostream>
+
+#include "sfrida/guidance/audio_clip.hpp"
+#include "sfrida/guidance/emotion_model.hpp"
+#include "sfrida/core/error.hpp"
+#include "sfrida/guidance/guidance_terms.hpp"
+#include "sfrida/guidance/sketch_term.hpp"
+#include "sfrida/guidance/sound_encoder.hpp"
+#include "sfrida/guidance/speech_prosody.hpp"
+#include "sfrida/guidance/style_term.hpp"
+#include "sfrida/guidance/transcriber.hpp"
+
+namespace sfrida::app {
+
+struct GuidanceCli {
+  std::string audio, speech, emotion, emotion_weights, text, sketch, style, init, transcriber;
+  std::string asr{"grammar"};
+  double w_audio{1.0}, w_speech{1.0}, w_emotion{1.0}, w_text{1.0}, w_sketch{20.0}, w_style{1.0};
+};
+
+std::shared_ptr<GuidanceCli> add_guidance_options(CLI::App* cmd) {
+  auto cli = std::make_shared<GuidanceCli>();
+  const std::string g = "Guidance";
+  cmd->add_option("--audio", cli->audio, "natural sound (WAV/FLAC/OGG): L_NS = 1 - cos(Image(p), Audio(a))")->group(g);
+  cmd->add_option("--speech", cli->speech, "speech (WAV/FLAC/OGG): L_S = text loss of the transcript + tone emotion loss")
+      ->group(g);
+  cmd->add_option("--emotion", cli->emotion,
+                  "an ArtEmis emotion: amusement, awe, contentment, excitement, anger, disgust, fear, sadness, "
+                  "something_else")
+      ->group(g);
+  cmd->add_option("--emotion-weights", cli->emotion_weights, "nine weights w1,...,w9 >= 0 in the order of --emotion")
+      ->group(g);
+  cmd->add_option("--text", cli->text, "a prompt read with the built-in lexicon (colours, objects, moods)")->group(g);
+  cmd->add_option("--sketch", cli->sketch, "line drawing whose soft edge map the painting should match")->group(g);
+  cmd->add_option("--style", cli->style, "style image: filter-bank Gram matrices and colour statistics")->group(g);
+  cmd->add_option("--init", cli->init, "start from this image (or photographed canvas) instead of a white canvas")
+      ->group(g);
+  cmd->add_option("--transcriber", cli->transcriber,
+                  "external speech-to-text command, run as CMD FILE, that prints the transcript (default: PocketSphinx)")
+      ->group(g);
+  cmd->add_option("--asr", cli->asr, "PocketSphinx search: grammar (the lexicon's words) or open (en-us LM)")
+      ->check(CLI::IsMember({"grammar", "open"}))
+      ->capture_default_str()
+      ->group(g);
+  cmd->add_option("--w-audio", cli->w_audio, "weight of --audio")->capture_default_str()->group(g);
+  cmd->add_option("--w-speech", cli->w_speech, "weight of --speech")->capture_default_str()->group(g);
+  cmd->add_option("--w-emotion", cli->w_emotion, "weight of --emotion / --emotion-weights")->capture_default_str()->group(g);
+  cmd->add_option("--w-text", cli->w_text, "weight of --text")->capture_default_str()->group(g);
+  cmd->add_option("--w-sketch", cli->w_sketch, "weight of --sketch")->capture_default_str()->group(g);
+  cmd->add_option("--w-style", cli->w_style, "weight of --style")->capture_default_str()->group(g);
+  return cli;
+}
+
+bool has_guidance(const GuidanceCli& cli) {
+  return !cli.audio.empty() || !cli.speech.empty() || !cli.emotion.empty() || !cli.emotion_weights.empty() ||
+         !cli.text.empty() || !cli.sketch.empty() || !cli.style.empty();
+}
+
+namespace {
+
+void check_weight(double w, const char* option) {
+  if (!std::isfinite(w) || w < 0.0)
+    throw InputError(option, "", "weight " + format_number(w) + " must be a number >= 0");
+}
+
+}  // namespace
+
+void add_guidance_terms(const GuidanceCli& cli, const CanvasRaster& raster, Objective& objective) {
+  // Check every option before reading any file.
+  const std::pair<double, const char*> weights[] = {{cli.w_audio, "--w-audio"}, {cli.w_speech, "--w-speech"},
+                                                    {cli.w_emotion, "--w-emotion"}, {cli.w_text, "--w-text"},
+                                                    {cli.w_sketch, "--w-sketch"}, {cli.w_style, "--w-style"}};
+  for (const auto& [w, name] : weights) check_weight(w, name);
+  if (!cli.emotion.empty() && !cli.emotion_weights.empty())
+    throw InputError("--emotion", "", "give --emotion or --emotion-weights, not both");
+  double given = 0.0;
+  bool any = false;
+  const auto count = [&](const std::string& input, double w) {
+    if (!input.empty()) {
+      any = true;
+      given += w;
+    }
+  };
+  count(cli.audio, cli.w_audio);
+  count(cli.speech, cli.w_speech);
+  count(cli.emotion + cli.emotion_weights, cli.w_emotion);
+  count(cli.text, cli.w_text);
+  count(cli.sketch, cli.w_sketch);
+  count(cli.style, cli.w_style);
+  if (any && given <= 0.0) throw InputError("--w-*", "", "the weights of the guidance inputs given are all zero");
+  EmotionVector emotion{};
+  if (!cli.emotion.empty()) emotion = parse_emotion_name(cli.emotion);
+  if (!cli.emotion_weights.empty()) emotion = parse_emotion_weights(cli.emotion_weights);
+
+  const auto emotion_model = std::make_shared<ColourEmotionModel>();
+  if (!cli.audio.empty()) {
+    const auto clip = read_audio(cli.audio);
+    objective.add(std::make_shared<SoundTerm>(CrossModalAudioEncoder().encode(clip),
+                                              std::make_shared<CrossModalImageEncoder>()),
+                  cli.w_audio, cli.audio);
+  }
+  if (!cli.speech.empty()) {
+    const auto clip = read_audio(cli.speech);
+    std::unique_ptr<Transcriber> asr;
+    if (!cli.transcriber.empty())
+      asr = std::make_unique<CommandTranscriber>(cli.transcriber);
+    else
+      asr = std::make_unique<PocketSphinxTranscriber>(cli.asr == "open" ? AsrMode::open : AsrMode::grammar);
+    const std::string transcript = asr->transcribe(clip, cli.speech);
+    const EmotionVector tone = ProsodyEmotionModel().predict(clip);
+    objective.add(std::make_shared<SpeechTerm>(transcript, tone, emotion_model), cli.w_speech,
+                  cli.speech + " (transcript: \"" + transcript + "\", tone: " +
+                      std::string(emotion_names()[top_emotion(tone)]) + ")");
+  }
+  if (!cli.emotion.empty() || !cli.emotion_weights.empty())
+    objective.add(std::make_shared<EmotionTerm>(emotion, emotion_model), cli.w_emotion,
+                  cli.emotion.empty() ? cli.emotion_weights : cli.emotion);
+  if (!cli.text.empty()) {
+    TextMeaning meaning = interpret_text(cli.text);
+    if (meaning.colours.empty() && !meaning.has_emotion)
+      throw InputError("--text", "", "\"" + cli.text + "\" has no colour, object or mood word the lexicon knows");
+    objective.add(std::make_shared<TextTerm>(std::move(meaning), emotion_model), cli.w_text, cli.text);
+  }
+  if (!cli.sketch.empty())
+    objective.add(std::make_shared<SketchTerm>(read_image(cli.sketch, raster.width_px, raster.height_px)),
+                  cli.w_sketch, cli.sketch);
+  if (!cli.style.empty())
+    objective.add(std::make_shared<StyleTerm>(read_image(cli.style, raster.width_px, raster.height_px)), cli.w_style,
+                  cli.style);
+}
+
+Image initial_canvas(const GuidanceCli& cli, const CanvasRaster& raster) {
+  if (cli.init.empty()) return Image(raster.width_px, raster.height_px, Rgb{1.0, 1.0, 1.0});
+  return read_image(cli.init, raster.width_px, raster.height_px);
+}
+
+}  // namespace sfrida::app

@@ -1,0 +1,29 @@
+#pragma once
+/// The guidance options shared by `sfrida plan` and `sfrida paint`
+/// (--audio, --speech, --emotion, --text, --sketch, --style, --init and weights).
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "sfrida/core/canvas.hpp"
+#include "sfrida/core/image.hpp"
+#include "sfrida/objective/objective.hpp"
+
+namespace sfrida::app {
+
+struct GuidanceCli;  // option values, defined in guidance_options.cpp
+
+/// Adds the guidance options to `cmd`; the returned object keeps their values.
+std::shared_ptr<GuidanceCli> add_guidance_options(CLI::App* cmd);
+
+/// True when at least one guidance input was given.
+bool has_guidance(const GuidanceCli& cli);
+
+/// Adds a weighted term for every guidance input given (reads and checks the
+/// files; throws InputError naming a bad one).
+void add_guidance_terms(const GuidanceCli& cli, const CanvasRaster& raster, Objective& objective);
+
+/// The --init image at the raster size, or a white canvas when not given.
+Image initial_canvas(const GuidanceCli& cli, const CanvasRaster& raster);
+
+}  // namespace sfrida::app

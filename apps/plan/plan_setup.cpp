@@ -1,0 +1,187 @@
+// The planner options and run shared by `sfrida plan` and `sfrida paint`.
+#include "plan/plan_setup.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <map>
+
+#include "common/cli_common.hpp"
+#include "sfrida/core/atomic_file.hpp"
+#include "sfrida/core/error.hpp"
+#include "sfrida/objective/image_losses.hpp"
+#include "sfrida/stroke/palette.hpp"
+#include "sfrida/stroke/plan.hpp"
+
+namespace sfrida::app {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct OptionChecker {
+  std::string command;
+  void require(bool ok, const std::string& option, const std::string& value, const std::string& reason) const {
+    if (!ok) throw InputError("sfrida " + command, option + " = " + value, reason);
+  }
+  void integer(long long v, long long lo, long long hi, const std::string& option) const {
+    require(v >= lo && v <= hi, option, std::to_string(v),
+            "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
+  void weight(double w, const std::string& option) const {
+    require(std::isfinite(w) && w >= 0.0 && w <= 1e6, option, format_number(w), "must be in [0, 1e6]");
+  }
+};
+
+// Term names keyed in report objects; a repeated name gets a "#2" suffix.
+std::vector<std::string> term_keys(const Objective& objective) {
+  std::vector<std::string> keys;
+  std::map<std::string, int> seen;
+  for (const auto& e : objective.entries()) {
+    const std::string n = e.term->name();
+    const int count = ++seen[n];
+    keys.push_back(count == 1 ? n : n + "#" + std::to_string(count));
+  }
+  return keys;
+}
+
+nlohmann::json sample_json(const LossSample& s, const std::vector<std::string>& keys) {
+  nlohmann::json terms = nlohmann::json::object();
+  for (std::size_t i = 0; i < keys.size() && i < s.terms.size(); ++i) terms[keys[i]] = s.terms[i];
+  return {{"iteration", s.iteration}, {"total", s.total}, {"terms", terms}};
+}
+
+}  // namespace
+
+std::shared_ptr<PlanCli> add_plan_options(CLI::App* cmd) {
+  auto cli = std::make_shared<PlanCli>();
+  cmd->add_option("--target", cli->target, "target image (PNG, JPEG, ...), resized to the planner raster");
+  cmd->add_option("--strokes", cli->strokes, "number of strokes, 1..5000")->capture_default_str();
+  cmd->add_option("--iters", cli->iterations, "optimisation iterations, 0..10000")->capture_default_str();
+  auto* k = cmd->add_option("--palette-size", cli->palette_size, "colours of the k-means palette, 1..64")
+                ->capture_default_str();
+  auto* pf = cmd->add_option("--palette", cli->palette_file, "fixed palette file (sfrida.palette v1)");
+  k->excludes(pf);
+  cmd->add_option("--seed", cli->seed, "random seed (same seed, same plan)")->capture_default_str();
+  cmd->add_option("--width", cli->width, "planner raster width in pixels, 16..2048")->capture_default_str();
+  cmd->add_option("--brush-model", cli->brush_model_file,
+                  "stroke model (sfrida.brush_model v1, e.g. DIR/brush_model.json of sfrida calibrate); "
+                  "default: the built-in model = models/brush_model.json");
+  cmd->add_option("--w-target", cli->w_target, "weight of the target's L2 term, 0..1e6")->capture_default_str();
+  cmd->add_option("--w-structure", cli->w_structure, "weight of the target's multi-scale SSIM term, 0..1e6")
+      ->capture_default_str();
+  cmd->add_option("--lr-scale", cli->lr_scale, "factor on every learning rate (FRIDA's 0.2), (0, 100]")
+      ->capture_default_str();
+  cmd->add_option("--threads", cli->threads, "renderer threads, 0 = all (results do not depend on it)")
+      ->capture_default_str();
+  cli->guidance = add_guidance_options(cmd);
+  return cli;
+}
+
+PlanSetup prepare_plan(const PlanCli& cli, const std::string& command) {
+  const auto t_start = Clock::now();
+  // 1. Every option, before reading anything.
+  const OptionChecker check{command};
+  check.integer(cli.strokes, 1, 5000, "--strokes");
+  check.integer(cli.iterations, 0, 10000, "--iters");
+  check.integer(cli.palette_size, 1, kMaxPaletteColors, "--palette-size");
+  check.integer(cli.width, 16, 2048, "--width");
+  check.integer(cli.threads, 0, 256, "--threads");
+  check.weight(cli.w_target, "--w-target");
+  check.weight(cli.w_structure, "--w-structure");
+  check.require(std::isfinite(cli.lr_scale) && cli.lr_scale > 0.0 && cli.lr_scale <= 100.0, "--lr-scale",
+                format_number(cli.lr_scale), "must be in (0, 100]");
+  const bool guided = has_guidance(*cli.guidance);
+  if (cli.target.empty() && !guided)
+    throw InputError("sfrida " + command, "inputs", "give --target IMAGE or at least one guidance input");
+
+  PlanSetup s;
+  s.options.strokes = static_cast<int>(cli.strokes);
+  s.options.iterations = static_cast<int>(cli.iterations);
+  s.options.palette_size = static_cast<int>(cli.palette_size);
+  s.options.seed = cli.seed;
+  s.options.width_px = static_cast<int>(cli.width);
+  s.options.threads = static_cast<int>(cli.threads);
+  s.options.lr_scale = cli.lr_scale;
+  s.raster = CanvasRaster::with_width(s.options.canvas, s.options.width_px);
+
+  // 2. Every input file.
+  if (!cli.brush_model_file.empty())
+    s.model = read_json_input(cli.brush_model_file, [&] { return read_brush_model(cli.brush_model_file); });
+  s.options.brush = s.model.brush;
+  if (!cli.palette_file.empty())
+    s.options.fixed_palette = read_json_input(cli.palette_file, [&] { return read_palette(cli.palette_file); });
+  if (!cli.target.empty()) {
+    s.target = read_image(cli.target, s.raster.width_px, s.raster.height_px);
+    s.options.color_source = *s.target;
+    if (cli.w_target > 0.0) s.objective.add(std::make_shared<TargetL2Term>(*s.target), cli.w_target, cli.target);
+    if (cli.w_structure > 0.0)
+      s.objective.add(std::make_shared<TargetStructureTerm>(*s.target), cli.w_structure, cli.target);
+  }
+  add_guidance_terms(*cli.guidance, s.raster, s.objective);
+  if (s.objective.empty())
+    throw InputError("sfrida " + command, "--w-target = 0", "every objective weight is 0: nothing to optimise");
+  s.background = initial_canvas(*cli.guidance, s.raster);
+  validate(s.options);
+  s.read_seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
+  return s;
+}
+
+PlanResult run_planner(const PlanSetup& setup, bool quiet) {
+  ProgressBar bar("plan", setup.options.iterations, progress_wanted(quiet));
+  PlanResult result = optimize_plan(setup.objective, setup.options, setup.model, setup.background,
+                                    [&](int done, int, double loss) {
+                                      bar.update(done, "loss " + format_number(std::round(loss * 1e6) / 1e6));
+                                    });
+  bar.finish();
+  return result;
+}
+
+nlohmann::json image_metrics(const Image& a, const Image& target) {
+  return {{"ssim", ssim(a, target)}, {"l1", mean_l1(a, target)}};
+}
+
+nlohmann::json plan_report(const PlanCli& cli, const PlanSetup& setup, const PlanResult& result) {
+  const PlanOptions& opt = setup.options;
+  const auto keys = term_keys(setup.objective);
+  nlohmann::json report = nlohmann::json::object();
+  report["format"] = "sfrida.report";
+  report["version"] = 1;
+  report["command"] = "plan";
+  report["sfrida_version"] = SFRIDA_VERSION;
+  report["seed"] = opt.seed;
+  report["inputs"] = {{"target", cli.target},
+                      {"palette", cli.palette_file},
+                      {"brush_model", cli.brush_model_file.empty() ? "(built-in default = models/brush_model.json)"
+                                                                   : cli.brush_model_file},
+                      {"guidance", has_guidance(*cli.guidance)}};
+  report["options"] = {{"strokes", opt.strokes},       {"iterations", opt.iterations},
+                       {"palette_size", opt.palette_size}, {"fixed_palette", !opt.fixed_palette.empty()},
+                       {"width_px", setup.raster.width_px}, {"height_px", setup.raster.height_px},
+                       {"lr_scale", opt.lr_scale},     {"threads", opt.threads},
+                       {"w_target", cli.w_target},     {"w_structure", cli.w_structure}};
+  auto objectives = nlohmann::json::array();
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const auto& e = setup.objective.entries()[i];
+    objectives.push_back({{"term", keys[i]}, {"weight", e.weight}, {"input", e.input}});
+  }
+  report["objective"] = objectives;
+  auto curve = nlohmann::json::array();
+  for (const auto& s : result.curve) curve.push_back(sample_json(s, keys));
+  report["loss"] = {{"initial", sample_json(result.curve.front(), keys)},
+                    {"final", sample_json(result.curve.back(), keys)},
+                    {"curve", curve}};
+  if (setup.target) {
+    report["metrics"] = {{"planned_vs_target", image_metrics(result.planned, *setup.target)},
+                         {"initial_vs_target", image_metrics(result.initial, *setup.target)}};
+  }
+  auto palette = nlohmann::json::array();
+  for (const auto& c : result.plan.palette) palette.push_back({c.r, c.g, c.b});
+  report["palette"] = palette;
+  return report;
+}
+
+void write_plan_files(const std::filesystem::path& out, const PlanResult& result) {
+  write_plan(out / "plan.json", result.plan);
+  write_png(out / "planned.png", result.planned);
+}
+
+}  // namespace sfrida::app

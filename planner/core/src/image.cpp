@@ -1,0 +1,90 @@
+#include "sfrida/core/image.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "sfrida/core/atomic_file.hpp"
+#include "sfrida/core/error.hpp"
+
+namespace sfrida {
+namespace {
+
+Image from_bgr8(const cv::Mat& bgr) {
+  Image img(bgr.cols, bgr.rows);
+  for (int v = 0; v < bgr.rows; ++v)
+    for (int u = 0; u < bgr.cols; ++u) {
+      const auto& p = bgr.at<cv::Vec3b>(v, u);
+      img.at(u, v, 0) = p[2] / 255.0;
+      img.at(u, v, 1) = p[1] / 255.0;
+      img.at(u, v, 2) = p[0] / 255.0;
+    }
+  return img;
+}
+
+cv::Mat to_rgb64(const Image& img) {
+  cv::Mat m(img.height, img.width, CV_64FC3);
+  std::copy(img.rgb.begin(), img.rgb.end(), m.ptr<double>());
+  return m;
+}
+
+}  // namespace
+
+Image::Image(int w, int h, const Rgb& fill) : width(w), height(h), rgb(3 * static_cast<std::size_t>(w) * h) {
+  for (std::size_t i = 0; i < rgb.size(); i += 3) {
+    rgb[i] = fill.r;
+    rgb[i + 1] = fill.g;
+    rgb[i + 2] = fill.b;
+  }
+}
+
+Image read_image(const std::filesystem::path& path) {
+  const std::string bytes = read_file(path);
+  std::vector<unsigned char> buf(bytes.begin(), bytes.end());
+  cv::Mat m;
+  try {
+    m = cv::imdecode(buf, cv::IMREAD_COLOR);
+  } catch (const cv::Exception&) {
+    m = cv::Mat();
+  }
+  if (m.empty()) throw InputError(path.string(), "", "not a readable image (PNG, JPEG, BMP, PPM, TIFF)");
+  return from_bgr8(m);
+}
+
+Image read_image(const std::filesystem::path& path, int width, int height) {
+  return resize_area(read_image(path), width, height);
+}
+
+Image resize_area(const Image& image, int width, int height) {
+  if (image.width == width && image.height == height) return image;
+  cv::Mat out;
+  cv::resize(to_rgb64(image), out, cv::Size(width, height), 0, 0, cv::INTER_AREA);
+  Image img(width, height);
+  std::copy(out.ptr<double>(), out.ptr<double>() + img.rgb.size(), img.rgb.begin());
+  for (double& c : img.rgb) c = std::clamp(c, 0.0, 1.0);
+  return img;
+}
+
+std::vector<unsigned char> encode_png(const Image& img) {
+  cv::Mat bgr(img.height, img.width, CV_8UC3);
+  for (int v = 0; v < img.height; ++v)
+    for (int u = 0; u < img.width; ++u) {
+      auto q = [&](int c) {
+        return static_cast<unsigned char>(std::lround(std::clamp(img.at(u, v, c), 0.0, 1.0) * 255.0));
+      };
+      bgr.at<cv::Vec3b>(v, u) = cv::Vec3b(q(2), q(1), q(0));
+    }
+  std::vector<unsigned char> buf;
+  cv::imencode(".png", bgr, buf);
+  return buf;
+}
+
+void write_png(const std::filesystem::path& path, const Image& image) {
+  const auto buf = encode_png(image);
+  write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(buf.data()), buf.size()));
+}
+
+}  // namespace sfrida

@@ -1,0 +1,77 @@
+#pragma once
+/// The S-FRIDA objective terms: natural sound (L_NS), speech (L_S = text +
+/// tone emotion), emotion, text. Sketch and style are in sketch_term.hpp and
+/// style_term.hpp. Each is an ObjectiveTerm, so the optimiser sums them as
+/// w_a L_{NS|S} + sum w_i l_i.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sfrida/guidance/emotion_model.hpp"
+#include "sfrida/objective/objective.hpp"
+#include "sfrida/guidance/sound_encoder.hpp"
+#include "sfrida/guidance/text_lexicon.hpp"
+
+namespace sfrida {
+
+/// L_NS = 1 - cos(Image(p), f_a) ("audio").
+class SoundTerm final : public ObjectiveTerm {
+ public:
+  SoundTerm(std::vector<double> audio_embedding, std::shared_ptr<const ImageEncoder> encoder);
+  std::string name() const override { return "audio"; }
+  double image_loss(const Image& painting, double scale, std::span<double> grad_image) const override;
+  const std::vector<double>& target() const { return target_; }
+
+ private:
+  std::vector<double> target_;
+  std::shared_ptr<const ImageEncoder> encoder_;
+};
+
+/// 1 - cos(e_target, E_img(p)) ("emotion").
+class EmotionTerm final : public ObjectiveTerm {
+ public:
+  EmotionTerm(const EmotionVector& target, std::shared_ptr<const ImageEmotionModel> model);
+  std::string name() const override { return "emotion"; }
+  double image_loss(const Image& painting, double scale, std::span<double> grad_image) const override;
+
+ private:
+  EmotionVector target_;
+  std::shared_ptr<const ImageEmotionModel> model_;
+};
+
+/// Colour-goal loss of a text: mean over goals of (1 - p_k), p_k the share of
+/// the goal's region whose colour lies near the goal colour (Gaussian in
+/// CIELAB, sigma 20); adds `scale` * gradient. 0 when there are no goals.
+double colour_goal_loss(const std::vector<ColourGoal>& goals, const Image& painting, double scale,
+                        std::span<double> grad_image);
+
+/// Text guidance ("text"): colour goals, plus the emotion loss of its mood words.
+class TextTerm final : public ObjectiveTerm {
+ public:
+  TextTerm(TextMeaning meaning, std::shared_ptr<const ImageEmotionModel> model);
+  std::string name() const override { return "text"; }
+  double image_loss(const Image& painting, double scale, std::span<double> grad_image) const override;
+  const TextMeaning& meaning() const { return meaning_; }
+
+ private:
+  TextMeaning meaning_;
+  std::shared_ptr<const ImageEmotionModel> model_;
+};
+
+/// L_S = text loss of the transcript + emotion loss of the tone ("speech").
+class SpeechTerm final : public ObjectiveTerm {
+ public:
+  SpeechTerm(std::string transcript, const EmotionVector& tone, std::shared_ptr<const ImageEmotionModel> model);
+  std::string name() const override { return "speech"; }
+  double image_loss(const Image& painting, double scale, std::span<double> grad_image) const override;
+  const std::string& transcript() const { return transcript_; }
+  const EmotionVector& tone() const { return tone_; }
+
+ private:
+  std::string transcript_;
+  TextMeaning meaning_;
+  EmotionVector tone_;
+  std::shared_ptr<const ImageEmotionModel> model_;
+};
+
+}  // namespace sfrida

@@ -1,0 +1,249 @@
+#include "sfrida/guidance/emotion_model.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <string>
+
+#include "guidance_autodiff.hpp"
+#include "guidance_frame.hpp"
+#include "sfrida/core/error.hpp"
+
+namespace sfrida {
+namespace {
+
+constexpr std::array<std::string_view, kEmotionCount> kNames = {
+    "amusement", "awe", "contentment", "excitement", "anger", "disgust", "fear", "sadness", "something else"};
+
+// PAD prototypes. anger and fear are Mehrabian's published values (as
+// tabulated by Gebhard 2005, ALMA); the others are placed from the nearest
+// published terms (joy/happy, admiration with low dominance, satisfaction/
+// relaxed, elated, disliking, distress/sad); "something else" is neutral.
+constexpr std::array<std::array<double, 3>, kEmotionCount> kPrototype = {{
+    {0.60, 0.40, 0.30},    // amusement
+    {0.50, 0.40, -0.40},   // awe
+    {0.50, -0.40, 0.30},   // contentment
+    {0.50, 0.70, 0.30},    // excitement
+    {-0.51, 0.59, 0.25},   // anger
+    {-0.50, 0.30, 0.10},   // disgust
+    {-0.64, 0.60, -0.43},  // fear
+    {-0.60, -0.30, -0.40}, // sadness
+    {0.00, 0.00, 0.00},    // something else
+}};
+// ArtEmis label shares (DESIGN): the prior of the classifier.
+constexpr std::array<double, kEmotionCount> kShare = {0.100, 0.160, 0.277, 0.083, 0.015,
+                                                      0.049, 0.091, 0.108, 0.116};
+constexpr double kPadSigma = 0.45;
+constexpr double kPriorWeight = 0.5;
+
+// Hue associations (Kaya & Epps 2004; Wexner 1954; Jonauskaite et al. 2020):
+// rows red, yellow, green, blue, purple; columns the nine emotions.
+constexpr std::array<std::array<double, kEmotionCount>, 5> kHueCue = {{
+    {0.5, 0.0, 0.0, 1.0, 1.5, 0.0, 0.5, 0.0, 0.0},   // red: anger, excitement (love, danger)
+    {1.5, 0.0, 0.5, 1.0, 0.0, 0.5, 0.0, -0.5, 0.0},  // yellow: amusement, excitement, happiness
+    {0.0, 0.5, 1.5, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0},   // green: contentment (nature), disgust (sickly)
+    {0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0},   // blue: calm, awe (sky, sea), sadness
+    {0.0, 1.5, 0.0, 0.0, 0.0, 0.0, 0.5, 0.5, 0.0},   // purple: awe, mystery
+}};
+constexpr double kHueGain = 3.0;  // hue memberships are ~0..0.5; this makes a full one worth ~1.5 logits
+
+template <class T>
+std::array<T, 3> pad_head(const std::array<T, kDescriptorCount>& d) {
+  using std::tanh;
+  const auto at = [&](Descriptor x) -> const T& { return d[static_cast<int>(x)]; };
+  // Standardised brightness and saturation (L* and C* about a mid grey).
+  const T B = tanh((at(Descriptor::mean_lightness) - 50.0) / 20.0);
+  const T S = tanh((at(Descriptor::mean_chroma) - 25.0) / 15.0);
+  // Valdez & Mehrabian (1994), Eq. in DESIGN.
+  T P = 0.69 * B + 0.22 * S;
+  T A = -0.31 * B + 0.60 * S;
+  T D = -0.76 * B + 0.32 * S;
+  // Composition: contrast, busy edges and oblique lines raise arousal.
+  A = A + 0.25 * tanh((at(Descriptor::lightness_std) - 20.0) / 10.0) +
+      0.15 * tanh((at(Descriptor::edge_density) - 2.5) / 1.5) + 0.10 * tanh((at(Descriptor::diagonality) - 0.4) / 0.15);
+  return {P, A, D};
+}
+
+double value_of(double x) { return x; }
+template <int N>
+double value_of(const detail::Ad<N>& x) {
+  return x.value();
+}
+
+template <class T>
+std::array<T, kEmotionCount> emotion_head(const std::array<T, 3>& pad, const std::array<T, 5>& hue) {
+  using std::exp;
+  std::array<T, kEmotionCount> logit;
+  for (int k = 0; k < kEmotionCount; ++k) {
+    const T dp = pad[0] - kPrototype[k][0], da = pad[1] - kPrototype[k][1], dd = pad[2] - kPrototype[k][2];
+    logit[k] = -(dp * dp + da * da + dd * dd) / (2.0 * kPadSigma * kPadSigma) + kPriorWeight * std::log(kShare[k]);
+    for (int h = 0; h < 5; ++h) logit[k] = logit[k] + kHueGain * kHueCue[h][k] * hue[h];
+  }
+  T mx = logit[0];
+  for (int k = 1; k < kEmotionCount; ++k)
+    if (value_of(logit[k]) > value_of(mx)) mx = logit[k];
+  std::array<T, kEmotionCount> out;
+  T sum = 0.0 * mx;
+  for (int k = 0; k < kEmotionCount; ++k) {
+    out[k] = exp(logit[k] - mx);
+    sum = sum + out[k];
+  }
+  for (int k = 0; k < kEmotionCount; ++k) out[k] = out[k] / sum;
+  return out;
+}
+
+std::string lower(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+}  // namespace
+
+std::span<const std::string_view, kEmotionCount> emotion_names() { return kNames; }
+
+std::optional<int> emotion_index(std::string_view name) {
+  std::string n = lower(name);
+  std::replace(n.begin(), n.end(), '_', ' ');
+  std::replace(n.begin(), n.end(), '-', ' ');
+  for (int k = 0; k < kEmotionCount; ++k)
+    if (n == kNames[k]) return k;
+  return std::nullopt;
+}
+
+EmotionVector parse_emotion_name(std::string_view name) {
+  const auto k = emotion_index(name);
+  if (!k) {
+    std::string valid;
+    for (auto n : kNames) valid += (valid.empty() ? "" : ", ") + std::string(n);
+    throw InputError("--emotion", "", "unknown emotion '" + std::string(name) + "' (one of: " + valid + ")");
+  }
+  EmotionVector e{};
+  e[*k] = 1.0;
+  return e;
+}
+
+EmotionVector parse_emotion_weights(std::string_view text) {
+  EmotionVector e{};
+  int count = 0;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', pos), text.size());
+    std::string item(text.substr(pos, comma - pos));
+    item.erase(0, item.find_first_not_of(" \t"));
+    item.erase(item.find_last_not_of(" \t") + 1);
+    double v = 0.0;
+    const auto [ptr, ec] = std::from_chars(item.data(), item.data() + item.size(), v);
+    if (item.empty() || ec != std::errc() || ptr != item.data() + item.size() || !std::isfinite(v))
+      throw InputError("--emotion-weights", "[" + std::to_string(count) + "]", "'" + item + "' is not a number");
+    if (v < 0.0)
+      throw InputError("--emotion-weights", "[" + std::to_string(count) + "]", "weight " + item + " must be >= 0");
+    if (count < kEmotionCount) e[count] = v;
+    ++count;
+    pos = comma + 1;
+  }
+  if (count != kEmotionCount)
+    throw InputError("--emotion-weights", "", "needs 9 comma-separated weights (got " + std::to_string(count) + ")");
+  double sum = 0.0;
+  for (double v : e) sum += v;
+  if (sum <= 0.0) throw InputError("--emotion-weights", "", "weights are all zero");
+  return e;
+}
+
+Pad emotion_prototype(int emotion) {
+  const auto& p = kPrototype.at(static_cast<std::size_t>(emotion));
+  return {p[0], p[1], p[2]};
+}
+
+EmotionVector emotions_from_pad(const Pad& pad, const EmotionVector& extra_logits) {
+  std::array<double, 5> no_hue{};
+  auto e = emotion_head<double>({pad.pleasure, pad.arousal, pad.dominance}, no_hue);
+  if (std::any_of(extra_logits.begin(), extra_logits.end(), [](double v) { return v != 0.0; })) {
+    double sum = 0.0;
+    for (int k = 0; k < kEmotionCount; ++k) sum += (e[k] *= std::exp(extra_logits[k]));
+    for (double& v : e) v /= sum;
+  }
+  return e;
+}
+
+int top_emotion(const EmotionVector& e) {
+  return static_cast<int>(std::max_element(e.begin(), e.end()) - e.begin());
+}
+
+Pad ColourEmotionModel::pad_from_descriptors(const ImageDescriptors& d) {
+  const auto p = pad_head<double>(d.values);
+  return {p[0], p[1], p[2]};
+}
+
+EmotionVector ColourEmotionModel::from_descriptors(const ImageDescriptors& d) {
+  const auto pad = pad_head<double>(d.values);
+  std::array<double, 5> hue{};
+  for (int h = 0; h < 5; ++h) hue[h] = d.values[static_cast<int>(Descriptor::hue_red) + h];
+  return emotion_head<double>(pad, hue);
+}
+
+EmotionVector ColourEmotionModel::predict(const Image& image) const {
+  return from_descriptors(compute_descriptors(image));
+}
+
+EmotionVector ColourEmotionModel::descriptor_backward(const ImageDescriptors& desc, const EmbeddingLossGrad& loss_grad,
+                                                      std::array<double, kDescriptorCount>& ddesc) {
+  const auto vars = detail::seed<kDescriptorCount>(desc.values);
+  const auto pad = pad_head(vars);
+  std::array<detail::Ad<kDescriptorCount>, 5> hue;
+  for (int h = 0; h < 5; ++h) hue[h] = vars[static_cast<int>(Descriptor::hue_red) + h];
+  const auto out = emotion_head(pad, hue);
+  std::vector<double> value(kEmotionCount);
+  for (int k = 0; k < kEmotionCount; ++k) value[k] = out[k].value();
+  const std::vector<double> dvalue = loss_grad(value);
+  for (int k = 0; k < kEmotionCount; ++k)
+    for (int j = 0; j < kDescriptorCount; ++j) ddesc[j] += dvalue[k] * out[k].derivatives()[j];
+  EmotionVector e{};
+  std::copy(value.begin(), value.end(), e.begin());
+  return e;
+}
+
+EmotionVector ColourEmotionModel::predict_backward(const Image& image, const EmbeddingLossGrad& loss_grad, double scale,
+                                                   std::span<double> grad_image) const {
+  // The descriptors of the shared analysis frame (docs/guidance.md, "Speed").
+  const auto frame = detail::analysis_frame(image);
+  const LabImage& lab = frame->lab;
+  std::array<double, kDescriptorCount> ddesc{};
+  const EmotionVector e = descriptor_backward(compute_descriptors(lab), loss_grad, ddesc);
+  if (scale == 0.0) return e;
+  const std::size_t n = lab.pixels();
+  // Written in full by descriptors_lab_gradient: no need to zero them.
+  const auto dL = detail::scratch(0, n, false), da = detail::scratch(1, n, false), db = detail::scratch(2, n, false);
+  detail::descriptors_lab_gradient(lab, ddesc, dL, da, db);
+  detail::frame_backward(*frame, dL, da, db, scale, grad_image);
+  return e;
+}
+
+std::span<const SpeechEmotionLabel> speech_emotion_labels() {
+  // The paper's Table 1 (amusement 0, awe 1, contentment 2, excitement 3,
+  // anger 4, disgust 5, fear 6, sadness 7, something else 8). Awe has no
+  // speech label in any of the five datasets.
+  static constexpr SpeechEmotionLabel kTable[] = {
+      {"RAVDESS", "happy", 0},    {"CREMA-D", "HAP", 0},      {"TESS", "happy", 0},      {"IEMOCAP", "hap", 0},
+      {"IEMOCAP", "exc", 0},      {"RAVDESS", "angry", 4},    {"CREMA-D", "ANG", 4},     {"TESS", "angry", 4},
+      {"SAVEE", "a", 4},          {"IEMOCAP", "fru", 4},      {"IEMOCAP", "ang", 4},     {"RAVDESS", "calm", 2},
+      {"RAVDESS", "disgust", 5},  {"CREMA-D", "DIS", 5},      {"TESS", "disgust", 5},    {"SAVEE", "d", 5},
+      {"IEMOCAP", "dis", 5},      {"RAVDESS", "surprise", 3}, {"TESS", "surprise", 3},   {"SAVEE", "su", 3},
+      {"IEMOCAP", "sur", 3},      {"RAVDESS", "fear", 6},     {"CREMA-D", "FEA", 6},     {"TESS", "fear", 6},
+      {"SAVEE", "f", 6},          {"IEMOCAP", "fea", 6},      {"RAVDESS", "sad", 7},     {"CREMA-D", "SAD", 7},
+      {"TESS", "sad", 7},         {"SAVEE", "sa", 7},         {"IEMOCAP", "sad", 7},     {"RAVDESS", "neutral", 8},
+      {"CREMA-D", "NEU", 8},      {"TESS", "neutral", 8},     {"SAVEE", "n", 8},         {"IEMOCAP", "neu", 8},
+      {"IEMOCAP", "xxx", 8},      {"IEMOCAP", "oth", 8},
+  };
+  return kTable;
+}
+
+std::optional<int> artemis_emotion_of(std::string_view dataset, std::string_view label) {
+  const std::string ds = lower(dataset), lb = lower(label);
+  for (const auto& row : speech_emotion_labels())
+    if (lower(row.dataset) == ds && lower(row.label) == lb) return row.emotion;
+  return std::nullopt;
+}
+
+}  // namespace sfrida

@@ -1,0 +1,316 @@
+#include "guidance_frame.hpp"
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <cstring>
+
+#include "sfrida/core/cielab_constants.hpp"
+
+namespace sfrida::detail {
+namespace {
+
+constexpr auto& kM = cielab::kSrgbToXyz;
+constexpr auto& kWhite = cielab::kD65White;
+constexpr double kDelta = cielab::kDelta;
+// kM[r][c] / kWhite[r].
+constexpr double kMw[3][3] = {{kM[0][0] / kWhite[0], kM[0][1] / kWhite[0], kM[0][2] / kWhite[0]},
+                              {kM[1][0] / kWhite[1], kM[1][1] / kWhite[1], kM[1][2] / kWhite[1]},
+                              {kM[2][0] / kWhite[2], kM[2][1] / kWhite[2], kM[2][2] / kWhite[2]}};
+
+// The curved parts only: the linear segments below the sRGB and CIELAB
+// break points are exact, and the tables start at the break points, where
+// the slope of the sRGB decoding jumps slightly (built once at start-up: no
+// guard on the hot path).
+constexpr double kSrgbBreak = 0.04045;
+constexpr double kLabBreak = kDelta * kDelta * kDelta;
+const CubicTable<1024> kDecode(kSrgbBreak, 1.0, [](double c, double& lin, double& d) {
+  lin = std::pow((c + 0.055) / 1.055, 2.4);
+  d = 2.4 / 1.055 * std::pow((c + 0.055) / 1.055, 1.4);
+});
+// CIELAB f(t) (t = X/Xn etc. is at most 1 for sRGB in [0, 1]).
+const CubicTable<2048> kF(kLabBreak, 1.0625, [](double x, double& f, double& d) {
+  f = std::cbrt(x);
+  d = 1.0 / (3.0 * f * f);
+});
+
+inline void decode(double c, double& lin, double& d) {
+  if (c <= 0.0 || c >= 1.0) {  // the clamp of lab_image.cpp: zero slope outside
+    lin = c <= 0.0 ? 0.0 : 1.0;
+    d = 0.0;
+  } else if (c <= kSrgbBreak) {
+    lin = c / 12.92;
+    d = 1.0 / 12.92;
+  } else {
+    kDecode.eval(c, lin, d);
+  }
+}
+
+inline void lab_f(double t, double& f, double& d) {
+  if (t <= kLabBreak) {
+    f = t / (3.0 * kDelta * kDelta) + 4.0 / 29.0;
+    d = 1.0 / (3.0 * kDelta * kDelta);
+  } else {
+    kF.eval(std::min(t, 1.0625), f, d);
+  }
+}
+
+std::uint64_t next_id() {
+  // Ids of table conversions live above those of to_lab_image().
+  static std::atomic<std::uint64_t> id{std::uint64_t{1} << 62};
+  return id.fetch_add(1);
+}
+
+// The last painting seen on this thread and its frame.
+struct PaintingCache {
+  std::vector<double> rgb;
+  int width{-1}, height{-1};
+  std::shared_ptr<AnalysisFrame> frame;  // kept (and its storage reused) between paintings
+  bool valid{false};
+};
+thread_local PaintingCache t_cache;
+
+void build_frame(const Image& image, AnalysisFrame& fr) {
+  const int W = image.width, H = image.height, f = analysis_factor(W);
+  const int w = (W + f - 1) / f, h = (H + f - 1) / f;
+  fr.full_width = W;
+  fr.full_height = H;
+  fr.factor = f;
+  LabImage& lab = fr.lab;
+  lab.width = w;
+  lab.height = h;
+  lab.id = next_id();
+  const std::size_t n = static_cast<std::size_t>(w) * h;
+  lab.L.resize(n);
+  lab.a.resize(n);
+  lab.b.resize(n);
+  lab.jacobian.resize(n);
+  fr.inv_count.resize(n);
+  thread_local std::vector<double> row;
+  row.resize(3 * static_cast<std::size_t>(w));
+  for (int v = 0; v < h; ++v) {
+    const int v0 = v * f, v1 = std::min(H, v0 + f);
+    if (f == 1) {
+      std::copy_n(image.rgb.data() + 3 * static_cast<std::size_t>(v) * W, 3 * W, row.data());
+    } else {
+      // Box sums of f x f pixels (partial boxes at the right and bottom edges).
+      std::fill(row.begin(), row.end(), 0.0);
+      for (int y = v0; y < v1; ++y) {
+        const double* src = image.rgb.data() + 3 * static_cast<std::size_t>(y) * W;
+        for (int u = 0; u < w; ++u) {
+          double* dst = row.data() + 3 * u;
+          const int x1 = std::min(W, (u + 1) * f);
+          for (int x = u * f; x < x1; ++x) {
+            dst[0] += src[3 * x];
+            dst[1] += src[3 * x + 1];
+            dst[2] += src[3 * x + 2];
+          }
+        }
+      }
+    }
+    for (int u = 0; u < w; ++u) {
+      const int cw = std::min(W, (u + 1) * f) - u * f;
+      const double inv = 1.0 / (static_cast<double>(cw) * (v1 - v0));
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      fr.inv_count[i] = inv;
+      const double px[3] = {row[3 * u] * inv, row[3 * u + 1] * inv, row[3 * u + 2] * inv};
+      table_lab(px, lab.L[i], lab.a[i], lab.b[i], lab.jacobian[i].data());
+    }
+  }
+}
+
+}  // namespace
+
+int analysis_factor(int width) { return std::max(1, width / kAnalysisWidth); }
+
+void table_lab(const double* rgb, double& L, double& a, double& b, double* J) {
+  double lin[3], dlin[3];
+  for (int c = 0; c < 3; ++c) decode(rgb[c], lin[c], dlin[c]);
+  double f[3], df[3];
+  for (int r = 0; r < 3; ++r) {
+    const double t = kMw[r][0] * lin[0] + kMw[r][1] * lin[1] + kMw[r][2] * lin[2];
+    lab_f(t, f[r], df[r]);
+  }
+  L = 116.0 * f[1] - 16.0;
+  a = 500.0 * (f[0] - f[1]);
+  b = 200.0 * (f[1] - f[2]);
+  if (!J) return;
+  double dfd[3][3];
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) dfd[r][c] = df[r] * kMw[r][c] * dlin[c];
+  for (int c = 0; c < 3; ++c) {
+    J[c] = 116.0 * dfd[1][c];
+    J[3 + c] = 500.0 * (dfd[0][c] - dfd[1][c]);
+    J[6 + c] = 200.0 * (dfd[1][c] - dfd[2][c]);
+  }
+}
+
+std::shared_ptr<const AnalysisFrame> analysis_frame(const Image& painting) {
+  PaintingCache& c = t_cache;
+  if (c.valid && c.width == painting.width && c.height == painting.height && c.rgb.size() == painting.rgb.size() &&
+      std::memcmp(c.rgb.data(), painting.rgb.data(), c.rgb.size() * sizeof(double)) == 0)
+    return c.frame;
+  c.valid = false;
+  c.rgb = painting.rgb;
+  c.width = painting.width;
+  c.height = painting.height;
+  // Reuse the storage unless a caller still holds the previous frame.
+  if (!c.frame || c.frame.use_count() > 1) c.frame = std::make_shared<AnalysisFrame>();
+  build_frame(painting, *c.frame);
+  c.valid = true;
+  return c.frame;
+}
+
+void frame_backward(const AnalysisFrame& fr, std::span<const double> dL, std::span<const double> da,
+                    std::span<const double> db, double scale, std::span<double> grad_rgb) {
+  const LabImage& lab = fr.lab;
+  const int w = lab.width, h = lab.height, f = fr.factor, W = fr.full_width, H = fr.full_height;
+  thread_local std::vector<double> g;
+  g.resize(3 * static_cast<std::size_t>(w));
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      const double gl = dL.empty() ? 0.0 : dL[i];
+      const double ga = da.empty() ? 0.0 : da[i];
+      const double gb = db.empty() ? 0.0 : db[i];
+      const auto& J = lab.jacobian[i];
+      const double s = scale * fr.inv_count[i];
+      for (int c = 0; c < 3; ++c) g[3 * u + c] = s * (J[c] * gl + J[3 + c] * ga + J[6 + c] * gb);
+    }
+    const int v0 = v * f, v1 = std::min(H, v0 + f);
+    for (int y = v0; y < v1; ++y) {
+      double* dst = grad_rgb.data() + 3 * static_cast<std::size_t>(y) * W;
+      if (f == 1) {
+        for (int k = 0; k < 3 * W; ++k) dst[k] += g[k];
+      } else if (f == 2) {
+        const int pairs = W / 2;
+        for (int u = 0; u < pairs; ++u) {
+          const double* src = g.data() + 3 * u;
+          double* d = dst + 6 * u;
+          d[0] += src[0];
+          d[1] += src[1];
+          d[2] += src[2];
+          d[3] += src[0];
+          d[4] += src[1];
+          d[5] += src[2];
+        }
+        if (W % 2)
+          for (int c = 0; c < 3; ++c) dst[3 * (W - 1) + c] += g[3 * (w - 1) + c];
+      } else {
+        for (int x = 0; x < W; ++x) {
+          const double* src = g.data() + 3 * (x / f);
+          dst[3 * x] += src[0];
+          dst[3 * x + 1] += src[1];
+          dst[3 * x + 2] += src[2];
+        }
+      }
+    }
+  }
+}
+
+std::span<double> scratch(int slot, std::size_t n, bool zero) {
+  thread_local std::array<std::vector<double>, 12> buffers;
+  auto& b = buffers.at(static_cast<std::size_t>(slot));
+  if (zero)
+    b.assign(n, 0.0);
+  else
+    b.resize(n);
+  return b;
+}
+
+}  // namespace sfrida::detail
+
+namespace sfrida::detail {
+namespace {
+
+constexpr int kBlurR = 3;
+
+const std::array<double, 2 * kBlurR + 1>& blur_kernel() {
+  static const auto k = [] {
+    std::array<double, 2 * kBlurR + 1> t{};
+    double s = 0.0;
+    for (int i = -kBlurR; i <= kBlurR; ++i) s += (t[static_cast<std::size_t>(i + kBlurR)] = std::exp(-0.5 * i * i));
+    for (double& v : t) v /= s;
+    return t;
+  }();
+  return k;
+}
+
+// 1 / (sum of the kernel taps inside [0, n)) for each position.
+void inv_norm(int n, std::vector<double>& out) {
+  const auto& k = blur_kernel();
+  out.resize(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    double s = 0.0;
+    for (int j = -kBlurR; j <= kBlurR; ++j)
+      if (i + j >= 0 && i + j < n) s += k[static_cast<std::size_t>(j + kBlurR)];
+    out[static_cast<std::size_t>(i)] = 1.0 / s;
+  }
+}
+
+// out = K_rows(x), zero padded, optionally times inv_nx per column.
+void conv_rows(const double* x, double* out, int w, int h, const double* mul_col) {
+  const auto& k = blur_kernel();
+  for (int v = 0; v < h; ++v) {
+    const double* src = x + static_cast<std::size_t>(v) * w;
+    double* dst = out + static_cast<std::size_t>(v) * w;
+    for (int u = 0; u < w; ++u) {
+      double s = 0.0;
+      if (u >= kBlurR && u + kBlurR < w) {
+        for (int j = -kBlurR; j <= kBlurR; ++j) s += k[static_cast<std::size_t>(j + kBlurR)] * src[u + j];
+      } else {
+        for (int j = -kBlurR; j <= kBlurR; ++j)
+          if (u + j >= 0 && u + j < w) s += k[static_cast<std::size_t>(j + kBlurR)] * src[u + j];
+      }
+      dst[u] = mul_col ? s * mul_col[u] : s;
+    }
+  }
+}
+
+// out = K_cols(x), zero padded, optionally times inv_ny per row.
+void conv_cols(const double* x, double* out, int w, int h, const double* mul_row) {
+  const auto& k = blur_kernel();
+  for (int v = 0; v < h; ++v) {
+    double* dst = out + static_cast<std::size_t>(v) * w;
+    std::fill(dst, dst + w, 0.0);
+    for (int j = -kBlurR; j <= kBlurR; ++j) {
+      if (v + j < 0 || v + j >= h) continue;
+      const double kj = k[static_cast<std::size_t>(j + kBlurR)];
+      const double* src = x + static_cast<std::size_t>(v + j) * w;
+      for (int u = 0; u < w; ++u) dst[u] += kj * src[u];
+    }
+    if (mul_row)
+      for (int u = 0; u < w; ++u) dst[u] *= mul_row[v];
+  }
+}
+
+}  // namespace
+
+void blur_sigma1(std::span<const double> x, std::span<double> out, int w, int h, bool transpose) {
+  thread_local std::vector<double> tmp, nx, ny, scaled;
+  thread_local int nw = -1, nh = -1;
+  if (nw != w) inv_norm(nw = w, nx);
+  if (nh != h) inv_norm(nh = h, ny);
+  const std::size_t n = static_cast<std::size_t>(w) * h;
+  tmp.resize(n);
+  if (!transpose) {
+    // (K x) / (nx ny): rows, divide by nx; columns, divide by ny.
+    conv_rows(x.data(), tmp.data(), w, h, nx.data());
+    conv_cols(tmp.data(), out.data(), w, h, ny.data());
+  } else {
+    // Adjoint: divide by ny, columns; divide by nx, rows (K is symmetric).
+    scaled.resize(n);
+    for (int v = 0; v < h; ++v)
+      for (int u = 0; u < w; ++u) {
+        const std::size_t i = static_cast<std::size_t>(v) * w + u;
+        scaled[i] = x[i] * ny[static_cast<std::size_t>(v)];
+      }
+    conv_cols(scaled.data(), tmp.data(), w, h, nullptr);
+    for (int v = 0; v < h; ++v)
+      for (int u = 0; u < w; ++u) tmp[static_cast<std::size_t>(v) * w + u] *= nx[static_cast<std::size_t>(u)];
+    conv_rows(tmp.data(), out.data(), w, h, nullptr);
+  }
+}
+
+}  // namespace sfrida::detail

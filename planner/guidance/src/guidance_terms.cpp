@@ -1,0 +1,166 @@
+#include "sfrida/guidance/guidance_terms.hpp"
+
+#include <cmath>
+
+#include "guidance_frame.hpp"
+#include "sfrida/core/color.hpp"
+#include "sfrida/guidance/lab_image.hpp"
+
+namespace sfrida {
+namespace {
+
+constexpr double kColourSigma = 20.0;   // CIELAB units: "near" a goal colour
+constexpr double kRegionSoftness = 0.08; // of the height: soft top/bottom split
+
+double region_weight(Region r, int v, int h) {
+  if (r == Region::anywhere) return 1.0;
+  const double top = 1.0 / (1.0 + std::exp(-((0.5 * h) - (v + 0.5)) / (kRegionSoftness * h)));
+  return r == Region::top ? top : 1.0 - top;
+}
+
+double emotion_loss(const ImageEmotionModel& model, const EmotionVector& target, const Image& painting, double scale,
+                    std::span<double> grad_image) {
+  double loss = 0.0;
+  model.predict_backward(
+      painting,
+      [&](const std::vector<double>& e) {
+        std::vector<double> g;
+        loss = cosine_loss(e, target, &g);
+        return g;
+      },
+      scale, grad_image);
+  return loss;
+}
+
+}  // namespace
+
+SoundTerm::SoundTerm(std::vector<double> audio_embedding, std::shared_ptr<const ImageEncoder> encoder)
+    : target_(std::move(audio_embedding)), encoder_(std::move(encoder)) {}
+
+double SoundTerm::image_loss(const Image& painting, double scale, std::span<double> grad_image) const {
+  double loss = 0.0;
+  encoder_->encode_backward(
+      painting,
+      [&](const std::vector<double>& f) {
+        std::vector<double> g;
+        loss = cosine_loss(f, target_, &g);
+        return g;
+      },
+      scale, grad_image);
+  return loss;
+}
+
+EmotionTerm::EmotionTerm(const EmotionVector& target, std::shared_ptr<const ImageEmotionModel> model)
+    : target_(target), model_(std::move(model)) {}
+
+double EmotionTerm::image_loss(const Image& painting, double scale, std::span<double> grad_image) const {
+  return emotion_loss(*model_, target_, painting, scale, grad_image);
+}
+
+namespace {
+
+// The colour-goal loss on the frame's Lab maps; adds its gradient into dL, da, db.
+double colour_goals_on(const std::vector<ColourGoal>& goals, const LabImage& lab, std::span<double> dL,
+                       std::span<double> da, std::span<double> db) {
+  if (goals.empty()) return 0.0;
+  const int w = lab.width, h = lab.height;
+  const double per_goal = 1.0 / static_cast<double>(goals.size());
+  double loss = 0.0;
+  const double inv_2s2 = 1.0 / (2.0 * kColourSigma * kColourSigma);
+  thread_local std::vector<double> row_w;
+  row_w.resize(static_cast<std::size_t>(h));
+  for (const auto& goal : goals) {
+    const Lab c = rgb_to_lab(goal.colour);
+    // The region weight depends on the row only.
+    double wsum = 0.0;
+    for (int v = 0; v < h; ++v) wsum += w * (row_w[static_cast<std::size_t>(v)] = region_weight(goal.region, v, h));
+    double share = 0.0;
+    for (int v = 0; v < h; ++v) {
+      const double wt = row_w[static_cast<std::size_t>(v)];
+      // d(1 - share/wsum)/dLab = -(w/wsum) m * (-(x - c) / s^2)
+      const double kw = per_goal * wt / wsum * 2.0 * inv_2s2;
+      for (int u = 0; u < w; ++u) {
+        const std::size_t i = static_cast<std::size_t>(v) * w + u;
+        const double dl = lab.L[i] - c.L, dA = lab.a[i] - c.a, dB = lab.b[i] - c.b;
+        const double m = std::exp(-(dl * dl + dA * dA + dB * dB) * inv_2s2);
+        share += wt * m;
+        const double k = kw * m;
+        dL[i] += k * dl;
+        da[i] += k * dA;
+        db[i] += k * dB;
+      }
+    }
+    loss += per_goal * (1.0 - share / wsum);
+  }
+  return loss;
+}
+
+// Text meaning (colour goals, mood) and an optional tone, in one backward
+// pass over the pixels when the emotion model is the built-in one.
+double text_and_tone_loss(const TextMeaning& meaning, const EmotionVector* tone, const ImageEmotionModel& model,
+                          const Image& painting, double scale, std::span<double> grad_image) {
+  // Shares of colour and the emotion descriptors are global statistics: read on the analysis frame.
+  const auto frame = detail::analysis_frame(painting);
+  const LabImage& lab = frame->lab;
+  const std::size_t n = lab.pixels();
+  const auto dL = detail::scratch(0, n), da = detail::scratch(1, n), db = detail::scratch(2, n);
+  double loss = colour_goals_on(meaning.colours, lab, dL, da, db);
+  std::vector<const EmotionVector*> targets;
+  if (meaning.has_emotion) targets.push_back(&meaning.emotion);
+  if (tone) targets.push_back(tone);
+  const auto* colour_model = dynamic_cast<const ColourEmotionModel*>(&model);
+  if (colour_model && !targets.empty()) {
+    std::array<double, kDescriptorCount> ddesc{};
+    const ImageDescriptors desc = compute_descriptors(lab);
+    for (const EmotionVector* t : targets)
+      ColourEmotionModel::descriptor_backward(
+          desc,
+          [&](const std::vector<double>& e) {
+            std::vector<double> g;
+            loss += cosine_loss(e, *t, &g);
+            return g;
+          },
+          ddesc);
+    const auto eL = detail::scratch(6, n, false), ea = detail::scratch(7, n, false), eb = detail::scratch(8, n, false);
+    detail::descriptors_lab_gradient(lab, ddesc, eL, ea, eb);
+    for (std::size_t i = 0; i < n; ++i) {
+      dL[i] += eL[i];
+      da[i] += ea[i];
+      db[i] += eb[i];
+    }
+    targets.clear();
+  }
+  if (scale != 0.0) detail::frame_backward(*frame, dL, da, db, scale, grad_image);
+  // Another emotion model: through its own interface.
+  for (const EmotionVector* t : targets) loss += emotion_loss(model, *t, painting, scale, grad_image);
+  return loss;
+}
+
+}  // namespace
+
+double colour_goal_loss(const std::vector<ColourGoal>& goals, const Image& painting, double scale,
+                        std::span<double> grad_image) {
+  if (goals.empty()) return 0.0;
+  const auto frame = detail::analysis_frame(painting);
+  const std::size_t n = frame->lab.pixels();
+  const auto dL = detail::scratch(0, n), da = detail::scratch(1, n), db = detail::scratch(2, n);
+  const double loss = colour_goals_on(goals, frame->lab, dL, da, db);
+  if (scale != 0.0) detail::frame_backward(*frame, dL, da, db, scale, grad_image);
+  return loss;
+}
+
+TextTerm::TextTerm(TextMeaning meaning, std::shared_ptr<const ImageEmotionModel> model)
+    : meaning_(std::move(meaning)), model_(std::move(model)) {}
+
+double TextTerm::image_loss(const Image& painting, double scale, std::span<double> grad_image) const {
+  return text_and_tone_loss(meaning_, nullptr, *model_, painting, scale, grad_image);
+}
+
+SpeechTerm::SpeechTerm(std::string transcript, const EmotionVector& tone, std::shared_ptr<const ImageEmotionModel> model)
+    : transcript_(std::move(transcript)), meaning_(interpret_text(transcript_)), tone_(tone), model_(std::move(model)) {}
+
+double SpeechTerm::image_loss(const Image& painting, double scale, std::span<double> grad_image) const {
+  return text_and_tone_loss(meaning_, &tone_, *model_, painting, scale, grad_image);
+}
+
+}  // namespace sfrida

@@ -1,0 +1,252 @@
+#include "sfrida/guidance/image_descriptors.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "guidance_frame.hpp"
+
+namespace sfrida {
+namespace {
+
+constexpr double kChromaEps = 1e-4;  // keeps C* differentiable at grey
+constexpr double kGradEps = 1e-2;    // L*^2 units; smooths |grad| at flat regions
+constexpr double kHueKappa = 2.5;    // von Mises concentration of the hue memberships
+constexpr double kChromaHalf = 20.0; // chroma at which a hue counts half
+// Hue angles in the a*b* plane [deg] of the prototype colours (sRGB red,
+// orange-yellow, green, blue, purple measured in CIELAB).
+constexpr std::array<double, 5> kHueDeg = {35.0, 90.0, 145.0, 275.0, 330.0};
+constexpr int kFirstHue = static_cast<int>(Descriptor::hue_red);
+
+// The hue membership's von Mises factor exp(kappa (cos - 1)) on cos in
+// [-1, 1], tabulated (error < 1e-9; its slope is the table's own).
+const detail::CubicTable<512> kVonMises(-1.0, 1.0, [](double c, double& v, double& d) {
+  v = std::exp(kHueKappa * (c - 1.0));
+  d = kHueKappa * v;
+});
+
+int block_size(int width) { return std::max(1, static_cast<int>(std::lround(width / 16.0))); }
+
+
+// What the backward pass needs from the forward pass of one conversion, per
+// pixel: the slopes of the pointwise descriptors and of the two edge
+// descriptors, so the backward pass is a few multiply-adds per pixel.
+struct Pass {
+  std::uint64_t id{0};
+  ImageDescriptors d;
+  std::vector<double> dCa, dCb;  // dC/da, dC/db
+  std::vector<double> hda, hdb;  // d(hue membership k)/da, /db, k-major (5 n)
+  std::vector<double> ex, ey;    // d(edge density)/d(gx), /d(gy)
+  std::vector<double> qx, qy;    // d(diagonality)/d(gx), /d(gy)
+  std::vector<double> block_dm;  // d(coarse contrast)/d(block mean), per block
+  std::vector<double> block_inv; // 1 / pixels of each block
+};
+
+void run_forward(const LabImage& lab, Pass& p) {
+  auto& d = p.d.values;
+  d.fill(0.0);
+  const int w = lab.width, h = lab.height;
+  const std::size_t n = lab.pixels();
+  const double inv_n = 1.0 / static_cast<double>(n);
+  p.dCa.resize(n);
+  p.dCb.resize(n);
+  p.hda.resize(5 * n);
+  p.hdb.resize(5 * n);
+  p.ex.resize(n);
+  p.ey.resize(n);
+  p.qx.resize(n);
+  p.qy.resize(n);
+  double sl = 0.0, sll = 0.0, sc = 0.0, sa = 0.0, sb = 0.0;
+  std::array<double, 5> hue{};
+  std::array<std::array<double, 2>, 5> axis{};
+  for (int k = 0; k < 5; ++k)
+    axis[k] = {std::cos(kHueDeg[k] * std::numbers::pi / 180.0), std::sin(kHueDeg[k] * std::numbers::pi / 180.0)};
+  for (std::size_t i = 0; i < n; ++i) {
+    const double L = lab.L[i], a = lab.a[i], b = lab.b[i];
+    sl += L;
+    sll += L * L;
+    const double C = std::sqrt(a * a + b * b + kChromaEps);
+    const double inv_c = 1.0 / C;
+    sc += C;
+    sa += a;
+    sb += b;
+    const double dCa = a * inv_c, dCb = b * inv_c;
+    p.dCa[i] = dCa;
+    p.dCb[i] = dCb;
+    const double sat = C / (C + kChromaHalf);
+    const double dsat = kChromaHalf / ((C + kChromaHalf) * (C + kChromaHalf));
+    for (int k = 0; k < 5; ++k) {
+      const double dot = a * axis[k][0] + b * axis[k][1];
+      const double cosine = dot * inv_c;
+      double e = 0.0, de = 0.0;  // the factor and its slope in cos
+      kVonMises.eval(std::min(1.0, std::max(-1.0, cosine)), e, de);
+      hue[k] += sat * e;
+      const double dcos_a = (axis[k][0] - cosine * dCa) * inv_c;
+      const double dcos_b = (axis[k][1] - cosine * dCb) * inv_c;
+      p.hda[k * n + i] = dsat * dCa * e + sat * de * dcos_a;
+      p.hdb[k * n + i] = dsat * dCb * e + sat * de * dcos_b;
+    }
+  }
+  const double mean_l = sl * inv_n;
+  d[static_cast<int>(Descriptor::mean_lightness)] = mean_l;
+  d[static_cast<int>(Descriptor::lightness_std)] = std::sqrt(std::max(0.0, sll * inv_n - mean_l * mean_l) + 1e-6);
+  d[static_cast<int>(Descriptor::mean_chroma)] = sc * inv_n;
+  d[static_cast<int>(Descriptor::mean_a)] = sa * inv_n;
+  d[static_cast<int>(Descriptor::mean_b)] = sb * inv_n;
+  for (int k = 0; k < 5; ++k) d[kFirstHue + k] = hue[k] * inv_n;
+
+  // Edge density and diagonality from forward differences of L* (zero on
+  // the last column / row).
+  double tv = 0.0, sp = 0.0, sq = 0.0;
+  const double edge_scale = inv_n * w / 256.0;
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      const double gx = u + 1 < w ? lab.L[i + 1] - lab.L[i] : 0.0;
+      const double gy = v + 1 < h ? lab.L[i + w] - lab.L[i] : 0.0;
+      const double g2 = gx * gx + gy * gy + kGradEps;
+      const double gm = std::sqrt(g2);
+      const double inv_g2 = 1.0 / g2;
+      tv += gm;
+      const double P = 4.0 * gx * gx * gy * gy * inv_g2;
+      sp += P;
+      sq += g2;
+      p.ex[i] = edge_scale * gx / gm;
+      p.ey[i] = edge_scale * gy / gm;
+      // dP/dgx and dP/dgy; the quotient rule of sum P / sum Q is applied below.
+      p.qx[i] = 8.0 * gx * gy * gy * inv_g2 - 8.0 * gx * gx * gx * gy * gy * inv_g2 * inv_g2;
+      p.qy[i] = 8.0 * gy * gx * gx * inv_g2 - 8.0 * gy * gy * gy * gx * gx * inv_g2 * inv_g2;
+    }
+  d[static_cast<int>(Descriptor::edge_density)] = tv * edge_scale;
+  d[static_cast<int>(Descriptor::diagonality)] = sp / sq;
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      const double gx = u + 1 < w ? lab.L[i + 1] - lab.L[i] : 0.0;
+      const double gy = v + 1 < h ? lab.L[i + w] - lab.L[i] : 0.0;
+      p.qx[i] = p.qx[i] / sq - sp * 2.0 * gx / (sq * sq);
+      p.qy[i] = p.qy[i] / sq - sp * 2.0 * gy / (sq * sq);
+    }
+
+  const int bs = block_size(w);
+  const int bw = std::max(1, w / bs), bh = std::max(1, h / bs);
+  const std::size_t nb = static_cast<std::size_t>(bw) * bh;
+  p.block_dm.resize(nb);
+  p.block_inv.resize(nb);
+  double bm = 0.0, bmm = 0.0;
+  for (int by = 0; by < bh; ++by)
+    for (int bx = 0; bx < bw; ++bx) {
+      double s = 0.0;
+      int cnt = 0;
+      for (int v = by * bs; v < std::min(h, (by + 1) * bs); ++v)
+        for (int u = bx * bs; u < std::min(w, (bx + 1) * bs); ++u, ++cnt) s += lab.L[static_cast<std::size_t>(v) * w + u];
+      const double m = s / cnt;
+      const std::size_t k = static_cast<std::size_t>(by) * bw + bx;
+      p.block_dm[k] = m;  // the mean for now
+      p.block_inv[k] = 1.0 / cnt;
+      bm += m;
+      bmm += m * m;
+    }
+  const double dnb = static_cast<double>(nb);
+  bm /= dnb;
+  const double sd = std::sqrt(std::max(0.0, bmm / dnb - bm * bm) + 1e-6);
+  d[static_cast<int>(Descriptor::coarse_contrast)] = sd;
+  for (std::size_t k = 0; k < nb; ++k) p.block_dm[k] = (p.block_dm[k] - bm) / (dnb * sd) * p.block_inv[k];
+}
+
+// The pass of the last conversion seen on this thread.
+const Pass& pass_of(const LabImage& lab) {
+  thread_local Pass pass;
+  if (lab.id == 0 || lab.id != pass.id) {
+    pass.id = 0;
+    run_forward(lab, pass);
+    pass.id = lab.id;
+  }
+  return pass;
+}
+
+}  // namespace
+
+std::string_view descriptor_name(Descriptor d) {
+  static constexpr std::array<std::string_view, kDescriptorCount> names = {
+      "mean_lightness", "lightness_std", "mean_chroma", "mean_a",    "mean_b",    "edge_density", "coarse_contrast",
+      "diagonality",    "hue_red",       "hue_yellow",  "hue_green", "hue_blue",  "hue_purple"};
+  return names[static_cast<int>(d)];
+}
+
+ImageDescriptors compute_descriptors(const Image& image) { return compute_descriptors(detail::analysis_frame(image)->lab); }
+
+ImageDescriptors compute_descriptors(const LabImage& lab) { return pass_of(lab).d; }
+
+namespace detail {
+
+void descriptors_lab_gradient(const LabImage& lab, std::span<const double, kDescriptorCount> dv,
+                              std::span<double> dL, std::span<double> da, std::span<double> db) {
+  const Pass& p = pass_of(lab);
+  const int w = lab.width, h = lab.height;
+  const std::size_t n = lab.pixels();
+  const double inv_n = 1.0 / static_cast<double>(n);
+  const auto at = [&](Descriptor x) { return dv[static_cast<int>(x)]; };
+  const double mean_l = p.d[Descriptor::mean_lightness];
+  const double c_mean = at(Descriptor::mean_lightness) * inv_n;
+  const double c_std = at(Descriptor::lightness_std) * inv_n / p.d[Descriptor::lightness_std];
+  const double c_chroma = at(Descriptor::mean_chroma) * inv_n;
+  const double c_a = at(Descriptor::mean_a) * inv_n, c_b = at(Descriptor::mean_b) * inv_n;
+  for (std::size_t i = 0; i < n; ++i) {
+    dL[i] = c_mean + c_std * (lab.L[i] - mean_l);
+    da[i] = c_chroma * p.dCa[i] + c_a;
+    db[i] = c_chroma * p.dCb[i] + c_b;
+  }
+  for (int k = 0; k < 5; ++k) {
+    const double c = dv[kFirstHue + k] * inv_n;
+    if (c == 0.0) continue;
+    const double* ha = p.hda.data() + k * n;
+    const double* hb = p.hdb.data() + k * n;
+    for (std::size_t i = 0; i < n; ++i) {
+      da[i] += c * ha[i];
+      db[i] += c * hb[i];
+    }
+  }
+  const double w_edge = at(Descriptor::edge_density), w_diag = at(Descriptor::diagonality);
+  if (w_edge != 0.0 || w_diag != 0.0) {
+    // Transpose of the forward differences.
+    for (int v = 0; v < h; ++v)
+      for (int u = 0; u < w; ++u) {
+        const std::size_t i = static_cast<std::size_t>(v) * w + u;
+        if (u + 1 < w) {
+          const double dgx = w_edge * p.ex[i] + w_diag * p.qx[i];
+          dL[i + 1] += dgx;
+          dL[i] -= dgx;
+        }
+        if (v + 1 < h) {
+          const double dgy = w_edge * p.ey[i] + w_diag * p.qy[i];
+          dL[i + w] += dgy;
+          dL[i] -= dgy;
+        }
+      }
+  }
+  const double w_coarse = at(Descriptor::coarse_contrast);
+  if (w_coarse != 0.0) {
+    const int bs = block_size(w);
+    const int bw = std::max(1, w / bs), bh = std::max(1, h / bs);
+    for (int by = 0; by < bh; ++by)
+      for (int bx = 0; bx < bw; ++bx) {
+        const double dm = w_coarse * p.block_dm[static_cast<std::size_t>(by) * bw + bx];
+        for (int v = by * bs; v < std::min(h, (by + 1) * bs); ++v)
+          for (int u = bx * bs; u < std::min(w, (bx + 1) * bs); ++u) dL[static_cast<std::size_t>(v) * w + u] += dm;
+      }
+  }
+}
+
+}  // namespace detail
+
+void descriptors_backward(const LabImage& lab, std::span<const double, kDescriptorCount> dv, double scale,
+                          std::span<double> grad_rgb) {
+  const std::size_t n = lab.pixels();
+  const auto dL = detail::scratch(3, n, false), da = detail::scratch(4, n, false), db = detail::scratch(5, n, false);
+  detail::descriptors_lab_gradient(lab, dv, dL, da, db);
+  lab_backward(lab, dL, da, db, scale, grad_rgb);
+}
+
+}  // namespace sfrida

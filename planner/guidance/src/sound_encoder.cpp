@@ -1,0 +1,96 @@
+#include "sfrida/guidance/sound_encoder.hpp"
+
+#include <array>
+#include <cmath>
+
+#include "guidance_autodiff.hpp"
+#include "guidance_frame.hpp"
+
+namespace sfrida {
+namespace {
+
+constexpr std::array<std::string_view, kSharedAxes> kAxes = {"lightness", "saturation", "contrast", "size",
+                                                             "texture",   "energy",     "yellowness"};
+
+// The image head, templated so that doubles and forward-mode duals share it.
+// Each axis is tanh of a z-score: (descriptor - typical) / spread; the
+// typical values are those of a mid-grey, mildly coloured, moderately busy
+// painting (docs/guidance.md, "Normalisation").
+template <class T>
+std::array<T, kSharedAxes> image_head(const std::array<T, kDescriptorCount>& d) {
+  using std::tanh;
+  const auto at = [&](Descriptor x) -> const T& { return d[static_cast<int>(x)]; };
+  return {
+      tanh((at(Descriptor::mean_lightness) - 55.0) / 20.0),   // pitch/brightness <-> lightness
+      tanh((at(Descriptor::mean_chroma) - 20.0) / 12.0),      // loudness, brightness <-> saturation
+      tanh((at(Descriptor::lightness_std) - 20.0) / 10.0),    // loudness, dynamics <-> contrast
+      tanh((at(Descriptor::coarse_contrast) - 15.0) / 8.0),   // loudness, low pitch <-> size of shapes
+      tanh((at(Descriptor::edge_density) - 2.5) / 1.5),       // noisiness, roughness <-> texture, edge density
+      tanh((at(Descriptor::diagonality) - 0.4) / 0.15),       // onset rate <-> dynamic (oblique) strokes
+      tanh(at(Descriptor::mean_b) / 15.0),                    // pitch/brightness <-> yellow vs blue
+  };
+}
+
+}  // namespace
+
+std::span<const std::string_view> shared_axis_names() { return kAxes; }
+
+std::vector<std::string> CrossModalAudioEncoder::axes() const { return {kAxes.begin(), kAxes.end()}; }
+std::vector<std::string> CrossModalImageEncoder::axes() const { return {kAxes.begin(), kAxes.end()}; }
+
+std::vector<double> CrossModalAudioEncoder::encode(const AudioClip& clip) const {
+  return encode_features(extract_audio_features(clip));
+}
+
+std::vector<double> CrossModalAudioEncoder::encode_features(const AudioFeatures& f) {
+  // Brightness: spectral centroid in octaves about 1 kHz; for tonal sounds
+  // the pitch counts half (pitch and brightness both map to lightness).
+  double bright = std::log2(std::max(f.centroid_hz, 20.0) / 1000.0) / 1.5;
+  if (f.voiced_fraction > 0.5 && f.pitch_hz > 0.0)
+    bright = 0.5 * bright + 0.5 * std::log2(f.pitch_hz / 250.0) / 1.5;
+  const double loud = (f.loudness_db + 22.0) / 8.0;
+  const double dynamics = (f.level_p95_db - f.level_p10_db - 12.0) / 8.0;
+  const double noisy = 0.6 * (std::log10(std::max(f.flatness, 1e-6)) + 1.5) / 0.75 + 0.4 * (f.fluctuation_db - 2.0) / 1.5;
+  const double rate = std::log2((f.onset_rate + 0.25) / 2.0) / 1.5;
+  const double yellow = std::log2(std::max(f.rolloff_hz, 20.0) / 2500.0) / 1.5;
+  return {std::tanh(bright),
+          std::tanh(0.5 * loud + 0.5 * bright),
+          std::tanh(0.5 * loud + 0.5 * dynamics),
+          std::tanh(0.5 * loud - 0.5 * bright),
+          std::tanh(noisy),
+          std::tanh(rate),
+          std::tanh(yellow)};
+}
+
+std::vector<double> CrossModalImageEncoder::encode_descriptors(const ImageDescriptors& descriptors) {
+  const auto axes = image_head<double>(descriptors.values);
+  return {axes.begin(), axes.end()};
+}
+
+std::vector<double> CrossModalImageEncoder::encode(const Image& image) const {
+  return encode_descriptors(compute_descriptors(image));
+}
+
+std::vector<double> CrossModalImageEncoder::encode_backward(const Image& image, const EmbeddingLossGrad& loss_grad,
+                                                            double scale, std::span<double> grad_image) const {
+  // The descriptors of the shared analysis frame (docs/guidance.md, "Speed").
+  const auto frame = detail::analysis_frame(image);
+  const LabImage& lab = frame->lab;
+  const ImageDescriptors desc = compute_descriptors(lab);
+  const auto vars = detail::seed<kDescriptorCount>(desc.values);
+  const auto out = image_head(vars);
+  std::vector<double> value(kSharedAxes);
+  for (int k = 0; k < kSharedAxes; ++k) value[k] = out[k].value();
+  const std::vector<double> dvalue = loss_grad(value);
+  std::array<double, kDescriptorCount> ddesc{};
+  for (int k = 0; k < kSharedAxes; ++k)
+    for (int j = 0; j < kDescriptorCount; ++j) ddesc[j] += dvalue[k] * out[k].derivatives()[j];
+  const std::size_t n = lab.pixels();
+  // Written in full by descriptors_lab_gradient: no need to zero them.
+  const auto dL = detail::scratch(0, n, false), da = detail::scratch(1, n, false), db = detail::scratch(2, n, false);
+  detail::descriptors_lab_gradient(lab, ddesc, dL, da, db);
+  detail::frame_backward(*frame, dL, da, db, scale, grad_image);
+  return value;
+}
+
+}  // namespace sfrida

@@ -1,0 +1,279 @@
+#include "sfrida/guidance/style_term.hpp"
+
+#include <cmath>
+
+#include <Eigen/Core>
+
+#include "guidance_frame.hpp"
+
+namespace sfrida {
+namespace {
+
+constexpr double kRectEps = 1e-3;
+constexpr double kGramEps = 1e-12;
+constexpr int kFilters = 5;
+
+using Features = Eigen::Matrix<double, Eigen::Dynamic, kStyleChannels>;
+using Roots = Eigen::Matrix<double, Eigen::Dynamic, kFilters>;
+
+// The bank on one scale: blur (sigma 1) then d/dx, d/dy, d2/dx2, d2/dy2,
+// d2/dxdy (central differences, zero on the border); first derivatives x2
+// so both orders have similar magnitudes at a step edge. Then the smooth
+// half-wave rectifiers pos(r) = (r + q) / 2 and neg(r) = (q - r) / 2 with
+// q = sqrt(r^2 + eps^2): 10 channels.
+struct Scale {
+  int w{}, h{};
+  std::vector<double> y, blurred;             // lightness at this scale and its blur
+  std::array<std::vector<double>, kFilters> r;  // responses
+  Features F;                                 // rectified responses, n x 10
+  Roots root;                                 // q per response
+  std::array<std::vector<double>, kFilters> dr; // backward: d(loss)/d(response)
+  std::vector<double> dblur, dy;              // backward: d(loss)/d(blurred), d(loss)/d(y)
+  Features dF;
+};
+
+// Kept per thread and reused: the maps are large and fresh allocations of
+// them (page faults) cost more than the arithmetic.
+struct Pass {
+  std::shared_ptr<const detail::AnalysisFrame> frame;
+  std::array<Scale, kStyleScales> scales;
+  StyleStatistics stats;
+};
+
+void responses(Scale& s) {
+  const int w = s.w, h = s.h;
+  const std::size_t n = static_cast<std::size_t>(w) * h;
+  s.blurred.resize(n);
+  detail::blur_sigma1(s.y, s.blurred, w, h, false);
+  for (auto& m : s.r) m.assign(n, 0.0);
+  const double* b = s.blurred.data();
+  // d/dx first (d2/dxdy is d/dy of it).
+  for (int v = 0; v < h; ++v)
+    for (int u = 1; u + 1 < w; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      s.r[0][i] = 0.5 * (b[i + 1] - b[i - 1]);
+      s.r[2][i] = b[i + 1] - 2.0 * b[i] + b[i - 1];
+    }
+  for (int v = 1; v + 1 < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      s.r[1][i] = 0.5 * (b[i + w] - b[i - w]);
+      s.r[3][i] = b[i + w] - 2.0 * b[i] + b[i - w];
+      s.r[4][i] = 0.5 * (s.r[0][i + w] - s.r[0][i - w]);
+    }
+  for (int f = 0; f < 2; ++f)
+    for (double& v : s.r[f]) v *= 2.0;
+  s.F.resize(static_cast<Eigen::Index>(n), kStyleChannels);
+  s.root.resize(static_cast<Eigen::Index>(n), kFilters);
+  for (int k = 0; k < kFilters; ++k) {
+    const double* r = s.r[k].data();
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Index ii = static_cast<Eigen::Index>(i);
+      const double q = std::sqrt(r[i] * r[i] + kRectEps * kRectEps);
+      s.root(ii, k) = q;
+      s.F(ii, 2 * k) = 0.5 * (r[i] + q);
+      s.F(ii, 2 * k + 1) = 0.5 * (q - r[i]);
+    }
+  }
+}
+
+// s.dr -> s.dy, adding `from_coarser` (may be empty) on the blurred map.
+void responses_backward(Scale& s, const std::vector<double>& from_coarser) {
+  const int w = s.w, h = s.h;
+  const std::size_t n = static_cast<std::size_t>(w) * h;
+  for (int f = 0; f < 2; ++f)
+    for (double& v : s.dr[f]) v *= 2.0;
+  // d2/dxdy = d/dy of d/dx: its gradient joins d/dx's first.
+  for (int v = 1; v + 1 < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      s.dr[0][i + w] += 0.5 * s.dr[4][i];
+      s.dr[0][i - w] -= 0.5 * s.dr[4][i];
+    }
+  s.dblur.assign(n, 0.0);
+  double* g = s.dblur.data();
+  for (int v = 0; v < h; ++v)
+    for (int u = 1; u + 1 < w; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      const double gx = s.dr[0][i], gxx = s.dr[2][i];
+      // The d/dx values on the border columns are not responses (always 0): drop them.
+      g[i + 1] += 0.5 * gx + gxx;
+      g[i - 1] += -0.5 * gx + gxx;
+      g[i] -= 2.0 * gxx;
+    }
+  for (int v = 1; v + 1 < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      const double gy = s.dr[1][i], gyy = s.dr[3][i];
+      g[i + w] += 0.5 * gy + gyy;
+      g[i - w] += -0.5 * gy + gyy;
+      g[i] -= 2.0 * gyy;
+    }
+  if (!from_coarser.empty())
+    for (std::size_t i = 0; i < n; ++i) g[i] += from_coarser[i];
+  s.dy.resize(n);
+  detail::blur_sigma1(s.dblur, s.dy, w, h, true);
+}
+
+// 2x2 box average (odd last row/column dropped) and its adjoint.
+void downsample2(const std::vector<double>& x, int w, int h, std::vector<double>& out) {
+  const int w2 = w / 2, h2 = h / 2;
+  out.resize(static_cast<std::size_t>(w2) * h2);
+  for (int v = 0; v < h2; ++v)
+    for (int u = 0; u < w2; ++u) {
+      const std::size_t i = static_cast<std::size_t>(2 * v) * w + 2 * u;
+      out[static_cast<std::size_t>(v) * w2 + u] = 0.25 * (x[i] + x[i + 1] + x[i + w] + x[i + w + 1]);
+    }
+}
+
+void downsample2_backward(const std::vector<double>& g2, int w, int h, std::vector<double>& out) {
+  const int w2 = w / 2, h2 = h / 2;
+  out.assign(static_cast<std::size_t>(w) * h, 0.0);
+  for (int v = 0; v < h2; ++v)
+    for (int u = 0; u < w2; ++u) {
+      const double d = 0.25 * g2[static_cast<std::size_t>(v) * w2 + u];
+      const std::size_t i = static_cast<std::size_t>(2 * v) * w + 2 * u;
+      out[i] += d;
+      out[i + 1] += d;
+      out[i + w] += d;
+      out[i + w + 1] += d;
+    }
+}
+
+Pass& forward(const Image& image) {
+  thread_local Pass p;
+  // Texture and colour statistics are global: read on the analysis frame.
+  p.frame = detail::analysis_frame(image);
+  const LabImage& lab = p.frame->lab;
+  int w = lab.width, h = lab.height;
+  for (int s = 0; s < kStyleScales; ++s) {
+    Scale& sc = p.scales[s];
+    if (s == 0) {
+      sc.y.resize(lab.L.size());
+      for (std::size_t i = 0; i < sc.y.size(); ++i) sc.y[i] = lab.L[i] / 100.0;
+    } else {
+      // The blurred map of the finer scale, so the pyramid does not alias.
+      downsample2(p.scales[s - 1].blurred, w, h, sc.y);
+      w /= 2;
+      h /= 2;
+    }
+    sc.w = w;
+    sc.h = h;
+    responses(sc);
+    // G = F^T F / n as a symmetric rank update (half the products).
+    Eigen::Matrix<double, kStyleChannels, kStyleChannels> G = Eigen::Matrix<double, kStyleChannels, kStyleChannels>::Zero();
+    G.selfadjointView<Eigen::Lower>().rankUpdate(sc.F.transpose());
+    G = G.selfadjointView<Eigen::Lower>();
+    G /= static_cast<double>(sc.F.rows());
+    for (int a = 0; a < kStyleChannels; ++a)
+      for (int b = 0; b < kStyleChannels; ++b) p.stats.gram[s][a * kStyleChannels + b] = G(a, b);
+  }
+  const std::size_t n = lab.pixels();
+  std::array<const std::vector<double>*, 3> ch = {&lab.L, &lab.a, &lab.b};
+  for (int c = 0; c < 3; ++c) {
+    double s = 0.0, ss = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double v = (*ch[c])[i] / 100.0;
+      s += v;
+      ss += v * v;
+    }
+    const double m = s / n;
+    p.stats.colour[c] = m;
+    p.stats.colour[3 + c] = std::sqrt(std::max(0.0, ss / n - m * m) + 1e-8);
+  }
+  return p;
+}
+
+double gram_norm2(const StyleStatistics& st) {
+  double s = kGramEps;
+  for (const auto& g : st.gram)
+    for (double v : g) s += v * v;
+  return s;
+}
+
+}  // namespace
+
+StyleStatistics style_statistics(const Image& image) {
+  Pass& p = forward(image);
+  p.frame.reset();
+  return p.stats;
+}
+
+double texture_distance(const StyleStatistics& a, const StyleStatistics& b) {
+  // One normaliser for all scales: a scale where the style has almost no
+  // energy must not dominate the distance.
+  double diff = 0.0, norm = kGramEps;
+  for (int s = 0; s < kStyleScales; ++s)
+    for (int k = 0; k < kStyleChannels * kStyleChannels; ++k) {
+      diff += (a.gram[s][k] - b.gram[s][k]) * (a.gram[s][k] - b.gram[s][k]);
+      norm += b.gram[s][k] * b.gram[s][k];
+    }
+  return diff / norm;
+}
+
+double colour_distance(const StyleStatistics& a, const StyleStatistics& b) {
+  double d = 0.0;
+  for (int k = 0; k < 6; ++k) d += (a.colour[k] - b.colour[k]) * (a.colour[k] - b.colour[k]);
+  return d;
+}
+
+StyleTerm::StyleTerm(const Image& style) : target_(style_statistics(style)) {}
+
+double StyleTerm::image_loss(const Image& painting, double scale, std::span<double> grad_image) const {
+  Pass& p = forward(painting);
+  const double loss = texture_distance(p.stats, target_) + colour_distance(p.stats, target_);
+  if (scale == 0.0) {
+    p.frame.reset();  // so the next painting's frame can reuse the storage
+    return loss;
+  }
+  // Texture: back through the Gram matrices, rectifiers, filters and pyramid.
+  const double inv = 1.0 / gram_norm2(target_);
+  thread_local std::vector<double> from_coarser;
+  from_coarser.clear();
+  for (int s = kStyleScales - 1; s >= 0; --s) {
+    Scale& sc = p.scales[s];
+    const auto& G = p.stats.gram[s];
+    // d/dG of |G - T|^2 / |T|^2 (symmetric), then dF = 2 F dG / n (G = F^T F / n).
+    Eigen::Matrix<double, kStyleChannels, kStyleChannels> dG;
+    for (int a = 0; a < kStyleChannels; ++a)
+      for (int b = 0; b < kStyleChannels; ++b)
+        dG(a, b) = 2.0 * (G[a * kStyleChannels + b] - target_.gram[s][a * kStyleChannels + b]) * inv;
+    const Eigen::Index n = sc.F.rows();
+    sc.dF.resize(n, kStyleChannels);
+    sc.dF.noalias() = sc.F * dG;
+    const double k2n = 2.0 / static_cast<double>(n);
+    for (int k = 0; k < kFilters; ++k) {
+      sc.dr[k].resize(static_cast<std::size_t>(n));
+      const double* r = sc.r[k].data();
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const double rq = r[i] / sc.root(i, k);
+        sc.dr[k][static_cast<std::size_t>(i)] =
+            k2n * (sc.dF(i, 2 * k) * 0.5 * (1.0 + rq) - sc.dF(i, 2 * k + 1) * 0.5 * (1.0 - rq));
+      }
+    }
+    responses_backward(sc, from_coarser);
+    if (s > 0) downsample2_backward(sc.dy, p.scales[s - 1].w, p.scales[s - 1].h, from_coarser);
+  }
+  // Colour statistics.
+  const LabImage& lab = p.frame->lab;
+  const std::size_t n = lab.pixels();
+  std::array<const std::vector<double>*, 3> ch = {&lab.L, &lab.a, &lab.b};
+  std::array<std::span<double>, 3> dlab = {detail::scratch(0, n, false), detail::scratch(1, n, false),
+                                           detail::scratch(2, n, false)};
+  for (int c = 0; c < 3; ++c) {
+    const double m = p.stats.colour[c], sd = p.stats.colour[3 + c];
+    const double gm = 2.0 * (m - target_.colour[c]);
+    const double gs = 2.0 * (sd - target_.colour[3 + c]);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double v = (*ch[c])[i] / 100.0;
+      dlab[c][i] = (gm / n + gs * (v - m) / (n * sd)) / 100.0;
+    }
+  }
+  const std::vector<double>& dy0 = p.scales[0].dy;
+  for (std::size_t i = 0; i < n; ++i) dlab[0][i] += dy0[i] / 100.0;
+  detail::frame_backward(*p.frame, dlab[0], dlab[1], dlab[2], scale, grad_image);
+  p.frame.reset();
+  return loss;
+}
+
+}  // namespace sfrida

@@ -1,0 +1,280 @@
+#include "sfrida/objective/image_losses.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+// SSIM as in Wang, Bovik, Sheikh & Simoncelli (2004): an 11x11 Gaussian
+// window (sigma 1.5), C1 = (0.01 L)^2, C2 = (0.03 L)^2 with L = 1. The window
+// runs over every pixel with a mirrored border (OpenCV's BORDER_REFLECT_101,
+// as in OpenCV's SSIM tutorial), so images of any size work. The backward
+// pass uses the exact transpose of that bordered filter.
+// docs/stroke_model.md gives the gradient.
+
+namespace sfrida {
+namespace {
+
+constexpr int kRadius = 5;  // 11 taps
+constexpr double kSigma = 1.5;
+constexpr double kC1 = 0.01 * 0.01;
+constexpr double kC2 = 0.03 * 0.03;
+
+void check_same_size(const Image& a, const Image& b, const char* what) {
+  if (a.width != b.width || a.height != b.height || a.rgb.size() != b.rgb.size() ||
+      a.rgb.size() != 3 * static_cast<std::size_t>(a.width) * a.height || a.width < 1 || a.height < 1)
+    throw std::invalid_argument(std::string(what) + ": images are " + std::to_string(a.width) + "x" +
+                                std::to_string(a.height) + " and " + std::to_string(b.width) + "x" +
+                                std::to_string(b.height));
+}
+
+void check_grad_size(std::span<double> grad, const Image& img, const char* what) {
+  if (!grad.empty() && grad.size() != img.rgb.size())
+    throw std::invalid_argument(std::string(what) + ": the gradient has " + std::to_string(grad.size()) +
+                                " values, the image " + std::to_string(img.rgb.size()));
+}
+
+/// The 11-tap Gaussian (sigma 1.5), normalised, as an 11 x 1 CV_64F column.
+const cv::Mat& gauss_kernel() {
+  static const cv::Mat k = [] {
+    cv::Mat t(2 * kRadius + 1, 1, CV_64F);
+    double sum = 0.0;
+    for (int i = 0; i < 2 * kRadius + 1; ++i) {
+      const double x = i - kRadius;
+      t.at<double>(i) = std::exp(-x * x / (2.0 * kSigma * kSigma));
+      sum += t.at<double>(i);
+    }
+    t /= sum;
+    return t;
+  }();
+  return k;
+}
+
+/// An Image's pixels as a 3-channel matrix (a view, no copy).
+cv::Mat as_mat(const Image& img) {
+  return cv::Mat(img.height, img.width, CV_64FC3, const_cast<double*>(img.rgb.data()));
+}
+
+/// out = G in: the window over every pixel, mirrored border.
+void window(const cv::Mat& in, cv::Mat& out) {
+  const cv::Mat& k = gauss_kernel();
+  cv::sepFilter2D(in, out, CV_64F, k, k, cv::Point(-1, -1), 0.0, cv::BORDER_REFLECT_101);
+}
+
+/// Buffers of one pyramid level, kept per thread between calls: the
+/// matrices are large and fresh allocations cost more than the arithmetic.
+struct LevelWork {
+  cv::Mat x, xx, xy, mx, exx, exy, padded, full, t1, t2, t3, g;
+};
+
+/// out = G^T g. G is "mirror-pad by 5, then correlate with the symmetric
+/// kernel"; its transpose is "zero-pad by 5, correlate, then fold the padding
+/// back onto the pixels it mirrors".
+void window_transpose(const cv::Mat& g, cv::Mat& out, LevelWork& wk) {
+  const cv::Mat& k = gauss_kernel();
+  cv::copyMakeBorder(g, wk.padded, kRadius, kRadius, kRadius, kRadius, cv::BORDER_CONSTANT, cv::Scalar::all(0.0));
+  cv::sepFilter2D(wk.padded, wk.full, CV_64F, k, k, cv::Point(-1, -1), 0.0, cv::BORDER_CONSTANT);
+  const int w = g.cols, h = g.rows, H = h + 2 * kRadius;
+  int col[2 * kRadius];  // the padding columns, left then right
+  for (int c = 0; c < kRadius; ++c) {
+    col[c] = cv::borderInterpolate(c - kRadius, w, cv::BORDER_REFLECT_101);
+    col[kRadius + c] = cv::borderInterpolate(w + c, w, cv::BORDER_REFLECT_101);
+  }
+  out.create(h, w, CV_64FC3);
+  out.setTo(cv::Scalar::all(0.0));
+  for (int r = 0; r < H; ++r) {
+    const double* src = wk.full.ptr<double>(r);
+    double* dst = out.ptr<double>(cv::borderInterpolate(r - kRadius, h, cv::BORDER_REFLECT_101));
+    // The middle columns map one to one, the padding folds back.
+    for (int c = 0; c < 3 * w; ++c) dst[c] += src[3 * kRadius + c];
+    for (int c = 0; c < kRadius; ++c)
+      for (int ch = 0; ch < 3; ++ch) {
+        dst[3 * col[c] + ch] += src[3 * c + ch];
+        dst[3 * col[kRadius + c] + ch] += src[3 * (kRadius + w + c) + ch];
+      }
+  }
+}
+
+/// The target side of SSIM at one scale: y, G y and G y^2 - (G y)^2.
+struct WindowStats {
+  cv::Mat y, my, syy;
+};
+
+WindowStats window_stats(const cv::Mat& y) {
+  WindowStats s;
+  s.y = y;
+  window(y, s.my);
+  cv::Mat eyy;
+  window(y.mul(y), eyy);
+  s.syy = eyy - s.my.mul(s.my);
+  return s;
+}
+
+/// Mean SSIM of wk.x against the target statistics, over pixels and channels.
+/// With want_grad, wk.g receives `scale` * d(mean SSIM)/dx.
+double ssim_level(LevelWork& wk, const WindowStats& T, double scale, bool want_grad) {
+  const cv::Mat& x = wk.x;
+  cv::multiply(x, x, wk.xx);
+  cv::multiply(x, T.y, wk.xy);
+  window(x, wk.mx);
+  window(wk.xx, wk.exx);
+  window(wk.xy, wk.exy);
+  const std::size_t n = x.total() * 3;
+  const double* my = T.my.ptr<double>();
+  const double* syy = T.syy.ptr<double>();
+  double* pm = wk.mx.ptr<double>();
+  double* pe = wk.exx.ptr<double>();
+  double* pxy = wk.exy.ptr<double>();
+  const double w = scale / static_cast<double>(n);
+  double sum = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double m = pm[i];
+    const double sxx = pe[i] - m * m;
+    const double sxy = pxy[i] - m * my[i];
+    const double A1 = 2.0 * m * my[i] + kC1, A2 = 2.0 * sxy + kC2;
+    const double B1 = m * m + my[i] * my[i] + kC1, B2 = sxx + syy[i] + kC2;
+    const double inv_b = 1.0 / (B1 * B2);
+    const double S = A1 * A2 * inv_b;
+    sum += S;
+    if (want_grad) {
+      // dS/d(G x), dS/d(G x^2), dS/d(G x y), written over the statistics.
+      pm[i] = w * (2.0 * my[i] * (A2 - A1) * inv_b - 2.0 * m * S * (1.0 / B1 - 1.0 / B2));
+      pe[i] = w * (-S / B2);
+      pxy[i] = w * (2.0 * A1 * inv_b);
+    }
+  }
+  if (want_grad) {
+    window_transpose(wk.mx, wk.t1, wk);
+    window_transpose(wk.exx, wk.t2, wk);
+    window_transpose(wk.exy, wk.t3, wk);
+    wk.g.create(x.rows, x.cols, CV_64FC3);
+    const double* px = x.ptr<double>();
+    const double* py = T.y.ptr<double>();
+    const double *a = wk.t1.ptr<double>(), *b = wk.t2.ptr<double>(), *c = wk.t3.ptr<double>();
+    double* g = wk.g.ptr<double>();
+    for (std::size_t i = 0; i < n; ++i) g[i] = a[i] + 2.0 * px[i] * b[i] + py[i] * c[i];
+  }
+  return sum / static_cast<double>(n);
+}
+
+/// 2x2 box average (an odd last row or column is dropped).
+void half(const cv::Mat& img, cv::Mat& out) {
+  out.create(img.rows / 2, img.cols / 2, CV_64FC3);
+  for (int v = 0; v < out.rows; ++v) {
+    const double* a = img.ptr<double>(2 * v);
+    const double* b = img.ptr<double>(2 * v + 1);
+    double* o = out.ptr<double>(v);
+    for (int u = 0; u < out.cols; ++u)
+      for (int c = 0; c < 3; ++c)
+        o[3 * u + c] = 0.25 * (a[6 * u + c] + a[6 * u + 3 + c] + b[6 * u + c] + b[6 * u + 3 + c]);
+  }
+}
+
+/// Transpose of half(): adds g_half / 4 to each of the four source pixels.
+void half_transpose(const cv::Mat& g_half, cv::Mat& g_full) {
+  for (int v = 0; v < g_half.rows; ++v) {
+    const double* g = g_half.ptr<double>(v);
+    double* a = g_full.ptr<double>(2 * v);
+    double* b = g_full.ptr<double>(2 * v + 1);
+    for (int u = 0; u < g_half.cols; ++u)
+      for (int c = 0; c < 3; ++c) {
+        const double q = 0.25 * g[3 * u + c];
+        a[6 * u + c] += q;
+        a[6 * u + 3 + c] += q;
+        b[6 * u + c] += q;
+        b[6 * u + 3 + c] += q;
+      }
+  }
+}
+
+/// Levels of the pyramid: down to where an image would be under 2 px.
+int pyramid_levels(int width, int height, int scales) {
+  int levels = 1;
+  for (int w = width, h = height; levels < scales && w / 2 >= 2 && h / 2 >= 2; w /= 2, h /= 2) ++levels;
+  return levels;
+}
+
+}  // namespace
+
+struct TargetStructureTerm::Cache {
+  std::vector<WindowStats> levels;
+};
+
+TargetL2Term::TargetL2Term(Image target) : target_(std::move(target)) {}
+
+double TargetL2Term::image_loss(const Image& painting, double scale, std::span<double> grad_image) const {
+  check_same_size(painting, target_, "target_l2");
+  check_grad_size(grad_image, painting, "target_l2");
+  const std::size_t n = painting.rgb.size();
+  const double inv_n = 1.0 / static_cast<double>(n);
+  double sum = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double d = painting.rgb[i] - target_.rgb[i];
+    sum += d * d;
+    if (!grad_image.empty()) grad_image[i] += scale * 2.0 * d * inv_n;
+  }
+  return sum * inv_n;
+}
+
+TargetStructureTerm::TargetStructureTerm(Image target, int scales) : target_(std::move(target)), scales_(scales) {
+  if (scales_ < 1) throw std::invalid_argument("target_structure: scales must be at least 1");
+  if (target_.width < 1 || target_.height < 1 ||
+      target_.rgb.size() != 3 * static_cast<std::size_t>(target_.width) * target_.height)
+    throw std::invalid_argument("target_structure: empty or malformed target image");
+  auto cache = std::make_shared<Cache>();
+  cv::Mat y = as_mat(target_).clone();
+  const int levels = pyramid_levels(target_.width, target_.height, scales_);
+  for (int l = 0; l < levels; ++l) {
+    if (l > 0) {
+      cv::Mat h;
+      half(y, h);
+      y = h;
+    }
+    cache->levels.push_back(window_stats(y));
+  }
+  cache_ = std::move(cache);
+}
+
+double TargetStructureTerm::image_loss(const Image& painting, double scale, std::span<double> grad_image) const {
+  check_same_size(painting, target_, "target_structure");
+  check_grad_size(grad_image, painting, "target_structure");
+  const auto& T = cache_->levels;
+  const int levels = static_cast<int>(T.size());
+  const bool want_grad = !grad_image.empty();
+  thread_local std::vector<LevelWork> work;
+  if (work.size() < T.size()) work.resize(T.size());
+  work[0].x = as_mat(painting);  // a view
+  for (int l = 1; l < levels; ++l) half(work[l - 1].x, work[l].x);
+  double mean = 0.0;
+  for (int l = 0; l < levels; ++l)  // d(loss)/d(ssim_l) = -1 / levels
+    mean += ssim_level(work[l], T[l], -scale / levels, want_grad);
+  mean /= levels;
+  work[0].x = cv::Mat();  // do not keep a view of the caller's image
+  if (want_grad) {
+    // Down the pyramid: each coarser level's gradient goes back through half().
+    for (int l = levels - 1; l > 0; --l) half_transpose(work[l].g, work[l - 1].g);
+    const double* src = work[0].g.ptr<double>();
+    for (std::size_t i = 0; i < grad_image.size(); ++i) grad_image[i] += src[i];
+  }
+  return 1.0 - mean;
+}
+
+double ssim(const Image& a, const Image& b) {
+  check_same_size(a, b, "ssim");
+  LevelWork wk;
+  wk.x = as_mat(a);
+  return ssim_level(wk, window_stats(as_mat(b)), 0.0, false);
+}
+
+double mean_l1(const Image& a, const Image& b) {
+  check_same_size(a, b, "mean_l1");
+  double sum = 0.0;
+  for (std::size_t i = 0; i < a.rgb.size(); ++i) sum += std::abs(a.rgb[i] - b.rgb[i]);
+  return sum / static_cast<double>(a.rgb.size());
+}
+
+}  // namespace sfrida

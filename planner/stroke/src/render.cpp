@@ -1,0 +1,434 @@
+#include "sfrida/stroke/render.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include "render_footprint.hpp"
+
+// The stroke model and its backward pass are written out in
+// docs/stroke_model.md; the comments below refer to its equations.
+
+namespace sfrida {
+namespace {
+
+using render_detail::Footprint;
+using render_detail::kPoints;
+using render_detail::kSegments;
+using render_detail::ModelConstants;
+using render_detail::V2;
+
+/// Image rows per band. Bands are the unit of parallel work and of summation
+/// order; their layout depends only on the image height, never on the thread
+/// count, which makes every output independent of it.
+constexpr int kBandRows = 16;
+
+/// One painted pixel of one stroke, as the backward pass needs it.
+struct PixelRecord {
+  double f;       ///< closest-point parameter on segment k
+  double nx, ny;  ///< unit vector from the closest point to the pixel centre (0 on the centreline)
+  double frac;    ///< t N - j
+  double alpha;
+  double dadx;       ///< d(alpha)/dX [1/px]
+  double pre[3];     ///< colour under the stroke before it was painted
+  std::int32_t pix;  ///< v * W + u
+  std::int16_t k;    ///< segment of the maximum in X
+  std::int16_t j;    ///< arc segment; negative (-(j + 1)) where t is clamped to [0, 1]
+};
+
+/// Gradient accumulators of one stroke on the intermediate variables, flat so
+/// that zeroing and summing are simple loops.
+struct Accum {
+  static constexpr int kGp = 0;                     // dL/dP[i] (x, y), 2 * kPoints
+  static constexpr int kGr = kGp + 2 * kPoints;     // dL/dr[i]
+  static constexpr int kGs = kGr + kPoints;         // dL/dS[j] (cumulative arc length)
+  static constexpr int kGl = kGs + kSegments;       // dL/dlen[j], the fractional part
+  static constexpr int kGcol = kGl + kSegments;     // dL/dcolour
+  static constexpr int kT = kGcol + 3;              // sums for dt/dP: A (x, y), B, C
+  static constexpr int kSize = kT + 4;
+  std::array<double, kSize> v{};
+};
+
+struct Span {
+  int stroke;
+  std::size_t begin, end;
+};
+
+struct Band {
+  int v0{}, v1{};  ///< rows [v0, v1)
+  std::vector<PixelRecord> records;
+  std::vector<Span> spans;
+  std::vector<Accum> accum;
+  std::vector<double> G;  ///< d(loss)/d(colour) for the band's rows while running backward
+};
+
+/// Row buffers of one worker: the best X so far at each column and where it came from.
+struct RowScratch {
+  std::vector<double> best, f, ex, ey, d;
+  std::vector<int> k;
+  void ensure(int width) {
+    const auto w = static_cast<std::size_t>(width);
+    if (best.size() >= w) return;
+    best.assign(w, -std::numeric_limits<double>::infinity());
+    f.assign(w, 0.0);
+    ex.assign(w, 0.0);
+    ey.assign(w, 0.0);
+    d.assign(w, 0.0);
+    k.assign(w, 0);
+  }
+};
+
+int resolve_threads(int requested) {
+  if (requested > 0) return requested;
+  const unsigned hw = std::thread::hardware_concurrency();
+  return hw == 0 ? 1 : static_cast<int>(hw);
+}
+
+/// Runs fn(band, worker) for every band; bands are handed out dynamically, which
+/// changes who computes a band but never what it computes.
+template <class Fn>
+void for_each_band(int bands, int threads, Fn&& fn) {
+  threads = std::clamp(threads, 1, std::max(1, bands));
+  if (threads == 1) {
+    for (int b = 0; b < bands; ++b) fn(b, 0);
+    return;
+  }
+  std::atomic<int> next{0};
+  auto work = [&](int worker) {
+    for (int b = next.fetch_add(1); b < bands; b = next.fetch_add(1)) fn(b, worker);
+  };
+  std::vector<std::jthread> pool;
+  pool.reserve(static_cast<std::size_t>(threads - 1));
+  for (int w = 1; w < threads; ++w) pool.emplace_back(work, w);
+  work(0);
+}
+
+int band_count(int height) { return (height + kBandRows - 1) / kBandRows; }
+
+/// Scatters the segments of `g` over row v: best[u] = max_k X_k(q) (eq. X).
+/// Returns the touched column range in ulo..uhi (empty if ulo > uhi).
+void raster_row(const Footprint& g, int v, RowScratch& rs, int& ulo, int& uhi) {
+  const double qv = v + 0.5;
+  ulo = std::numeric_limits<int>::max();
+  uhi = std::numeric_limits<int>::min();
+  double* best = rs.best.data();
+  for (int k = 0; k < kSegments; ++k) {
+    if (qv < g.bv0[k] || qv > g.bv1[k]) continue;
+    const double dy = qv - g.mid[k].y;
+    const double h2 = g.rb2[k] - dy * dy;
+    if (h2 <= 0.0) continue;
+    const double hw = std::sqrt(h2);
+    const double lo = std::max(g.mid[k].x - hw, g.bu0[k]);
+    const double hi = std::min(g.mid[k].x + hw, g.bu1[k]);
+    const int a = std::max(g.u0, static_cast<int>(std::ceil(lo - 0.5)));
+    const int b = std::min(g.u1, static_cast<int>(std::floor(hi - 0.5)));
+    if (a > b) continue;
+    ulo = std::min(ulo, a);
+    uhi = std::max(uhi, b);
+    const V2 P = g.P[k], D = g.D[k];
+    const double inv_d2 = g.inv_d2[k], inv_len = g.inv_len[k], taper = g.taper[k];
+    const double rk = g.r[k], dr = g.dr[k];
+    const int dom = g.dominated[k];
+    const double fdom = dom > 0 ? 1.0 : 0.0;
+    const double wy = qv - P.y;
+    for (int u = a; u <= b; ++u) {
+      const double wx = (u + 0.5) - P.x;
+      double f = fdom;
+      if (dom == 0) {
+        // Maximiser of r(f) - |w - f D| over f in [0, 1] (tapered capsule).
+        const double f0 = (wx * D.x + wy * D.y) * inv_d2;
+        const double h = std::abs(wx * D.y - wy * D.x) * inv_len;
+        f = std::clamp(f0 + taper * h, 0.0, 1.0);
+      }
+      const double ex = wx - f * D.x, ey = wy - f * D.y;
+      const double d = std::sqrt(ex * ex + ey * ey);
+      const double x = rk + f * dr - d;
+      if (x > best[u]) {
+        best[u] = x;
+        rs.k[u] = k;
+        rs.f[u] = f;
+        rs.ex[u] = ex;
+        rs.ey[u] = ey;
+        rs.d[u] = d;
+      }
+    }
+  }
+}
+
+/// Composites, in plan order, every stroke touching rows [v0, v1) into `rgb`
+/// (already holding the background there). Records the pass when `band` is given.
+void raster_band(std::span<const Footprint> geo, const ModelConstants& mc, int width, int v0, int v1,
+                 std::vector<double>& rgb, RowScratch& rs, Band* band) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const double e = mc.edge_px;
+  const double inv_e = 1.0 / e;
+  if (band) {
+    band->records.clear();
+    band->spans.clear();
+  }
+  for (std::size_t si = 0; si < geo.size(); ++si) {
+    const Footprint& g = geo[si];
+    if (!g.visible || g.v1 < v0 || g.v0 >= v1) continue;
+    const std::size_t begin = band ? band->records.size() : 0;
+    const double cr = g.color.r, cg = g.color.g, cb = g.color.b;
+    for (int v = std::max(v0, g.v0); v <= std::min(v1 - 1, g.v1); ++v) {
+      int ulo = 0, uhi = -1;
+      raster_row(g, v, rs, ulo, uhi);
+      const double qv = v + 0.5;
+      for (int u = ulo; u <= uhi; ++u) {
+        const double X = rs.best[u];
+        rs.best[u] = -inf;
+        if (!(X > -mc.cut_px)) continue;
+        // Soft edge: the logistic in X / e, cut at -kEdgeCut and renormalised.
+        const double sig = 1.0 / (1.0 + std::exp(-X * inv_e));
+        const double edge = (sig - mc.sig0) * mc.inv_one_minus_sig0;
+        // Stroke coordinate t: the pixel centre projected on the chord (eq. t).
+        const double w0x = (u + 0.5) - g.P[0].x, w0y = qv - g.P[0].y;
+        const double traw = (w0x * g.E.x + w0y * g.E.y) * g.inv_e2;
+        const bool interior = traw > 0.0 && traw < 1.0;
+        const double t = std::clamp(traw, 0.0, 1.0);
+        const double tau = t * kSegments;
+        const int j = std::min(static_cast<int>(tau), kSegments - 1);
+        const double frac = tau - j;
+        // Paint load after arc length s (eq. load).
+        const double s = g.cum[j] + frac * g.len[j];
+        const double ol = mc.opacity * std::exp(-mc.depletion_px * s);
+        const double alpha = ol * edge;
+        const std::size_t p = static_cast<std::size_t>(v) * width + u;
+        double* c = &rgb[3 * p];
+        if (band) {
+          PixelRecord rec;
+          rec.f = rs.f[u];
+          const double d = rs.d[u];
+          rec.nx = d > 0.0 ? rs.ex[u] / d : 0.0;
+          rec.ny = d > 0.0 ? rs.ey[u] / d : 0.0;
+          rec.frac = frac;
+          rec.alpha = alpha;
+          rec.dadx = ol * sig * (1.0 - sig) * mc.inv_one_minus_sig0 * inv_e;
+          rec.pre[0] = c[0];
+          rec.pre[1] = c[1];
+          rec.pre[2] = c[2];
+          rec.pix = static_cast<std::int32_t>(p);
+          rec.k = static_cast<std::int16_t>(rs.k[u]);
+          rec.j = static_cast<std::int16_t>(interior ? j : -(j + 1));
+          band->records.push_back(rec);
+        }
+        const double keep = 1.0 - alpha;
+        c[0] = c[0] * keep + alpha * cr;
+        c[1] = c[1] * keep + alpha * cg;
+        c[2] = c[2] * keep + alpha * cb;
+      }
+    }
+    if (band && band->records.size() > begin) band->spans.push_back(Span{static_cast<int>(si), begin, band->records.size()});
+  }
+}
+
+/// Reverse-mode pass over one band: walks its strokes backwards, un-doing the
+/// compositing's effect on d(loss)/d(colour) and accumulating each stroke's
+/// gradients on its intermediate variables.
+void backward_band(std::span<const Footprint> geo, const ModelConstants& mc, int width, Band& band,
+                   std::span<const double> dloss) {
+  const std::size_t off = 3 * static_cast<std::size_t>(band.v0) * width;
+  const std::size_t n = 3 * static_cast<std::size_t>(band.v1 - band.v0) * width;
+  band.G.assign(dloss.begin() + static_cast<std::ptrdiff_t>(off),
+                dloss.begin() + static_cast<std::ptrdiff_t>(off + n));
+  band.accum.assign(band.spans.size(), Accum{});
+  const double dep = mc.depletion_px;
+  for (std::size_t si = band.spans.size(); si-- > 0;) {
+    const Span& sp = band.spans[si];
+    const Footprint& g = geo[static_cast<std::size_t>(sp.stroke)];
+    double* a = band.accum[si].v.data();
+    const double col[3] = {g.color.r, g.color.g, g.color.b};
+    double gc0 = 0.0, gc1 = 0.0, gc2 = 0.0, tAx = 0.0, tAy = 0.0, tB = 0.0, tC = 0.0;
+    for (std::size_t i = sp.begin; i < sp.end; ++i) {
+      const PixelRecord& r = band.records[i];
+      double* G = &band.G[3 * static_cast<std::size_t>(r.pix) - off];
+      const double al = r.alpha;
+      const double dLda = G[0] * (col[0] - r.pre[0]) + G[1] * (col[1] - r.pre[1]) + G[2] * (col[2] - r.pre[2]);
+      gc0 += G[0] * al;
+      gc1 += G[1] * al;
+      gc2 += G[2] * al;
+      const double keep = 1.0 - al;
+      G[0] *= keep;
+      G[1] *= keep;
+      G[2] *= keep;
+      // Through X = r(f) - d at the maximising segment (envelope theorem).
+      const double gX = dLda * r.dadx;
+      const int k = r.k;
+      const double w1 = gX * r.f, w0 = gX - w1;
+      a[Accum::kGr + k] += w0;
+      a[Accum::kGr + k + 1] += w1;
+      a[Accum::kGp + 2 * k] += w0 * r.nx;
+      a[Accum::kGp + 2 * k + 1] += w0 * r.ny;
+      a[Accum::kGp + 2 * k + 2] += w1 * r.nx;
+      a[Accum::kGp + 2 * k + 3] += w1 * r.ny;
+      // Through the load: d(alpha)/ds = -depletion * alpha.
+      const double gs = -dLda * dep * al;
+      const bool interior = r.j >= 0;
+      const int j = interior ? r.j : -r.j - 1;
+      a[Accum::kGs + j] += gs;
+      a[Accum::kGl + j] += gs * r.frac;
+      if (interior) {
+        const double gt = gs * g.len[static_cast<std::size_t>(j)] * kSegments;
+        const double t = (j + r.frac) / kSegments;
+        const int v = r.pix / width, u = r.pix - v * width;
+        tAx += gt * ((u + 0.5) - g.P[0].x);
+        tAy += gt * ((v + 0.5) - g.P[0].y);
+        tB += gt * t;
+        tC += gt;
+      }
+    }
+    a[Accum::kGcol] += gc0;
+    a[Accum::kGcol + 1] += gc1;
+    a[Accum::kGcol + 2] += gc2;
+    a[Accum::kT] += tAx;
+    a[Accum::kT + 1] += tAy;
+    a[Accum::kT + 2] += tB;
+    a[Accum::kT + 3] += tC;
+  }
+}
+
+/// Maps the accumulated intermediate gradients of one stroke to its parameters.
+StrokeGradient to_parameters(const Footprint& g, const Accum& acc) {
+  std::array<V2, kPoints> gP;
+  for (int i = 0; i < kPoints; ++i) gP[i] = {acc.v[Accum::kGp + 2 * i], acc.v[Accum::kGp + 2 * i + 1]};
+  // t = (q - P0).E / |E|^2 with E = P_N - P_0:
+  //   sum gt dt/dP_N = (A - 2 B E) / |E|^2,  sum gt dt/dP_0 = (-C E - A + 2 B E) / |E|^2.
+  const double Ax = acc.v[Accum::kT], Ay = acc.v[Accum::kT + 1], B = acc.v[Accum::kT + 2], C = acc.v[Accum::kT + 3];
+  gP[kSegments].x += (Ax - 2.0 * B * g.E.x) * g.inv_e2;
+  gP[kSegments].y += (Ay - 2.0 * B * g.E.y) * g.inv_e2;
+  gP[0].x += (-C * g.E.x - Ax + 2.0 * B * g.E.x) * g.inv_e2;
+  gP[0].y += (-C * g.E.y - Ay + 2.0 * B * g.E.y) * g.inv_e2;
+  // Arc length: s = S_j + frac len_j with S_j = sum_{i<j} len_i.
+  double suffix = 0.0;
+  for (int i = kSegments - 1; i >= 0; --i) {
+    const double gl = acc.v[Accum::kGl + i] + suffix;
+    suffix += acc.v[Accum::kGs + i];
+    const double ux = g.D[i].x * g.inv_len[i], uy = g.D[i].y * g.inv_len[i];
+    gP[i + 1].x += gl * ux;
+    gP[i + 1].y += gl * uy;
+    gP[i].x -= gl * ux;
+    gP[i].y -= gl * uy;
+  }
+  std::array<double, render_detail::kGeomParams> gp{};
+  for (int q = 0; q < render_detail::kGeomParams; ++q)
+    for (int i = 0; i < kPoints; ++i) gp[q] += gP[i].x * g.dP[q][i].x + gP[i].y * g.dP[q][i].y;
+  double gz = 0.0;
+  for (int i = 0; i < kPoints; ++i) gz += acc.v[Accum::kGr + i] * g.dr_dz[i];
+  StrokeGradient out;
+  out.x = gp[render_detail::kPx];
+  out.y = gp[render_detail::kPy];
+  out.angle = gp[render_detail::kPangle];
+  out.length = gp[render_detail::kPlength];
+  out.bend = gp[render_detail::kPbend];
+  out.z = gz;
+  out.color = {acc.v[Accum::kGcol], acc.v[Accum::kGcol + 1], acc.v[Accum::kGcol + 2]};
+  return out;
+}
+
+void check_background(const CanvasRaster& raster, const Image& background) {
+  if (background.width != raster.width_px || background.height != raster.height_px ||
+      background.rgb.size() != 3 * static_cast<std::size_t>(raster.width_px) * raster.height_px)
+    throw std::invalid_argument("StrokeRenderer: background is " + std::to_string(background.width) + "x" +
+                                std::to_string(background.height) + ", the raster " +
+                                std::to_string(raster.width_px) + "x" + std::to_string(raster.height_px));
+}
+
+}  // namespace
+
+struct StrokeRenderer::Tape {
+  ModelConstants mc{};
+  int threads{1};
+  std::vector<Footprint> geo;
+  std::vector<Band> bands;
+  std::vector<RowScratch> scratch;
+  std::vector<Accum> stroke_acc;
+  Image image;
+  bool valid{false};
+};
+
+StrokeRenderer::StrokeRenderer(const CanvasRaster& raster, const BrushModel& model, RenderOptions options)
+    : raster_(raster), model_(model), options_(options), tape_(std::make_shared<Tape>()) {
+  if (raster_.width_px < 1 || raster_.height_px < 1)
+    throw std::invalid_argument("StrokeRenderer: the raster must have at least one pixel");
+  tape_->mc = render_detail::model_constants(raster_, model_);
+  tape_->threads = resolve_threads(options_.threads);
+  const int nb = band_count(raster_.height_px);
+  tape_->bands.resize(static_cast<std::size_t>(nb));
+  for (int b = 0; b < nb; ++b) {
+    tape_->bands[b].v0 = b * kBandRows;
+    tape_->bands[b].v1 = std::min(raster_.height_px, (b + 1) * kBandRows);
+  }
+  tape_->scratch.resize(static_cast<std::size_t>(std::min(tape_->threads, nb)));
+}
+
+const Image& StrokeRenderer::forward(std::span<const Stroke> strokes, const Image& background) {
+  check_background(raster_, background);
+  Tape& tp = *tape_;
+  tp.valid = false;
+  tp.geo.resize(strokes.size());
+  for (std::size_t i = 0; i < strokes.size(); ++i)
+    render_detail::build_footprint(strokes[i], raster_, model_, tp.mc, tp.geo[i]);
+  tp.image.width = background.width;
+  tp.image.height = background.height;
+  tp.image.rgb = background.rgb;  // same size each iteration: no reallocation
+  const int W = raster_.width_px;
+  for_each_band(static_cast<int>(tp.bands.size()), tp.threads, [&](int b, int worker) {
+    RowScratch& rs = tp.scratch[static_cast<std::size_t>(worker)];
+    rs.ensure(W);
+    Band& band = tp.bands[static_cast<std::size_t>(b)];
+    raster_band(tp.geo, tp.mc, W, band.v0, band.v1, tp.image.rgb, rs, &band);
+  });
+  tp.valid = true;
+  return tp.image;
+}
+
+std::vector<StrokeGradient> StrokeRenderer::backward(std::span<const double> dloss_dimage) {
+  Tape& tp = *tape_;
+  if (!tp.valid) throw std::logic_error("StrokeRenderer::backward called before forward");
+  if (dloss_dimage.size() != tp.image.rgb.size())
+    throw std::invalid_argument("StrokeRenderer::backward: d(loss)/d(image) has " +
+                                std::to_string(dloss_dimage.size()) + " values, the image " +
+                                std::to_string(tp.image.rgb.size()));
+  const int W = raster_.width_px;
+  for_each_band(static_cast<int>(tp.bands.size()), tp.threads, [&](int b, int) {
+    backward_band(tp.geo, tp.mc, W, tp.bands[static_cast<std::size_t>(b)], dloss_dimage);
+  });
+  // Sum the bands' partial gradients in band order: independent of the threads.
+  tp.stroke_acc.assign(tp.geo.size(), Accum{});
+  for (const Band& band : tp.bands)
+    for (std::size_t si = 0; si < band.spans.size(); ++si) {
+      auto& dst = tp.stroke_acc[static_cast<std::size_t>(band.spans[si].stroke)].v;
+      const auto& src = band.accum[si].v;
+      for (int q = 0; q < Accum::kSize; ++q) dst[q] += src[q];
+    }
+  std::vector<StrokeGradient> out(tp.geo.size());
+  for (std::size_t i = 0; i < tp.geo.size(); ++i)
+    if (tp.geo[i].visible) out[i] = to_parameters(tp.geo[i], tp.stroke_acc[i]);
+  return out;
+}
+
+Image StrokeRenderer::render(std::span<const Stroke> strokes, const Image& background) const {
+  check_background(raster_, background);
+  const ModelConstants mc = render_detail::model_constants(raster_, model_);
+  std::vector<Footprint> geo(strokes.size());
+  for (std::size_t i = 0; i < strokes.size(); ++i) render_detail::build_footprint(strokes[i], raster_, model_, mc, geo[i]);
+  Image image = background;
+  const int W = raster_.width_px;
+  const int nb = band_count(raster_.height_px);
+  const int threads = std::min(resolve_threads(options_.threads), nb);
+  std::vector<RowScratch> scratch(static_cast<std::size_t>(threads));
+  for_each_band(nb, threads, [&](int b, int worker) {
+    RowScratch& rs = scratch[static_cast<std::size_t>(worker)];
+    rs.ensure(W);
+    raster_band(geo, mc, W, b * kBandRows, std::min(raster_.height_px, (b + 1) * kBandRows), image.rgb, rs, nullptr);
+  });
+  return image;
+}
+
+}  // namespace sfrida

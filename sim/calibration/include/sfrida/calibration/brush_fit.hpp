@@ -1,0 +1,70 @@
+#pragma once
+/// Fitting the planner's stroke model (brush_model.json) to stroke cut-outs:
+/// Levenberg-Marquardt on the renderer's image residual inside the strokes'
+/// regions, with a quarter of the strokes held out to check the fit.
+/// The renderer differentiates the strokes, not the model's parameters, so
+/// the Jacobian is by central differences over the nine model parameters.
+#include <cstdint>
+#include <vector>
+
+#include "sfrida/stroke/brush_model.hpp"
+#include "sfrida/core/canvas.hpp"
+#include "sfrida/core/image.hpp"
+#include "sfrida/stroke/stroke.hpp"
+#include "sfrida/calibration/cutout.hpp"
+
+namespace sfrida::sim {
+
+/// What the fit sees: registered photos before and after each stroke was
+/// painted (composited: each stroke's region holds its own batch's photos),
+/// the planned strokes and their cut-outs.
+struct CalibrationData {
+  CanvasRaster raster{};
+  Image before{}, after{};             ///< raster-sized
+  std::vector<Stroke> strokes{};       ///< as planned
+  std::vector<StrokeCutout> cutouts{}; ///< one per stroke, same order
+};
+
+struct BrushFitOptions {
+  int max_iterations{30};         ///< Levenberg-Marquardt iterations
+  double heldout_fraction{0.25};  ///< share of the strokes kept out of the fit
+  std::uint64_t seed{1};          ///< picks the held-out strokes
+  int threads{1};                 ///< renderer threads
+};
+
+/// Planned (rendered with a model) against painted for one stroke.
+struct StrokeScore {
+  std::size_t stroke{};
+  double iou{};   ///< masks at coverage kMaskAlpha
+  double ssim{};  ///< over the stroke's region
+  double l1{};    ///< mean absolute difference over the region
+};
+
+struct BrushFitResult {
+  BrushModel model{};                    ///< fitted (calibration record filled)
+  std::vector<std::size_t> fit{}, heldout{};  ///< stroke indices
+  std::vector<StrokeScore> heldout_before{}, heldout_after{};  ///< initial vs fitted model
+  double loss_before{}, loss_after{};   ///< mean squared residual over the fit regions
+  int iterations{};
+  int renders{};
+  double mean_iou_before{}, mean_iou_after{}, mean_ssim_before{}, mean_ssim_after{};
+};
+
+/// The indices held out of the fit: a seeded shuffle's first round(n * fraction)
+/// (at least one when n >= 2).
+std::vector<std::size_t> heldout_indices(std::size_t n, double fraction, std::uint64_t seed);
+
+/// Renders `which` strokes with `model` over data.before and scores them.
+std::vector<StrokeScore> score_strokes(const CalibrationData& data, const BrushModel& model,
+                                       const std::vector<std::size_t>& which, int threads = 1);
+
+/// Mean squared residual of the strokes `which` rendered with `model`
+/// against data.after, over their regions.
+double fit_loss(const CalibrationData& data, const BrushModel& model, const std::vector<std::size_t>& which,
+                int threads = 1);
+
+/// Fits every parameter of `initial` except the brush name, within the
+/// ranges brush_model.json accepts. Deterministic.
+BrushFitResult fit_brush_model(const CalibrationData& data, const BrushModel& initial, const BrushFitOptions& options = {});
+
+}  // namespace sfrida::sim

@@ -1,0 +1,59 @@
+#pragma once
+/// Real2Sim2Real calibration (DESIGN): paint the calibration set in batches,
+/// photograph and register the canvas after each, cut the strokes out, fit
+/// the stroke model, score it on held-out strokes, and write the run folder.
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "sfrida/stroke/brush_model.hpp"
+#include "sfrida/stroke/plan.hpp"
+#include "sfrida/calibration/brush_fit.hpp"
+#include "sfrida/calibration/calibrate_painter.hpp"
+#include "sfrida/capture/registration.hpp"
+
+namespace sfrida::sim {
+
+struct CalibrationOptions {
+  int width_px{512};             ///< raster of registration, cut-outs and fit
+  int batch_size{16};            ///< strokes painted between two photos (>= 1)
+  double region_margin{0.0055};  ///< cut-out region around each stroke [m]
+  BrushFitOptions fit{};
+  RegistrationOptions registration{};
+  std::filesystem::path failed_photo{};  ///< where a photo that cannot be registered is written (empty: nowhere)
+};
+
+struct CalibrationRun {
+  Plan plan{};                      ///< the calibration strokes as painted
+  BrushModel initial{};             ///< the model before the fit
+  CalibrationData data{};
+  BrushFitResult fit{};
+  std::vector<Image> photos{};      ///< blank canvas, then one per batch
+  std::vector<Image> registered{};  ///< the same on the raster
+  std::vector<double> registration_rms{};  ///< per photo [m]
+  std::string painter{};
+  double region_margin{};           ///< as in the options [m]
+  double seconds_painting{}, seconds_fitting{};
+};
+
+/// Called with a stage name ("paint", "fit") and progress in it.
+using CalibrationProgress = std::function<void(const std::string&, int, int)>;
+
+/// Runs the calibration on `painter` (whose canvas must be blank). Throws
+/// InputError for a bad plan (overlapping strokes) or an unregistrable photo.
+CalibrationRun run_calibration(CanvasPainter& painter, const Plan& plan, const BrushModel& initial,
+                               const CalibrationOptions& options, const CalibrationProgress& progress = {});
+
+/// The run as a `sfrida.report` (kind "calibrate"): per held-out stroke IoU
+/// and SSIM before and after, means, the cut-out measurements, the models.
+nlohmann::json calibration_report(const CalibrationRun& run);
+
+/// Writes brush_model.json, report.json, plan.json, photos/*.png,
+/// planned_default.png, planned_fitted.png, width_vs_depth.png and
+/// heldout_error.png into `dir` (created).
+void write_calibration_outputs(const std::filesystem::path& dir, const CalibrationRun& run);
+
+}  // namespace sfrida::sim

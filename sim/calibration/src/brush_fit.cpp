@@ -1,0 +1,213 @@
+#include "sfrida/calibration/brush_fit.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numeric>
+#include <random>
+
+#include <Eigen/Dense>
+
+#include "sfrida/core/error.hpp"
+#include "sfrida/objective/image_losses.hpp"
+#include "sfrida/stroke/render.hpp"
+
+namespace sfrida::sim {
+namespace {
+
+constexpr int kParams = 9;
+
+/// One fitted parameter: its field, its range (brush_model.json's) and a
+/// typical step that makes the parameters comparable.
+struct ParamInfo {
+  double BrushModel::*field;
+  double lo, hi, scale;
+};
+
+const std::array<ParamInfo, kParams> kInfo{{
+    {&BrushModel::width_min, 1e-4, 0.05, 5e-4},
+    {&BrushModel::width_max, 1e-4, 0.05, 5e-4},
+    {&BrushModel::width_gamma, 0.2, 5.0, 0.1},
+    {&BrushModel::edge_softness, 1e-5, 0.01, 1e-4},
+    {&BrushModel::opacity, 0.01, 1.0, 0.05},
+    {&BrushModel::depletion, 0.0, 100.0, 2.0},
+    {&BrushModel::length_gain, 0.2, 5.0, 0.05},
+    {&BrushModel::length_offset, -0.05, 0.05, 5e-4},
+    {&BrushModel::bend_gain, -5.0, 5.0, 0.1},
+}};
+
+using Vec = Eigen::Matrix<double, kParams, 1>;
+
+Vec params_of(const BrushModel& m) {
+  Vec p;
+  for (int i = 0; i < kParams; ++i) p[i] = m.*(kInfo[static_cast<std::size_t>(i)].field);
+  return p;
+}
+
+BrushModel model_of(const BrushModel& base, const Vec& p) {
+  BrushModel m = base;
+  for (int i = 0; i < kParams; ++i) {
+    const auto& info = kInfo[static_cast<std::size_t>(i)];
+    m.*(info.field) = std::clamp(p[i], info.lo, info.hi);
+  }
+  m.width_max = std::max(m.width_max, m.width_min);
+  return m;
+}
+
+Vec project(const Vec& p) { return params_of(model_of(BrushModel{}, p)); }
+
+std::vector<Stroke> pick(const CalibrationData& data, const std::vector<std::size_t>& which) {
+  std::vector<Stroke> out;
+  for (std::size_t i : which) out.push_back(data.strokes.at(i));
+  return out;
+}
+
+Image render_with(const CalibrationData& data, const BrushModel& model, const std::vector<std::size_t>& which,
+                  int threads) {
+  const StrokeRenderer renderer(data.raster, model, RenderOptions{threads});
+  const auto strokes = pick(data, which);
+  return renderer.render(strokes, data.before);
+}
+
+/// Residuals (rendered - painted) over the regions of `which`, in a fixed order.
+Eigen::VectorXd residuals(const CalibrationData& data, const Image& rendered, const std::vector<std::size_t>& which) {
+  std::size_t n = 0;
+  for (std::size_t i : which) n += 3 * static_cast<std::size_t>(data.cutouts[i].region.count());
+  Eigen::VectorXd r(static_cast<Eigen::Index>(n));
+  Eigen::Index k = 0;
+  for (std::size_t i : which) {
+    const PixelRect& g = data.cutouts[i].region;
+    for (int v = g.v0; v < g.v1; ++v)
+      for (int u = g.u0; u < g.u1; ++u)
+        for (int c = 0; c < 3; ++c) r[k++] = rendered.at(u, v, c) - data.after.at(u, v, c);
+  }
+  return r;
+}
+
+void check_data(const CalibrationData& data) {
+  if (data.strokes.size() != data.cutouts.size() || data.strokes.empty())
+    throw InputError("calibration data", "", "needs one cut-out per stroke and at least one stroke");
+  if (data.before.width != data.raster.width_px || data.before.height != data.raster.height_px ||
+      data.after.width != data.raster.width_px || data.after.height != data.raster.height_px)
+    throw InputError("calibration data", "", "photos must be raster-sized");
+}
+
+double mean_of(const std::vector<StrokeScore>& s, double StrokeScore::*f) {
+  double sum = 0.0;
+  for (const auto& x : s) sum += x.*f;
+  return s.empty() ? 0.0 : sum / static_cast<double>(s.size());
+}
+
+}  // namespace
+
+std::vector<std::size_t> heldout_indices(std::size_t n, double fraction, std::uint64_t seed) {
+  std::vector<std::size_t> idx(n);
+  std::iota(idx.begin(), idx.end(), std::size_t{0});
+  std::mt19937_64 rng(seed);
+  // Fisher-Yates with our own index draw (std::shuffle's is implementation-defined).
+  for (std::size_t i = n; i > 1; --i) std::swap(idx[i - 1], idx[rng() % i]);
+  std::size_t k = static_cast<std::size_t>(std::lround(static_cast<double>(n) * fraction));
+  if (n >= 2) k = std::clamp<std::size_t>(k, 1, n - 1);
+  else k = 0;
+  idx.resize(k);
+  std::sort(idx.begin(), idx.end());
+  return idx;
+}
+
+std::vector<StrokeScore> score_strokes(const CalibrationData& data, const BrushModel& model,
+                                       const std::vector<std::size_t>& which, int threads) {
+  check_data(data);
+  const Image rendered = render_with(data, model, which, threads);
+  std::vector<StrokeScore> out;
+  for (std::size_t i : which) {
+    const StrokeCutout& cut = data.cutouts[i];
+    StrokeScore s;
+    s.stroke = i;
+    s.iou = mask_iou(paint_alpha(data.before, rendered, cut.region, data.strokes[i].color), cut.alpha);
+    const Image a = crop(rendered, cut.region), b = crop(data.after, cut.region);
+    s.ssim = ssim(a, b);
+    s.l1 = mean_l1(a, b);
+    out.push_back(s);
+  }
+  return out;
+}
+
+double fit_loss(const CalibrationData& data, const BrushModel& model, const std::vector<std::size_t>& which,
+                int threads) {
+  check_data(data);
+  const Eigen::VectorXd r = residuals(data, render_with(data, model, which, threads), which);
+  return r.size() == 0 ? 0.0 : r.squaredNorm() / static_cast<double>(r.size());
+}
+
+BrushFitResult fit_brush_model(const CalibrationData& data, const BrushModel& initial, const BrushFitOptions& options) {
+  check_data(data);
+  validate(initial, "initial brush model");
+  BrushFitResult res;
+  res.heldout = heldout_indices(data.strokes.size(), options.heldout_fraction, options.seed);
+  for (std::size_t i = 0; i < data.strokes.size(); ++i)
+    if (!std::binary_search(res.heldout.begin(), res.heldout.end(), i)) res.fit.push_back(i);
+  const auto& fit = res.fit;
+
+  auto eval = [&](const Vec& p) {
+    ++res.renders;
+    return residuals(data, render_with(data, model_of(initial, p), fit, options.threads), fit);
+  };
+  Vec p = project(params_of(initial));
+  Eigen::VectorXd r = eval(p);
+  double loss = r.squaredNorm();
+  const double n = std::max<double>(1.0, static_cast<double>(r.size()));
+  res.loss_before = loss / n;
+  double lambda = 1e-2;
+  for (int it = 0; it < options.max_iterations; ++it) {
+    res.iterations = it + 1;
+    // Central differences in scaled coordinates q = p / scale; a step that
+    // would leave the range is taken one-sided.
+    Eigen::MatrixXd J(r.size(), kParams);
+    for (int i = 0; i < kParams; ++i) {
+      const auto& info = kInfo[static_cast<std::size_t>(i)];
+      const double h = 0.25 * info.scale;
+      Vec hi = p, lo = p;
+      hi[i] = std::min(p[i] + h, info.hi);
+      lo[i] = std::max(p[i] - h, info.lo);
+      J.col(i) = (eval(hi) - eval(lo)) / ((hi[i] - lo[i]) / info.scale);
+    }
+    const Eigen::MatrixXd JtJ = J.transpose() * J;
+    const Vec g = J.transpose() * r;
+    bool improved = false;
+    for (int tries = 0; tries < 8 && !improved; ++tries) {
+      Eigen::MatrixXd A = JtJ;
+      for (int i = 0; i < kParams; ++i) A(i, i) += lambda * (JtJ(i, i) + 1e-9);
+      const Vec dq = A.ldlt().solve(-g);
+      Vec cand = p;
+      for (int i = 0; i < kParams; ++i) cand[i] += dq[i] * kInfo[static_cast<std::size_t>(i)].scale;
+      cand = project(cand);
+      const Eigen::VectorXd rc = eval(cand);
+      const double lc = rc.squaredNorm();
+      if (lc < loss) {
+        const double gain = (loss - lc) / loss;
+        p = cand;
+        r = rc;
+        loss = lc;
+        lambda = std::max(lambda / 3.0, 1e-6);
+        improved = true;
+        if (gain < 1e-5) it = options.max_iterations;  // converged
+      } else {
+        lambda *= 4.0;
+      }
+    }
+    if (!improved) break;
+  }
+  res.loss_after = loss / n;
+  res.model = model_of(initial, p);
+  res.heldout_before = score_strokes(data, initial, res.heldout, options.threads);
+  res.heldout_after = score_strokes(data, res.model, res.heldout, options.threads);
+  res.mean_iou_before = mean_of(res.heldout_before, &StrokeScore::iou);
+  res.mean_iou_after = mean_of(res.heldout_after, &StrokeScore::iou);
+  res.mean_ssim_before = mean_of(res.heldout_before, &StrokeScore::ssim);
+  res.mean_ssim_after = mean_of(res.heldout_after, &StrokeScore::ssim);
+  res.model.calibration = BrushCalibration{"", static_cast<int>(res.fit.size()), static_cast<int>(res.heldout.size()),
+                                           res.mean_iou_before, res.mean_iou_after};
+  return res;
+}
+
+}  // namespace sfrida::sim

@@ -1,0 +1,48 @@
+#include "sfrida/calibration/calibrate_twin.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sfrida/core/error.hpp"
+#include "sfrida/twin/paint_mixing.hpp"
+#include "sfrida/robot/robot_model.hpp"
+#include "sfrida/robot/scene_layout.hpp"
+
+namespace sfrida::sim {
+
+Image to_image(const RgbFrame& f) {
+  Image img(f.width, f.height);
+  for (std::size_t i = 0; i < img.rgb.size(); ++i) img.rgb[i] = f.rgb[i] / 255.0;
+  return img;
+}
+
+TwinPainter::TwinPainter(const std::filesystem::path& brush_file, const Plan& plan, const TwinPainterOptions& options)
+    : plan_(plan), options_(options) {
+  const auto models = options.models_dir.empty() ? find_models_dir() : options.models_dir;
+  TwinConfig cfg = make_twin_config(models, options.robot, brush_file, plan.brush, plan_well_colors(plan, 12));
+  if (!(plan.canvas == cfg.layout.canvas.size))
+    throw InputError("calibration plan", "canvas", "differs from the scene's canvas");
+  cfg.photo_width = options.photo_width;
+  cfg.canvas_markers = options.markers;
+  twin_ = std::make_unique<Twin>(std::move(cfg));
+}
+
+TwinPainter::~TwinPainter() = default;
+
+void TwinPainter::paint(std::span<const Stroke> strokes) {
+  if (strokes.empty()) return;
+  Plan batch = plan_;
+  batch.strokes.assign(strokes.begin(), strokes.end());
+  const TwinConfig& cfg = twin_->config();
+  const TwinTrajectory traj = build_routine(batch, cfg.robot, cfg.brush, cfg.layout, cfg.home, options_.routine);
+  const TwinRunResult r = twin_->run(traj, 0, traj.segments.size(), t_);
+  t_ += traj.duration() + traj.dt;
+  if (r.status != TwinStatus::ok)
+    throw RuntimeFailure("twin: " + std::string(to_word(r.status)) + ": " + r.message);
+}
+
+Image TwinPainter::photograph() { return to_image(twin_->photograph_top()); }
+
+std::string TwinPainter::describe() const { return "twin " + options_.robot + " " + twin_->config().brush.name; }
+
+}  // namespace sfrida::sim

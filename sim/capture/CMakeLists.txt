@@ -1,0 +1,5 @@
+# How a camera sees the canvas: the printed ArUco markers, photo registration
+# onto the planner's raster, and the capture camera model.
+sfrida_add_library(capture
+  SOURCES src/markers.cpp src/registration.cpp src/capture_camera.cpp
+  PUBLIC sfrida::core)

@@ -1,0 +1,51 @@
+#pragma once
+/// The brush-tip path of one stroke in canvas frame C (DESIGN, "The stroke"):
+/// hover above the start, down to the approach height, press along the press
+/// profile while following the Bézier centreline, lift.
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "sfrida/stroke/stroke.hpp"
+
+namespace sfrida {
+
+/// Heights and sampling of a stroke's brush path (FRIDA's defaults).
+struct BrushPathOptions {
+  double hover_height{0.030};     ///< tip above the canvas before the stroke [m]
+  double approach_height{0.005};  ///< tip above the canvas where the slow press begins [m]
+  double lift_height{0.040};      ///< tip above the canvas after the stroke [m]
+  double spacing{0.0005};         ///< largest distance between path samples [m]
+};
+
+/// What a piece of the path does; pieces are timed one by one (they meet at corners).
+enum class BrushPieceKind {
+  descend,  ///< hover height -> approach height (not in contact)
+  press,    ///< approach height -> the stroke's first tip height (reaches into contact)
+  paint,    ///< along the centreline at tip height -press_depth(t) * press_range (contact)
+  lift,     ///< stroke end -> lift height (leaves contact)
+};
+
+/// One piece: tip positions in C [m], at least 2, consecutive ones at most `spacing` apart.
+struct BrushPathPiece {
+  BrushPieceKind kind{BrushPieceKind::paint};
+  std::vector<Eigen::Vector3d> points_C;
+};
+
+/// The four pieces of one stroke, in order: descend, press, paint, lift.
+struct StrokeBrushPath {
+  std::vector<BrushPathPiece> pieces;
+  Eigen::Vector3d hover_C() const { return pieces.front().points_C.front(); }  ///< start of the path
+  Eigen::Vector3d end_C() const { return pieces.back().points_C.back(); }      ///< end of the path
+};
+
+/// Tip height in C for press depth z: canvas surface (z = 0) minus z * press_range [m].
+inline double tip_height_for_press(double press_depth, double press_range) { return -press_depth * press_range; }
+
+/// The brush path of `stroke`; `press_range` [m] comes from the brush spec.
+StrokeBrushPath stroke_brush_path(const Stroke& stroke, double press_range, const BrushPathOptions& options = {});
+
+/// Points from a to b, consecutive ones at most `spacing` apart (both ends included).
+std::vector<Eigen::Vector3d> straight_path(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double spacing);
+
+}  // namespace sfrida

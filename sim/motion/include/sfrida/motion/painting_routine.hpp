@@ -1,0 +1,89 @@
+#pragma once
+/// The painting routine as one joint trajectory: home -> strokes in plan
+/// order, with a dip into the stroke's palette well every `dip_every` strokes
+/// and on a colour change, water + rag cleaning on a colour change or every
+/// `clean_every` strokes (FRIDA's defaults) -> home. Travel moves are OTG
+/// joint moves at a safe height; strokes and tool actions are Cartesian paths
+/// solved by IK (brush along the canvas's -z) and timed within the joint limits.
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "sfrida/motion/brush_path.hpp"
+#include "sfrida/stroke/plan.hpp"
+#include "sfrida/robot/brush_spec.hpp"
+#include "sfrida/motion/joint_trajectory.hpp"
+#include "sfrida/robot/robot_model.hpp"
+#include "sfrida/robot/scene_layout.hpp"
+
+namespace sfrida::sim {
+
+/// Leading the brush against its drag (docs/trajectory.md, "Bristle drag"): a
+/// pressed tuft dragged over the canvas trails its contact patch behind the
+/// tip point, by about the horizontal reach of a bristle of length L pivoting
+/// at its root with its tip pressed down by p, times the brush's measured
+/// scale: trail(p) = brush.drag_trail_scale * sqrt(2 L p - p²).
+/// The routine moves the tip point so that the patch, not the tip point,
+/// follows the planned centreline and press profile.
+struct DragLead {
+  bool enabled{true};            ///< false: the tip point follows the centreline (the patch trails)
+  std::optional<double> scale{}; ///< overrides the brush's drag_trail_scale (>= 0); unset: the brush's value
+};
+
+/// Trail of the contact patch behind the tip point at press `press` [m] (>= 0) [m]:
+/// (lead.scale or brush.drag_trail_scale) * sqrt(2 L p - p²), p clamped to [0, L].
+double bristle_trail(const BrushSpec& brush, double press, const DragLead& lead);
+
+/// The paint piece of `stroke` led against the drag, tip points in frame C [m]
+/// (z = tip height), consecutive points at most `spacing` apart: first the
+/// tip moves ahead by trail(p0) at the first press depth (the patch stays at
+/// the start while the bristles bend back), then the patch position s runs
+/// over [0, arc length L] with the tip ahead of centreline point c(s) along
+/// its tangent by min(trail(p(s)), trail(p(L)) + L - s), at the press depth
+/// p(s) (a dragged patch moves towards the tip, like a trailer); the tip
+/// never moves backwards. Without `lead.enabled`: the centreline at the press
+/// profile (stroke_brush_path's paint piece).
+std::vector<Eigen::Vector3d> drag_led_paint_points(const Stroke& stroke, const BrushSpec& brush, const DragLead& lead,
+                                                   double spacing);
+
+/// Settings of the routine (in-class defaults are the project's defaults).
+struct PaintingRoutineOptions {
+  int dip_every{4};                  ///< reload paint every N strokes (and on a colour change)
+  int clean_every{12};               ///< water + rag every N strokes (and on a colour change)
+  double max_brush_speed{0.05};      ///< TCP speed while pressing a stroke [m/s]
+  double max_tool_speed{0.25};       ///< TCP speed of Cartesian moves out of contact [m/s]
+  double joint_acceleration{20.0};   ///< every joint [rad/s²]
+  double joint_jerk{500.0};          ///< every joint [rad/s³]
+  double velocity_scale{0.9};        ///< fraction of the URDF joint speed limits used
+  double safe_height{0.06};          ///< travel height above the highest of canvas, wells, cup rim, rag [m]
+  double stroke_clearance{0.010};    ///< least tip height over the canvas during canvas-to-canvas travel [m]
+  double dip_depth{0.004};           ///< tip below a well's paint surface [m]
+  double water_depth{0.02};          ///< tip below the water surface [m]
+  double rag_press{0.002};           ///< tip below the rag's top [m]
+  double rag_wipe{0.03};             ///< wipe length along W x [m]
+  double free_spacing{0.002};        ///< sample spacing of Cartesian paths out of contact [m]
+  BrushPathOptions path{};           ///< stroke path heights and contact sampling
+  DragLead drag{};                   ///< lead the tip against the bristles' drag
+};
+
+/// The routine and its counts.
+struct PaintingRoutine {
+  JointTrajectory trajectory;
+  int strokes{}, dips{}, cleanings{};
+  /// Per stroke: the [start, end] times [s] of its paint piece (brush on the centreline).
+  std::vector<std::pair<double, double>> paint_times;
+};
+
+/// Well index of a stroke: its palette_index, else the plan palette colour
+/// nearest to its colour (0 without a palette), modulo the scene's wells.
+int well_of_stroke(const Plan& plan, const Stroke& stroke, int wells);
+
+/// Builds the routine. `robot` must have the brush attached (attach_brush).
+/// Throws InputError (file "plan", path strokes[k]) when a stroke cannot be
+/// reached by IK, and InputError naming the scene for an empty palette.
+PaintingRoutine build_painting_routine(const Plan& plan, const RobotModel& robot, const SceneLayout& scene,
+                                       const BrushSpec& brush, const JointVector& home,
+                                       const PaintingRoutineOptions& options = {});
+
+}  // namespace sfrida::sim

@@ -1,0 +1,404 @@
+#include "sfrida/motion/painting_routine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "sfrida/core/color.hpp"
+#include "sfrida/core/error.hpp"
+#include "sfrida/motion/path_timing.hpp"
+#include "sfrida/robot/ik.hpp"
+#include "sfrida/robot/kinematics.hpp"
+
+namespace sfrida::sim {
+
+int well_of_stroke(const Plan& plan, const Stroke& stroke, int wells) {
+  if (wells <= 0) return 0;
+  int index = 0;
+  if (stroke.palette_index) {
+    index = *stroke.palette_index;
+  } else if (!plan.palette.empty()) {
+    const Lab c = rgb_to_lab(stroke.color);
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < plan.palette.size(); ++i) {
+      const Lab p = rgb_to_lab(plan.palette[i]);
+      const double d = (c.L - p.L) * (c.L - p.L) + (c.a - p.a) * (c.a - p.a) + (c.b - p.b) * (c.b - p.b);
+      if (d < best) {
+        best = d;
+        index = static_cast<int>(i);
+      }
+    }
+  }
+  return ((index % wells) + wells) % wells;
+}
+
+double bristle_trail(const BrushSpec& brush, double press, const DragLead& lead) {
+  const double L = brush.tuft_length, p = std::clamp(press, 0.0, brush.tuft_length);
+  const double scale = std::max(lead.scale.value_or(brush.drag_trail_scale), 0.0);
+  return scale * std::sqrt(std::max(2.0 * L * p - p * p, 0.0));
+}
+
+std::vector<Eigen::Vector3d> drag_led_paint_points(const Stroke& stroke, const BrushSpec& brush, const DragLead& lead,
+                                                   double spacing) {
+  // Arc-length table of the centreline: t_i and the length S_i up to t_i.
+  constexpr int kArc = 512;
+  std::vector<double> S(kArc + 1, 0.0);
+  Eigen::Vector2d prev = centerline_point(stroke, 0.0);
+  for (int i = 1; i <= kArc; ++i) {
+    const Eigen::Vector2d c = centerline_point(stroke, static_cast<double>(i) / kArc);
+    S[static_cast<std::size_t>(i)] = S[static_cast<std::size_t>(i - 1)] + (c - prev).norm();
+    prev = c;
+  }
+  const double L = S.back();
+  auto t_at = [&](double s) {  // Bézier parameter at arc length s in [0, L]
+    if (L <= 0.0) return 0.0;
+    s = std::clamp(s, 0.0, L);
+    const auto it = std::upper_bound(S.begin(), S.end(), s);
+    const std::size_t i = std::min<std::size_t>(std::max<std::size_t>(static_cast<std::size_t>(it - S.begin()), 1), kArc);
+    const double a = S[i] - S[i - 1] > 0.0 ? (s - S[i - 1]) / (S[i] - S[i - 1]) : 0.0;
+    return (static_cast<double>(i - 1) + a) / kArc;
+  };
+  auto press_at = [&](double s) { return press_depth_at(stroke.z, t_at(s)) * brush.press_range; };
+  auto tangent_at = [&](double s) -> Eigen::Vector2d {
+    const Eigen::Vector2d d = centerline_tangent(stroke, t_at(s));
+    return d.norm() > 0.0 ? Eigen::Vector2d(d.normalized()) : Eigen::Vector2d(std::cos(stroke.angle), std::sin(stroke.angle));
+  };
+
+  // Fine samples over the patch position s in [0, L].
+  std::vector<Eigen::Vector3d> fine;
+  const double step = 0.1 * spacing;
+  const int n = std::max(16, static_cast<int>(std::ceil(L / step)));
+  if (!lead.enabled) {
+    for (int i = 0; i <= n; ++i) {
+      const double s = L * i / n;
+      const Eigen::Vector2d c = centerline_point(stroke, t_at(s));
+      fine.emplace_back(c.x(), c.y(), -press_at(s));
+    }
+  } else {
+    // The patch is dragged like a trailer: it moves towards the tip point, so
+    // for the patch to run along the centreline the tip leads it along the
+    // local tangent, by the trail at the local press depth.
+    const Eigen::Vector2d c0 = centerline_point(stroke, 0.0), T0 = tangent_at(0.0);
+    const double p0 = press_at(0.0), lead0 = bristle_trail(brush, p0, lead);
+    const int n0 = std::max(1, static_cast<int>(std::ceil(lead0 / step)));
+    for (int i = 0; i < n0; ++i) {  // the bristles bend back while their patch stays at the start
+      const Eigen::Vector2d c = c0 + (lead0 * i / n0) * T0;
+      fine.emplace_back(c.x(), c.y(), -p0);
+    }
+    // The lead never reaches past the end's lead: where the press ramps down
+    // faster than the patch runs out (short strokes), the tip waits at the end
+    // and the shrinking trail brings the patch there.
+    const double lead_end = bristle_trail(brush, press_at(L), lead);
+    Eigen::Vector2d tip = c0;
+    // The tip at patch position s (first: no previous tip to wait at).
+    auto tip_at = [&](double s, bool first) -> Eigen::Vector3d {
+      const double p = press_at(s);
+      const Eigen::Vector2d T = tangent_at(s);
+      const double ahead = std::min(bristle_trail(brush, p, lead), lead_end + (L - s));
+      const Eigen::Vector2d next = centerline_point(stroke, t_at(s)) + ahead * T;
+      // Never backwards: where the trail shrinks faster than the patch moves, the tip waits.
+      const Eigen::Vector2d at = first || (next - tip).dot(T) >= 0.0 ? next : tip;
+      return {at.x(), at.y(), -p};
+    };
+    fine.push_back(tip_at(0.0, true));
+    tip = fine.back().head<2>();
+    for (int i = 1; i <= n; ++i) {
+      const double s0 = L * (i - 1) / n, s1 = L * i / n;
+      // Where the press ramps steeply the lead (and the tip) runs faster than
+      // the patch: subdivide so the tip moves at most about `step` a sample.
+      const double jump = (tip_at(s1, false) - fine.back()).norm();
+      const int m = std::clamp(static_cast<int>(std::ceil(jump / step)), 1, 1000);
+      for (int j = 1; j <= m; ++j) {
+        fine.push_back(tip_at(s0 + (s1 - s0) * j / m, false));
+        tip = fine.back().head<2>();
+      }
+    }
+  }
+  // Keep a point when skipping it would leave a gap over `spacing`.
+  std::vector<Eigen::Vector3d> out{fine.front()};
+  for (std::size_t i = 1; i + 1 < fine.size(); ++i)
+    if ((fine[i + 1] - out.back()).norm() > spacing) out.push_back(fine[i]);
+  out.push_back(fine.back());
+  return out;
+}
+
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+
+class Builder {
+ public:
+  Builder(const Plan& plan, const RobotModel& robot, const SceneLayout& scene, const BrushSpec& brush,
+          const JointVector& home, const PaintingRoutineOptions& o)
+      : plan_(plan), robot_(robot), scene_(scene), brush_(brush), o_(o), ik_(robot), kin_(robot),
+        otg_(static_cast<std::size_t>(robot.dof())), out_{JointTrajectory(robot.dof()), 0, 0, 0, {}} {
+    const int n = robot.dof();
+    const JointVector vmax = robot.velocity_limits();
+    for (PathTimingLimits* l : {&contact_, &free_}) {
+      PathTimingLimits& m = *l;
+      m.max_velocity.resize(n);
+      m.max_acceleration.assign(n, o.joint_acceleration);
+      m.max_jerk.assign(n, o.joint_jerk);
+      for (int j = 0; j < n; ++j) m.max_velocity[j] = vmax[j] * o.velocity_scale;
+    }
+    contact_.max_path_speed = o.max_brush_speed;
+    free_.max_path_speed = o.max_tool_speed;
+    free_.max_path_acceleration = 2.0;
+    otg_in_ = OtgInput::zeros(n);
+    otg_in_.max_velocity = free_.max_velocity;
+    otg_in_.max_acceleration = free_.max_acceleration;
+    otg_in_.max_jerk = free_.max_jerk;
+    axis_ = -scene.canvas.normal_W();
+    // The safe travel height clears the canvas, the wells, the cup and the rag.
+    double top = scene.canvas.origin_W.z();
+    for (const Vec3& w : scene.palette.wells) top = std::max(top, w.z());
+    top = std::max({top, scene.water.position.z() + 0.01, scene.rag.position.z()});
+    z_safe_ = top + o.safe_height;
+    q_ = home;
+    home_ = home;
+    p_ = tcp(home);
+  }
+
+  PaintingRoutine run() {
+    const int wells = static_cast<int>(scene_.palette.wells.size());
+    if (wells == 0) throw InputError("scene", "palette.wells", "the routine needs at least one paint well");
+    int prev_well = -1, since_clean = 0;
+    for (std::size_t k = 0; k < plan_.strokes.size(); ++k) {
+      const Stroke& s = plan_.strokes[k];
+      const int well = well_of_stroke(plan_, s, wells);
+      const bool colour_change = prev_well >= 0 && well != prev_well;
+      const bool clean = colour_change || (since_clean >= o_.clean_every);
+      const bool dip = k == 0 || clean || (k % static_cast<std::size_t>(o_.dip_every) == 0);
+      if (clean) {
+        water();
+        rag();
+        ++out_.cleanings;
+        since_clean = 0;
+      }
+      if (dip) {
+        dip_well(well);
+        ++out_.dips;
+      }
+      stroke(static_cast<int>(k), s, !dip);
+      ++since_clean;
+      prev_well = well;
+    }
+    go_home();
+    out_.strokes = static_cast<int>(plan_.strokes.size());
+    return std::move(out_);
+  }
+
+ private:
+  Vec3 tcp(const JointVector& q) {
+    forward_kinematics(robot_, kin_, q);
+    return kin_.X_WT.translation();
+  }
+
+  JointVector solve(const Vec3& p_W, const JointVector& seed, const std::string& what) {
+    const IkResult r = ik_.solve_axis(p_W, axis_, seed);
+    if (!r.ok())
+      throw InputError("plan", what,
+                       "unreachable: the brush cannot reach (" + format_number(p_W.x()) + ", " +
+                           format_number(p_W.y()) + ", " + format_number(p_W.z()) + ") m in W (IK error " +
+                           format_number(r.position_error) + " m)");
+    return r.q;
+  }
+
+  /// A Cartesian path of tip points in W, IK'd point by point and timed.
+  void cartesian(const std::vector<Vec3>& pts, SegmentLabel label, bool contact, const std::string& what) {
+    std::vector<double> s;
+    std::vector<Eigen::VectorXd> qs;
+    s.reserve(pts.size());
+    qs.reserve(pts.size());
+    JointVector q = q_;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const double ds = s.empty() ? 0.0 : (pts[i] - pts[i - 1]).norm();
+      if (!s.empty() && ds < 1e-9) continue;
+      q = solve(pts[i], q, what);
+      s.push_back(s.empty() ? 0.0 : s.back() + ds);
+      qs.emplace_back(q);
+    }
+    if (s.size() < 2) return;
+    out_.trajectory.append_path(TimedPath(std::move(s), qs, contact ? contact_ : free_), label, contact);
+    q_ = q;
+    p_ = pts.back();
+  }
+
+  /// A rest-to-rest OTG move in joint space.
+  OtgResult move(const JointVector& target, OtgTrajectory& tr) {
+    for (int j = 0; j < robot_.dof(); ++j) {
+      otg_in_.current_position[j] = q_[j];
+      otg_in_.target_position[j] = target[j];
+    }
+    return otg_.calculate(otg_in_, tr);
+  }
+
+  /// Lowest tip height of a move over the canvas (C's z), and lowest W z anywhere.
+  void lowest(const OtgTrajectory& tr, double& z_canvas, double& z_world) {
+    z_canvas = z_world = std::numeric_limits<double>::infinity();
+    const std::size_t n = static_cast<std::size_t>(robot_.dof());
+    std::vector<double> q(n);
+    JointVector qv(robot_.dof());
+    const CanvasSize& size = scene_.canvas.size;
+    for (int i = 0; i <= 64; ++i) {
+      tr.at_time(tr.duration() * i / 64.0, q, {}, {});
+      for (int j = 0; j < robot_.dof(); ++j) qv[j] = q[j];
+      const Vec3 p = tcp(qv), c = scene_.canvas.to_canvas(p);
+      z_world = std::min(z_world, p.z());
+      const double m = 0.02;  // margin around the canvas
+      if (c.x() > -m && c.x() < size.width + m && c.y() > -m && c.y() < size.height + m)
+        z_canvas = std::min(z_canvas, c.z());
+    }
+  }
+
+  void append_move(const JointVector& target, const std::string& what) {
+    OtgTrajectory tr;
+    const OtgResult r = move(target, tr);
+    if (r != OtgResult::ok) throw InputError("plan", what, "travel move failed: " + std::string(to_word(r)));
+    out_.trajectory.append_move(tr, {SegmentKind::travel, -1});
+    q_ = target;
+    p_ = tcp(q_);
+  }
+
+  /// Travel to a tip point: straight over the canvas when `direct` and the
+  /// move keeps the clearance, else up to the safe height, across, down.
+  void travel_to(const Vec3& target, bool direct, const std::string& what) {
+    const SegmentLabel travel{SegmentKind::travel, -1};
+    if (direct) {
+      const JointVector qt = solve(target, q_, what);
+      OtgTrajectory tr;
+      if (move(qt, tr) == OtgResult::ok) {
+        double zc, zw;
+        lowest(tr, zc, zw);
+        if (zc >= 0.5 * o_.stroke_clearance) {
+          out_.trajectory.append_move(tr, travel);
+          q_ = qt;
+          p_ = target;
+          return;
+        }
+      }
+    }
+    if (p_.z() < z_safe_)
+      cartesian(straight_path(p_, Vec3(p_.x(), p_.y(), z_safe_), o_.free_spacing), travel, false, what);
+    const Vec3 above(target.x(), target.y(), std::max(z_safe_, target.z()));
+    const JointVector q_above = solve(above, q_, what);
+    OtgTrajectory tr;
+    if (move(q_above, tr) != OtgResult::ok) throw InputError("plan", what, "travel move failed");
+    double zc, zw;
+    lowest(tr, zc, zw);
+    if (zw < z_safe_ - 0.5 * o_.safe_height) {
+      // The joint-space move sags: go through a higher point half-way.
+      const Vec3 mid(0.5 * (p_.x() + above.x()), 0.5 * (p_.y() + above.y()), z_safe_ + o_.safe_height);
+      append_move(solve(mid, q_, what), what);
+      append_move(solve(above, q_, what), what);
+    } else {
+      out_.trajectory.append_move(tr, travel);
+      q_ = q_above;
+      p_ = above;
+    }
+    if (target.z() < p_.z()) cartesian(straight_path(p_, target, o_.free_spacing), travel, false, what);
+  }
+
+  void stroke(int k, const Stroke& s, bool direct) {
+    const std::string what = "strokes[" + std::to_string(k) + "]";
+    StrokeBrushPath path = stroke_brush_path(s, brush_.press_range, o_.path);
+    if (o_.drag.enabled) {
+      // The paint piece led against the drag, then straight up from where the tip ends.
+      Vec3 last = Vec3::Zero();
+      for (BrushPathPiece& piece : path.pieces) {
+        if (piece.kind == BrushPieceKind::paint) {
+          piece.points_C = drag_led_paint_points(s, brush_, o_.drag, o_.path.spacing);
+          last = piece.points_C.back();
+        } else if (piece.kind == BrushPieceKind::lift) {
+          piece.points_C = straight_path(last, Vec3(last.x(), last.y(), o_.path.lift_height), o_.path.spacing);
+        }
+      }
+    }
+    auto to_w = [&](const std::vector<Vec3>& pts_C) {
+      std::vector<Vec3> w;
+      w.reserve(pts_C.size());
+      for (const Vec3& c : pts_C) w.push_back(scene_.canvas.to_world(c));
+      return w;
+    };
+    travel_to(scene_.canvas.to_world(path.hover_C()), direct, what);
+    const SegmentLabel label{SegmentKind::stroke, k};
+    for (const BrushPathPiece& piece : path.pieces) {
+      const bool contact = piece.kind != BrushPieceKind::descend;
+      const double t0 = out_.trajectory.duration();
+      cartesian(to_w(piece.points_C), label, contact, what);
+      if (piece.kind == BrushPieceKind::paint) out_.paint_times.emplace_back(t0, out_.trajectory.duration());
+    }
+  }
+
+  /// Down into a point, optional moves there, back up (tool actions).
+  void tool_action(const Vec3& above, const std::vector<Vec3>& inside, SegmentLabel label, const std::string& what) {
+    travel_to(above, false, what);
+    std::vector<Vec3> pts{above};
+    // The brush goes below the canvas plane only when pressing a stroke: a
+    // well, the cup or the rag lower than the canvas is reached 0.5 mm above the plane.
+    const double floor = scene_.canvas.origin_W.z() + 0.0005;  // margin for the spline between IK points
+    for (Vec3 p : inside) {
+      p.z() = std::max(p.z(), floor);
+      pts.push_back(p);
+    }
+    pts.push_back(above);
+    for (std::size_t i = 0; i + 1 < pts.size(); ++i)
+      cartesian(straight_path(pts[i], pts[i + 1], o_.free_spacing), label, false, what);
+  }
+
+  void dip_well(int i) {
+    const Vec3 w = scene_.palette.wells[static_cast<std::size_t>(i)];
+    tool_action(w + Vec3(0, 0, 0.02), {w - Vec3(0, 0, o_.dip_depth)}, {SegmentKind::dip, i},
+                "palette.wells[" + std::to_string(i) + "]");
+  }
+
+  void water() {
+    const Vec3 c = scene_.water.position, d = c - Vec3(0, 0, o_.water_depth);
+    const double r = 0.25 * scene_.water.diameter;
+    tool_action(c + Vec3(0, 0, 0.02), {d, d + Vec3(r, 0, 0), d - Vec3(r, 0, 0), d}, {SegmentKind::water, -1}, "water");
+  }
+
+  void rag() {
+    const Vec3 c = scene_.rag.position, d = c - Vec3(0, 0, o_.rag_press);
+    tool_action(c + Vec3(0, 0, 0.02), {d, d + Vec3(o_.rag_wipe, 0, 0)}, {SegmentKind::rag, -1}, "rag");
+  }
+
+  void go_home() {
+    if (p_.z() < z_safe_)
+      cartesian(straight_path(p_, Vec3(p_.x(), p_.y(), z_safe_), o_.free_spacing), {SegmentKind::travel, -1}, false,
+                "home");
+    append_move(home_, "home");
+  }
+
+  const Plan& plan_;
+  const RobotModel& robot_;
+  const SceneLayout& scene_;
+  const BrushSpec& brush_;
+  const PaintingRoutineOptions& o_;
+  IkSolver ik_;
+  KinematicsData kin_;
+  Otg otg_;
+  OtgInput otg_in_;
+  PathTimingLimits contact_, free_;
+  Vec3 axis_;
+  double z_safe_{};
+  JointVector q_, home_;
+  Vec3 p_;
+  PaintingRoutine out_;
+};
+
+}  // namespace
+
+PaintingRoutine build_painting_routine(const Plan& plan, const RobotModel& robot, const SceneLayout& scene,
+                                       const BrushSpec& brush, const JointVector& home,
+                                       const PaintingRoutineOptions& options) {
+  if (home.size() != robot.dof())
+    throw InputError("scene", "home." + robot.name, "needs " + std::to_string(robot.dof()) + " joint values");
+  if (options.dip_every < 1 || options.clean_every < 1)
+    throw InputError("options", "dip_every/clean_every", "must be >= 1");
+  Builder b(plan, robot, scene, brush, home, options);
+  return b.run();
+}
+
+}  // namespace sfrida::sim

@@ -1,0 +1,95 @@
+#include "sfrida/render/video_writer.hpp"
+
+#include <csignal>
+#include <cerrno>
+#include <fcntl.h>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <vector>
+
+#include "sfrida/core/error.hpp"
+
+namespace sfrida::sim {
+
+VideoWriter::VideoWriter(const std::filesystem::path& path, int width, int height, double fps)
+    : path_(path), tmp_(path.string() + ".tmp-" + std::to_string(::getpid()) + ".mp4"), width_(width), height_(height) {
+  if (width % 2 != 0 || height % 2 != 0 || width <= 0 || height <= 0)
+    throw RuntimeFailure("video: frame size must be even, got " + std::to_string(width) + "x" + std::to_string(height));
+  const std::string size = std::to_string(width) + "x" + std::to_string(height);
+  const std::string rate = format_number(fps);
+  std::vector<std::string> args = {"ffmpeg", "-nostdin", "-loglevel", "error", "-y", "-f", "rawvideo",
+                                   "-pix_fmt", "rgb24", "-s", size, "-r", rate, "-i", "pipe:0",
+                                   "-c:v", "libx264", "-preset", "veryfast", "-crf", "20",
+                                   "-pix_fmt", "yuv420p", "-threads", "1", "-bitexact",
+                                   "-flags", "+bitexact", "-fflags", "+bitexact", "-map_metadata", "-1",
+                                   "-movflags", "+faststart", tmp_.string()};
+  int fds[2];
+  if (::pipe(fds) != 0) throw RuntimeFailure("video: pipe() failed");
+  pid_ = ::fork();
+  if (pid_ < 0) throw RuntimeFailure("video: fork() failed");
+  if (pid_ == 0) {
+    ::dup2(fds[0], 0);
+    ::close(fds[0]);
+    ::close(fds[1]);
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execvp("ffmpeg", argv.data());
+    ::_exit(127);
+  }
+  ::close(fds[0]);
+  fd_ = fds[1];
+  // A dead ffmpeg must give EPIPE, not kill us.
+  std::signal(SIGPIPE, SIG_IGN);
+}
+
+VideoWriter::~VideoWriter() {
+  if (fd_ >= 0) {
+    ::close(fd_);
+    fd_ = -1;
+  }
+  if (pid_ > 0) {
+    ::kill(pid_, SIGTERM);
+    int status = 0;
+    ::waitpid(pid_, &status, 0);
+    pid_ = -1;
+    std::error_code ec;
+    std::filesystem::remove(tmp_, ec);
+  }
+}
+
+void VideoWriter::write(const RgbFrame& frame) {
+  if (fd_ < 0) throw RuntimeFailure("video: writer is closed");
+  if (frame.width != width_ || frame.height != height_) throw RuntimeFailure("video: frame size changed");
+  const unsigned char* p = frame.rgb.data();
+  std::size_t left = frame.rgb.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd_, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw RuntimeFailure("video: ffmpeg stopped reading frames");
+    }
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  ++frames_;
+}
+
+void VideoWriter::close() {
+  if (fd_ < 0) return;
+  ::close(fd_);
+  fd_ = -1;
+  int status = 0;
+  ::waitpid(pid_, &status, 0);
+  pid_ = -1;
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::error_code ec;
+    std::filesystem::remove(tmp_, ec);
+    throw RuntimeFailure(WIFEXITED(status) && WEXITSTATUS(status) == 127 ? "video: the ffmpeg program was not found"
+                                                                           : "video: ffmpeg failed");
+  }
+  std::filesystem::rename(tmp_, path_);
+}
+
+}  // namespace sfrida::sim

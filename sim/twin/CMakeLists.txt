@@ -1,0 +1,7 @@
+# The digital twin: the MuJoCo scene, the compliant brush tuft, the simulation
+# loop, and paint (the canvas buffer, the brush's load, pigment mixing).
+sfrida_add_library(twin
+  SOURCES src/brush_tuft.cpp src/scene_builder.cpp src/twin.cpp
+          src/paint_buffer.cpp src/paint_load.cpp src/paint_mixing.cpp
+  PUBLIC sfrida::motion sfrida::render sfrida::capture
+  PRIVATE sfrida_urdfdom)

@@ -1,0 +1,186 @@
+#pragma once
+/// The MuJoCo twin: the xArm with the compliant brush over the canvas, its
+/// tracking controller, contact-driven paint and off-screen cameras. A library
+/// class so that execution, calibration (photograph after each batch) and
+/// tests share one implementation (docs/twin.md).
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sfrida/core/color.hpp"
+#include "sfrida/core/image.hpp"
+#include "sfrida/robot/brush_spec.hpp"
+#include "sfrida/capture/markers.hpp"
+#include "sfrida/render/offscreen_renderer.hpp"
+#include "sfrida/twin/paint_buffer.hpp"
+#include "sfrida/twin/paint_load.hpp"
+#include "sfrida/robot/robot_model.hpp"
+#include "sfrida/twin/scene_builder.hpp"
+#include "sfrida/robot/scene_layout.hpp"
+#include "sfrida/motion/twin_trajectory.hpp"
+
+struct mjModel_;
+struct mjData_;
+
+namespace sfrida::sim {
+
+/// Physics budget of the twin's tuft: the spec's chains are replaced by an
+/// equivalent tuft of at most this many chains and segments (same tip
+/// compliance: joint stiffness scaled by segments and chain count).
+struct TuftBudget {
+  int max_bristles{16};
+  int max_segments{3};
+};
+
+/// The spec as the twin simulates it (see TuftBudget).
+BrushSpec simulated_brush(const BrushSpec& spec, const TuftBudget& budget);
+
+/// Everything a twin is built from.
+struct TwinConfig {
+  RobotModel robot;               ///< with the brush attached (attach_brush)
+  BrushSpec brush;                ///< the spec (before the budget)
+  SceneLayout layout;
+  std::vector<Rgb> well_colors;   ///< the plan's palette in well order
+  std::vector<double> home;       ///< initial arm configuration [rad]
+  SceneOptions scene{.timestep = 0.002, .integrator = "Euler", .solver_iterations = 12};
+  PaintParams paint{};
+  TuftBudget budget{};
+  int video_width{640}, video_height{480};  ///< overview frames [px] (even)
+  int photo_width{800};                     ///< top photo width [px]; height from the canvas aspect
+  /// ArUco markers printed at the canvas corners, under the paint (the
+  /// canvas's texture shows them, canvas.png does not); nullopt: plain white.
+  std::optional<MarkerLayout> canvas_markers{MarkerLayout{}};
+};
+
+/// Outcome of running segments. Never thrown from the step loop.
+enum class TwinStatus {
+  ok,
+  arm_contact,    ///< a link of the arm touched the canvas or the table
+  no_contact,     ///< a stroke segment in which no bristle touched the canvas
+  unstable,       ///< NaN, or MuJoCo reset the state (bad qacc)
+  contact_full,   ///< mjWARN_CONTACTFULL / mjWARN_CNSTRFULL: the buffers are too small
+};
+const char* to_word(TwinStatus status);
+
+/// Per stroke segment.
+struct StrokeRecord {
+  int stroke{-1};
+  double t_start{}, t_end{};     ///< sim time [s]
+  long contact_steps{};          ///< steps with at least one bristle on the canvas
+  double max_force{};            ///< largest total normal force on the canvas [N]
+  double deposited{};            ///< paint volume put on the canvas [coat·m²]
+  double load_before{}, load_after{};  ///< brush load [coat·m²]
+};
+
+/// Accumulated figures of a run (also saved in checkpoints).
+struct TwinStats {
+  long steps{};
+  double sim_time{};               ///< [s]
+  double wall_physics{};           ///< wall time inside mj_step [s]
+  double max_tracking_error{};     ///< max over joints and steps of |q - q_des| [rad]
+  double sum_sq_tracking_error{};  ///< for the RMS
+  long tracking_samples{};
+  long canvas_contacts{}, well_contacts{}, water_contacts{}, rag_contacts{}, ferrule_contacts{};
+  int max_contacts{};              ///< largest ncon in one step
+  std::vector<StrokeRecord> strokes;
+  double rms_tracking_error() const;
+};
+
+/// The result of run(): status, and where it stopped.
+struct TwinRunResult {
+  TwinStatus status{TwinStatus::ok};
+  std::size_t segment{};  ///< first segment not completed (== end when ok)
+  int stroke{-1};         ///< stroke index of the failing segment (-1: none)
+  std::string message;    ///< e.g. "stroke 12: link5 touched the canvas at t = 3.2 s"
+};
+
+/// Called after each completed segment (index) and for each video frame due.
+struct TwinCallbacks {
+  std::function<void(std::size_t segment)> segment_done;
+  std::function<void(const RgbFrame& frame)> video_frame;
+  double video_period{0.0};  ///< sim seconds between frames (0: no frames)
+};
+
+class Twin {
+ public:
+  /// Builds the scene (MJCF), compiles it, creates the paint buffer and the
+  /// renderer. Throws InputError / RuntimeFailure on a bad description.
+  explicit Twin(TwinConfig config);
+  ~Twin();
+  Twin(const Twin&) = delete;
+  Twin& operator=(const Twin&) = delete;
+
+  const std::string& scene_xml() const { return xml_; }
+  const TwinConfig& config() const { return config_; }
+  const BrushSpec& simulated_brush() const { return sim_brush_; }
+  const mjModel_* model() const { return m_; }
+  mjData_* data() { return d_; }
+
+  /// Puts the arm at q (size dof), at rest, bristles straight (time unchanged).
+  void set_arm(const std::vector<double>& q);
+  /// Executes segments [first, last) of `traj`, from the current state. The
+  /// trajectory's time origin is sim time `t0` (so resumed runs line up).
+  TwinRunResult run(const TwinTrajectory& traj, std::size_t first, std::size_t last, double t0,
+                    const TwinCallbacks& callbacks = {});
+
+  PaintBuffer& paint() { return paint_; }
+  const BrushLoad& brush_load() const { return load_; }
+  BrushLoad& brush_load() { return load_; }
+  const TwinStats& stats() const { return stats_; }
+
+  /// The paint buffer as an image (canvas.png): exact texels, no camera.
+  Image canvas_image() { return paint_.image(); }
+  /// A photo by the top camera (arm and brush hidden), photo_width wide.
+  RgbFrame photograph_top();
+  /// A frame of the overview camera at video size.
+  RgbFrame render_overview();
+
+  /// Writes the full state (mjData buffer, paint, loads, stats, `extra` text)
+  /// to `path` atomically.
+  void save_checkpoint(const std::filesystem::path& path, const std::string& extra) const;
+  /// Restores a checkpoint written by a twin of the same scene; returns `extra`.
+  /// Throws InputError naming the file when it is corrupt or from another scene.
+  std::string load_checkpoint(const std::filesystem::path& path);
+
+ private:
+  void classify_geoms();
+  void upload_paint();
+  void set_bristle_colors();
+
+  TwinConfig config_;
+  BrushSpec sim_brush_;
+  std::string xml_;
+  mjModel_* m_{nullptr};
+  mjData_* d_{nullptr};
+  PaintBuffer paint_;
+  BrushLoad load_;
+  TwinStats stats_;
+  std::unique_ptr<OffscreenRenderer> renderer_;
+  // geom id -> role
+  std::vector<int> geom_bristle_;   // bristle index or -1
+  std::vector<int> geom_well_;      // well index or -1
+  std::vector<char> geom_arm_;      // 1 for arm links
+  std::vector<int> tip_geoms_;      // per bristle: its last segment (coloured by its load)
+  int canvas_geom_{-1}, table_geom_{-1}, water_geom_{-1}, rag_geom_{-1}, ferrule_geom_{-1};
+  int overview_cam_{-1}, top_cam_{-1}, paint_tex_{-1};
+  std::vector<int> arm_qpos_, arm_dof_, pos_act_, vel_act_;
+  std::vector<KsColor> well_ks_;
+  double footprint_radius_{};
+};
+
+}  // namespace sfrida::sim
+
+namespace sfrida::sim {
+
+/// The standard twin set-up from the models folder: models/<robot>.urdf with
+/// the brush attached, the brush spec (`brush_file` or models/brushes/<plan
+/// brush>.json), models/scene.json (the built-in SceneLayout defaults when
+/// absent), and the plan's palette in the wells.
+TwinConfig make_twin_config(const std::filesystem::path& models_dir, const std::string& robot,
+                            const std::filesystem::path& brush_file, const std::string& brush_name,
+                            const std::vector<Rgb>& well_colors);
+
+}  // namespace sfrida::sim

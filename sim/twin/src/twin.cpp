@@ -1,0 +1,587 @@
+#include "sfrida/twin/twin.hpp"
+
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <sstream>
+
+#include "sfrida/core/atomic_file.hpp"
+#include "sfrida/core/error.hpp"
+#include "sfrida/robot/ik.hpp"
+#include "sfrida/render/mujoco_runtime.hpp"
+
+namespace sfrida::sim {
+namespace {
+
+constexpr std::uint32_t kCheckpointMagic = 0x53464350;  // "SFCP"
+constexpr std::uint32_t kCheckpointVersion = 1;
+
+std::uint64_t fnv1a(std::string_view s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+template <class T>
+void put(std::ostream& o, const T& v) {
+  o.write(reinterpret_cast<const char*>(&v), sizeof v);
+}
+template <class T>
+void get(std::istream& i, T& v) {
+  i.read(reinterpret_cast<char*>(&v), sizeof v);
+}
+
+mjModel* compile_xml(const std::string& xml) {
+  mjVFS vfs;
+  mj_defaultVFS(&vfs);
+  const int size = static_cast<int>(xml.size());
+  if (mj_makeEmptyFileVFS(&vfs, "scene.xml", size) != 0) throw RuntimeFailure("MuJoCo VFS is full");
+  std::memcpy(vfs.filedata[vfs.nfile - 1], xml.data(), xml.size());
+  char error[1024] = "";
+  mjModel* m = mj_loadXML("scene.xml", &vfs, error, sizeof error);
+  mj_deleteVFS(&vfs);
+  if (m == nullptr) throw RuntimeFailure(std::string("the generated scene does not compile: ") + error);
+  return m;
+}
+
+}  // namespace
+
+TwinTrajectory sample_for_twin(const JointTrajectory& trajectory, double dt) {
+  TwinTrajectory t;
+  t.dt = dt;
+  t.dof = trajectory.dof();
+  const double T = trajectory.duration();
+  const std::size_t n = static_cast<std::size_t>(std::floor(T / dt + 1e-9)) + 1;
+  Eigen::VectorXd q, qd, qdd;
+  t.q.reserve(n * static_cast<std::size_t>(t.dof));
+  std::size_t last_piece = static_cast<std::size_t>(-1);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t piece = trajectory.at_time(std::min(static_cast<double>(i) * dt, T), q, qd, qdd);
+    for (int j = 0; j < t.dof; ++j) {
+      t.q.push_back(q[j]);
+      t.qd.push_back(qd[j]);
+      t.qdd.push_back(qdd[j]);
+    }
+    if (piece != last_piece) {
+      const SegmentLabel& label = trajectory.pieces()[piece].label;
+      const bool same = !t.segments.empty() && t.segments.back().kind == label.kind &&
+                        (label.kind == SegmentKind::stroke ? t.segments.back().stroke == label.index
+                                                           : t.segments.back().well == label.index);
+      if (!same) {
+        if (!t.segments.empty()) t.segments.back().end = i;
+        TwinSegment s;
+        s.kind = label.kind;
+        s.stroke = label.kind == SegmentKind::stroke ? label.index : -1;
+        s.well = label.kind == SegmentKind::stroke ? -1 : label.index;
+        s.first = i;
+        s.end = i + 1;
+        t.segments.push_back(s);
+      }
+      last_piece = piece;
+    }
+  }
+  if (!t.segments.empty()) t.segments.back().end = n;
+  // Non-stroke segments belong to the stroke that follows them.
+  int next = -1;
+  for (auto it = t.segments.rbegin(); it != t.segments.rend(); ++it) {
+    if (it->kind == SegmentKind::stroke) next = it->stroke;
+    else it->stroke = next;
+  }
+  return t;
+}
+
+const char* to_word(TwinStatus status) {
+  switch (status) {
+    case TwinStatus::ok: return "ok";
+    case TwinStatus::arm_contact: return "arm_contact";
+    case TwinStatus::no_contact: return "no_contact";
+    case TwinStatus::unstable: return "unstable";
+    case TwinStatus::contact_full: return "contact_full";
+  }
+  return "?";
+}
+
+double TwinStats::rms_tracking_error() const {
+  return tracking_samples > 0 ? std::sqrt(sum_sq_tracking_error / static_cast<double>(tracking_samples)) : 0.0;
+}
+
+BrushSpec simulated_brush(const BrushSpec& spec, const TuftBudget& budget) {
+  BrushSpec b = spec;
+  b.bristle_count = std::min(spec.bristle_count, budget.max_bristles);
+  b.segments_per_bristle = std::min(spec.segments_per_bristle, budget.max_segments);
+  // A chain of n equal hinges of stiffness k bends at the tip by ~ F L^2 n / (3 k):
+  // keep the tuft's tip compliance by scaling k with n and with the chains each stands for.
+  const double scale = (static_cast<double>(b.segments_per_bristle) / spec.segments_per_bristle) *
+                       (static_cast<double>(spec.bristle_count) / b.bristle_count);
+  b.bristle_stiffness = spec.bristle_stiffness * scale;
+  b.bristle_damping = spec.bristle_damping * scale;
+  // Each chain stands for a thicker bundle of hairs.
+  b.bristle_diameter = spec.bristle_diameter * std::sqrt(static_cast<double>(spec.bristle_count) / b.bristle_count);
+  b.bristle_diameter = std::min(b.bristle_diameter, 0.5 * spec.tuft_diameter);
+  return b;
+}
+
+Twin::Twin(TwinConfig config)
+    : config_(std::move(config)),
+      sim_brush_(sfrida::sim::simulated_brush(config_.brush, config_.budget)),
+      paint_(config_.layout.canvas.size, config_.paint.texel_size, config_.paint.hiding),
+      load_(sim_brush_.bristle_count, config_.brush.paint_capacity / config_.paint.coat_thickness, config_.paint) {
+  install_mujoco_handlers();
+  SceneOptions scene = config_.scene;
+  scene.texture_width = paint_.width();
+  scene.texture_height = paint_.height();
+  const int photo_h = static_cast<int>(std::lround(config_.photo_width * config_.layout.canvas.size.height /
+                                                   config_.layout.canvas.size.width));
+  scene.offscreen_width = std::max(config_.video_width, config_.photo_width);
+  scene.offscreen_height = std::max(config_.video_height, photo_h);
+  config_.scene = scene;
+  xml_ = build_scene_xml(config_.robot, sim_brush_, config_.layout, config_.well_colors, config_.home, scene);
+  m_ = compile_xml(xml_);
+  d_ = mj_makeData(m_);
+  classify_geoms();
+  for (const Rgb& c : config_.well_colors) well_ks_.push_back(ks_from_rgb(c));
+  footprint_radius_ = bristle_footprint_radius(config_.brush) * config_.paint.footprint_scale;
+  if (config_.canvas_markers) {
+    Image ground(paint_.width(), paint_.height());
+    std::fill(ground.rgb.begin(), ground.rgb.end(), 1.0);
+    draw_canvas_markers(ground, paint_.raster(), *config_.canvas_markers);
+    paint_.set_ground(ground);
+  }
+  if (!config_.home.empty()) set_arm(config_.home);
+  mj_forward(m_, d_);
+}
+
+Twin::~Twin() {
+  renderer_.reset();
+  if (d_ != nullptr) mj_deleteData(d_);
+  if (m_ != nullptr) mj_deleteModel(m_);
+}
+
+void Twin::classify_geoms() {
+  const int ng = m_->ngeom;
+  geom_bristle_.assign(static_cast<std::size_t>(ng), -1);
+  geom_well_.assign(static_cast<std::size_t>(ng), -1);
+  geom_arm_.assign(static_cast<std::size_t>(ng), 0);
+  const int nb = sim_brush_.bristle_count, ns = sim_brush_.segments_per_bristle;
+  tip_geoms_.assign(static_cast<std::size_t>(nb), -1);
+  for (int k = 0; k < nb; ++k)
+    for (int s = 0; s < ns; ++s) {
+      const int g = mj_name2id(m_, mjOBJ_GEOM, bristle_geom_name(k, s).c_str());
+      if (g < 0) throw RuntimeFailure("scene: missing geom " + bristle_geom_name(k, s));
+      geom_bristle_[static_cast<std::size_t>(g)] = k;
+      if (s == ns - 1) tip_geoms_[static_cast<std::size_t>(k)] = g;
+    }
+  for (std::size_t i = 0; i < config_.layout.palette.wells.size(); ++i) {
+    const int g = mj_name2id(m_, mjOBJ_GEOM, SceneNames::well(static_cast<int>(i)).c_str());
+    if (g >= 0) geom_well_[static_cast<std::size_t>(g)] = static_cast<int>(i);
+  }
+  auto geom = [&](const char* name) {
+    const int g = mj_name2id(m_, mjOBJ_GEOM, name);
+    if (g < 0) throw RuntimeFailure(std::string("scene: missing geom ") + name);
+    return g;
+  };
+  canvas_geom_ = geom(SceneNames::canvas);
+  table_geom_ = geom(SceneNames::table);
+  water_geom_ = geom(SceneNames::water);
+  rag_geom_ = geom(SceneNames::rag);
+  ferrule_geom_ = geom("ferrule");
+  for (int g = 0; g < ng; ++g)
+    if (m_->geom_contype[g] == 2 && g != ferrule_geom_) geom_arm_[static_cast<std::size_t>(g)] = 1;
+  overview_cam_ = mj_name2id(m_, mjOBJ_CAMERA, SceneNames::overview_camera);
+  top_cam_ = mj_name2id(m_, mjOBJ_CAMERA, SceneNames::top_camera);
+  paint_tex_ = mj_name2id(m_, mjOBJ_TEXTURE, SceneNames::paint_texture);
+  for (const RobotJoint& j : config_.robot.joints) {
+    const int id = mj_name2id(m_, mjOBJ_JOINT, j.name.c_str());
+    const int pa = mj_name2id(m_, mjOBJ_ACTUATOR, SceneNames::position_actuator(j.name).c_str());
+    const int va = mj_name2id(m_, mjOBJ_ACTUATOR, SceneNames::velocity_actuator(j.name).c_str());
+    if (id < 0 || pa < 0 || va < 0) throw RuntimeFailure("scene: missing joint or actuator of " + j.name);
+    arm_qpos_.push_back(m_->jnt_qposadr[id]);
+    arm_dof_.push_back(m_->jnt_dofadr[id]);
+    pos_act_.push_back(pa);
+    vel_act_.push_back(va);
+  }
+}
+
+void Twin::set_arm(const std::vector<double>& q) {
+  if (q.size() != arm_qpos_.size())
+    throw InputError("twin", "home", "expected " + std::to_string(arm_qpos_.size()) + " joint values");
+  const double t = d_->time;
+  mj_resetData(m_, d_);
+  d_->time = t;
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    d_->qpos[arm_qpos_[i]] = q[i];
+    d_->ctrl[pos_act_[i]] = q[i];
+    d_->ctrl[vel_act_[i]] = 0.0;
+  }
+  mj_forward(m_, d_);
+}
+
+TwinRunResult Twin::run(const TwinTrajectory& traj, std::size_t first, std::size_t last, double t0,
+                        const TwinCallbacks& cb) {
+  const int dof = static_cast<int>(arm_qpos_.size());
+  if (traj.dof != dof) throw InputError("trajectory", "dof", "expected " + std::to_string(dof));
+  last = std::min(last, traj.segments.size());
+  const double h = m_->opt.timestep;
+  const std::size_t n = traj.samples();
+  std::vector<double> qd_des(static_cast<std::size_t>(dof)), q_des(static_cast<std::size_t>(dof)),
+      qdd_des(static_cast<std::size_t>(dof));
+  std::vector<mjtNum> acc(static_cast<std::size_t>(m_->nv)), tau(static_cast<std::size_t>(m_->nv));
+  const int nb = sim_brush_.bristle_count;
+  std::vector<double> f_canvas(static_cast<std::size_t>(nb));
+  std::vector<int> in_well(static_cast<std::size_t>(nb));
+  std::vector<char> in_water(static_cast<std::size_t>(nb)), on_rag(static_cast<std::size_t>(nb));
+  struct Touch {
+    int bristle;
+    double force;
+    Eigen::Vector2d p_C;
+  };
+  std::vector<Touch> touches;
+  touches.reserve(static_cast<std::size_t>(m_->nconmax));
+  const Eigen::Isometry3d X_CW = config_.layout.canvas.X_WC().inverse();
+  // The next video frame is due at the next multiple of the period.
+  double next_frame = cb.video_period > 0 ? std::ceil(d_->time / cb.video_period - 1e-9) * cb.video_period : 0.0;
+  int warn_before[mjNWARNING];
+  for (int w = 0; w < mjNWARNING; ++w) warn_before[w] = d_->warning[w].number;
+
+  for (std::size_t si = first; si < last; ++si) {
+    const TwinSegment& seg = traj.segments[si];
+    const double seg_t1 = t0 + std::max<double>(static_cast<double>(seg.end) - 1.0, 0.0) * traj.dt;
+    StrokeRecord rec;
+    rec.stroke = seg.stroke;
+    rec.t_start = d_->time;
+    rec.load_before = load_.total_volume();
+    auto fail = [&](TwinStatus status, const std::string& what) {
+      TwinRunResult r;
+      r.status = status;
+      r.segment = si;
+      r.stroke = seg.stroke;
+      std::ostringstream msg;
+      if (seg.stroke >= 0) msg << "stroke " << seg.stroke << " (" << std::string(to_word(seg.kind)) << "): ";
+      else msg << std::string(to_word(seg.kind)) << " segment " << si << ": ";
+      msg << what << " at t = " << format_number(std::round(d_->time * 1000.0) / 1000.0) << " s";
+      r.message = msg.str();
+      return r;
+    };
+    while (d_->time < seg_t1 - 0.5 * h) {
+      // Desired state at the time of this step: linear between samples.
+      const double s = std::clamp((d_->time - t0) / traj.dt, 0.0, static_cast<double>(n - 1));
+      const std::size_t i0 = std::min(static_cast<std::size_t>(s), n - 1), i1 = std::min(i0 + 1, n - 1);
+      const double a = s - static_cast<double>(i0);
+      for (int j = 0; j < dof; ++j) {
+        const std::size_t k0 = i0 * dof + j, k1 = i1 * dof + j;
+        q_des[j] = (1 - a) * traj.q[k0] + a * traj.q[k1];
+        qd_des[j] = (1 - a) * traj.qd[k0] + a * traj.qd[k1];
+        qdd_des[j] = (1 - a) * traj.qdd[k0] + a * traj.qdd[k1];
+      }
+      // Tracking error of the state we are in.
+      for (int j = 0; j < dof; ++j) {
+        const double e = d_->qpos[arm_qpos_[j]] - q_des[j];
+        stats_.max_tracking_error = std::max(stats_.max_tracking_error, std::abs(e));
+        stats_.sum_sq_tracking_error += e * e;
+        ++stats_.tracking_samples;
+      }
+      // PD through the actuators; gravity, Coriolis and M*qdd_des as feed-forward
+      // (qfrc_bias and qM are from the forward pass of the last step).
+      std::fill(acc.begin(), acc.end(), 0.0);
+      for (int j = 0; j < dof; ++j) {
+        d_->ctrl[pos_act_[j]] = q_des[j];
+        d_->ctrl[vel_act_[j]] = qd_des[j];
+        acc[arm_dof_[j]] = qdd_des[j];
+      }
+      mj_mulM(m_, d_, tau.data(), acc.data());
+      for (int j = 0; j < dof; ++j) d_->qfrc_applied[arm_dof_[j]] = d_->qfrc_bias[arm_dof_[j]] + tau[arm_dof_[j]];
+
+      const auto w0 = std::chrono::steady_clock::now();
+      mj_step(m_, d_);
+      stats_.wall_physics += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+      ++stats_.steps;
+      stats_.sim_time = d_->time;
+      if (d_->warning[mjWARN_CONTACTFULL].number > warn_before[mjWARN_CONTACTFULL] ||
+          d_->warning[mjWARN_CNSTRFULL].number > warn_before[mjWARN_CNSTRFULL])
+        return fail(TwinStatus::contact_full, "the contact buffer is full (raise nconmax/njmax)");
+      if (d_->warning[mjWARN_BADQACC].number > warn_before[mjWARN_BADQACC] ||
+          d_->warning[mjWARN_BADQPOS].number > warn_before[mjWARN_BADQPOS] ||
+          d_->warning[mjWARN_BADQVEL].number > warn_before[mjWARN_BADQVEL])
+        return fail(TwinStatus::unstable, "the simulation went unstable (MuJoCo reset the state)");
+      for (int j = 0; j < m_->nq; ++j)
+        if (!std::isfinite(d_->qpos[j])) return fail(TwinStatus::unstable, "NaN in the joint positions");
+
+      // Contacts -> paint.
+      std::fill(f_canvas.begin(), f_canvas.end(), 0.0);
+      std::fill(in_well.begin(), in_well.end(), -1);
+      std::fill(in_water.begin(), in_water.end(), 0);
+      std::fill(on_rag.begin(), on_rag.end(), 0);
+      touches.clear();
+      stats_.max_contacts = std::max(stats_.max_contacts, d_->ncon);
+      for (int c = 0; c < d_->ncon; ++c) {
+        const mjContact& con = d_->contact[c];
+        int g = con.geom1, other = con.geom2;
+        if (geom_bristle_[static_cast<std::size_t>(g)] < 0 && geom_arm_[static_cast<std::size_t>(g)] == 0 &&
+            g != ferrule_geom_)
+          std::swap(g, other);
+        if (geom_arm_[static_cast<std::size_t>(g)] != 0 && (other == canvas_geom_ || other == table_geom_)) {
+          const char* body = mj_id2name(m_, mjOBJ_BODY, m_->geom_bodyid[g]);
+          return fail(TwinStatus::arm_contact, std::string(body ? body : "an arm link") + " touched the " +
+                                                   (other == canvas_geom_ ? "canvas" : "table"));
+        }
+        if (g == ferrule_geom_) {
+          if (other == canvas_geom_) ++stats_.ferrule_contacts;
+          continue;
+        }
+        const int k = geom_bristle_[static_cast<std::size_t>(g)];
+        if (k < 0) continue;
+        if (other == canvas_geom_) {
+          mjtNum f[6];
+          mj_contactForce(m_, d_, c, f);
+          const double fn = std::max<double>(f[0], 0.0);
+          const Eigen::Vector3d p_C = X_CW * Eigen::Vector3d(con.pos[0], con.pos[1], con.pos[2]);
+          touches.push_back({k, fn, p_C.head<2>()});
+          f_canvas[static_cast<std::size_t>(k)] += fn;
+          ++stats_.canvas_contacts;
+        } else if (other == water_geom_) {
+          in_water[static_cast<std::size_t>(k)] = 1;
+          ++stats_.water_contacts;
+        } else if (other == rag_geom_) {
+          on_rag[static_cast<std::size_t>(k)] = 1;
+          ++stats_.rag_contacts;
+        } else if (geom_well_[static_cast<std::size_t>(other)] >= 0) {
+          in_well[static_cast<std::size_t>(k)] = geom_well_[static_cast<std::size_t>(other)];
+          ++stats_.well_contacts;
+        }
+      }
+      double total_force = 0.0;
+      for (int k = 0; k < nb; ++k) {
+        const auto kk = static_cast<std::size_t>(k);
+        total_force += f_canvas[kk];
+        if (in_well[kk] >= 0 && static_cast<std::size_t>(in_well[kk]) < well_ks_.size())
+          load_.reload(k, well_ks_[static_cast<std::size_t>(in_well[kk])], h);
+        if (in_water[kk]) load_.rinse(k, h);
+        if (on_rag[kk]) load_.wipe(k, h);
+      }
+      if (!touches.empty()) {
+        ++rec.contact_steps;
+        rec.max_force = std::max(rec.max_force, total_force);
+        // Each bristle gives dV = rate * F * dt * V, spread over its contact
+        // points in proportion to their normal forces.
+        std::vector<double> given(static_cast<std::size_t>(nb), -1.0);
+        for (const Touch& t : touches) {
+          const auto kk = static_cast<std::size_t>(t.bristle);
+          if (given[kk] < 0.0) given[kk] = load_.take_for_deposit(t.bristle, f_canvas[kk], h);
+          if (given[kk] <= 0.0 || f_canvas[kk] <= 0.0) continue;
+          rec.deposited += paint_.deposit(t.p_C, footprint_radius_, given[kk] * t.force / f_canvas[kk],
+                                          load_.bristle(t.bristle).ks);
+        }
+      }
+      if (cb.video_period > 0 && cb.video_frame && d_->time + 1e-9 >= next_frame) {
+        cb.video_frame(render_overview());
+        next_frame += cb.video_period;
+      }
+    }
+    if (seg.kind == SegmentKind::stroke && rec.contact_steps == 0)
+      return fail(TwinStatus::no_contact, "the brush never touched the canvas");
+    rec.t_end = d_->time;
+    rec.load_after = load_.total_volume();
+    if (seg.kind == SegmentKind::stroke) stats_.strokes.push_back(rec);
+    if (cb.segment_done) cb.segment_done(si);
+  }
+  TwinRunResult ok;
+  ok.segment = last;
+  return ok;
+}
+
+void Twin::upload_paint() {
+  if (!renderer_) renderer_ = std::make_unique<OffscreenRenderer>(m_);
+  const TexelRect dirty = paint_.take_dirty();
+  if (dirty.empty()) return;
+  const auto& bytes = paint_.shown_rgb8();
+  const int adr = m_->tex_adr[paint_tex_];
+  // The buffer's rows run like an image's (row 0 = the canvas's top edge,
+  // y = height), and so do the texture's rows as MuJoCo maps them onto the
+  // canvas face: copied as they are. (Flipping them mirrored the canvas in
+  // the renders: a straight-down photo then showed mirrored markers.)
+  std::memcpy(m_->tex_rgb + adr, bytes.data(), bytes.size());
+  renderer_->upload_texture(m_, paint_tex_);
+}
+
+void Twin::set_bristle_colors() {
+  // The tips show the colour they carry (white when clean).
+  for (int k = 0; k < sim_brush_.bristle_count; ++k) {
+    const BristleLoad& b = load_.bristle(k);
+    const double fill = std::clamp(b.volume / std::max(load_.capacity_per_bristle(), 1e-30), 0.0, 1.0);
+    const Rgb paint = rgb_from_ks(b.ks);
+    const Rgb base{0.85, 0.75, 0.55};
+    float* rgba = m_->geom_rgba + 4 * tip_geoms_[static_cast<std::size_t>(k)];
+    for (int c = 0; c < 3; ++c) rgba[c] = static_cast<float>((1 - fill) * base[c] + fill * paint[c]);
+  }
+}
+
+RgbFrame Twin::render_overview() {
+  upload_paint();
+  set_bristle_colors();
+  RgbFrame f;
+  renderer_->render(m_, d_, overview_cam_, f, config_.video_width, config_.video_height);
+  return f;
+}
+
+RgbFrame Twin::photograph_top() {
+  upload_paint();
+  const int h = static_cast<int>(std::lround(config_.photo_width * config_.layout.canvas.size.height /
+                                             config_.layout.canvas.size.width));
+  // The photo shows the canvas, not the arm above it: hide geom group 1 (arm, brush).
+  const std::vector<unsigned char> saved(m_->geom_group, m_->geom_group + m_->ngeom);
+  RgbFrame f;
+  for (int g = 0; g < m_->ngeom; ++g)
+    if (geom_arm_[static_cast<std::size_t>(g)] || geom_bristle_[static_cast<std::size_t>(g)] >= 0 || g == ferrule_geom_)
+      m_->geom_group[g] = 5;
+  renderer_->render(m_, d_, top_cam_, f, config_.photo_width, h);
+  for (int g = 0; g < m_->ngeom; ++g) m_->geom_group[g] = static_cast<int>(saved[static_cast<std::size_t>(g)]);
+  return f;
+}
+
+void Twin::save_checkpoint(const std::filesystem::path& path, const std::string& extra) const {
+  std::ostringstream o(std::ios::binary);
+  put(o, kCheckpointMagic);
+  put(o, kCheckpointVersion);
+  put(o, fnv1a(xml_));
+  put(o, d_->nbuffer);
+  put(o, d_->ne);
+  put(o, d_->nf);
+  put(o, d_->nefc);
+  put(o, d_->ncon);
+  put(o, d_->time);
+  o.write(static_cast<const char*>(d_->buffer), d_->nbuffer);
+  paint_.save(o);
+  load_.save(o);
+  put(o, stats_.steps);
+  put(o, stats_.sim_time);
+  put(o, stats_.wall_physics);
+  put(o, stats_.max_tracking_error);
+  put(o, stats_.sum_sq_tracking_error);
+  put(o, stats_.tracking_samples);
+  put(o, stats_.canvas_contacts);
+  put(o, stats_.well_contacts);
+  put(o, stats_.water_contacts);
+  put(o, stats_.rag_contacts);
+  put(o, stats_.ferrule_contacts);
+  put(o, stats_.max_contacts);
+  const std::uint64_t ns = stats_.strokes.size();
+  put(o, ns);
+  for (const auto& r : stats_.strokes) put(o, r);
+  const std::uint64_t ne = extra.size();
+  put(o, ne);
+  o.write(extra.data(), static_cast<std::streamsize>(extra.size()));
+  write_file_atomic(path, o.str());
+}
+
+std::string Twin::load_checkpoint(const std::filesystem::path& path) {
+  const std::string bytes = read_file(path);
+  std::istringstream in(bytes, std::ios::binary);
+  const std::string file = path.string();
+  std::uint32_t magic = 0, version = 0;
+  std::uint64_t hash = 0;
+  int nbuffer = 0;
+  get(in, magic);
+  get(in, version);
+  get(in, hash);
+  if (!in || magic != kCheckpointMagic) throw InputError(file, "", "not a sfrida checkpoint");
+  if (version != kCheckpointVersion) throw InputError(file, "version", "unsupported checkpoint version");
+  if (hash != fnv1a(xml_)) throw InputError(file, "scene", "the checkpoint was written for another scene (plan, robot or brush differ)");
+  get(in, nbuffer);
+  if (nbuffer != d_->nbuffer) throw InputError(file, "state", "state size does not match the scene");
+  try {
+    int ne = 0, nf = 0, nefc = 0, ncon = 0;
+    double time = 0;
+    get(in, ne);
+    get(in, nf);
+    get(in, nefc);
+    get(in, ncon);
+    get(in, time);
+    std::vector<char> buffer(static_cast<std::size_t>(nbuffer));
+    in.read(buffer.data(), nbuffer);
+    if (!in) throw RuntimeFailure("truncated state");
+    paint_.load(in);
+    load_.load(in);
+    TwinStats s;
+    get(in, s.steps);
+    get(in, s.sim_time);
+    get(in, s.wall_physics);
+    get(in, s.max_tracking_error);
+    get(in, s.sum_sq_tracking_error);
+    get(in, s.tracking_samples);
+    get(in, s.canvas_contacts);
+    get(in, s.well_contacts);
+    get(in, s.water_contacts);
+    get(in, s.rag_contacts);
+    get(in, s.ferrule_contacts);
+    get(in, s.max_contacts);
+    std::uint64_t ns = 0;
+    get(in, ns);
+    if (!in || ns > 1000000) throw RuntimeFailure("bad stroke records");
+    s.strokes.resize(ns);
+    for (auto& r : s.strokes) get(in, r);
+    std::uint64_t nx = 0;
+    get(in, nx);
+    if (!in || nx > bytes.size()) throw RuntimeFailure("bad extra");
+    std::string extra(nx, '\0');
+    in.read(extra.data(), static_cast<std::streamsize>(nx));
+    if (!in) throw RuntimeFailure("truncated");
+    std::memcpy(d_->buffer, buffer.data(), buffer.size());
+    d_->ne = ne;
+    d_->nf = nf;
+    d_->nefc = nefc;
+    d_->ncon = ncon;
+    d_->time = time;
+    stats_ = std::move(s);
+    return extra;
+  } catch (const RuntimeFailure& e) {
+    throw InputError(file, "", std::string("corrupt checkpoint: ") + e.what());
+  }
+}
+
+}  // namespace sfrida::sim
+
+namespace sfrida::sim {
+
+TwinConfig make_twin_config(const std::filesystem::path& models_dir, const std::string& robot,
+                            const std::filesystem::path& brush_file, const std::string& brush_name,
+                            const std::vector<Rgb>& well_colors) {
+  TwinConfig c;
+  c.robot = load_robot_model(robot_urdf_path(models_dir, robot));
+  c.brush = brush_file.empty() ? load_brush(models_dir, brush_name) : read_brush_spec(brush_file);
+  attach_brush(c.robot, c.brush);
+  const std::filesystem::path scene = models_dir / "scene.json";
+  if (std::filesystem::exists(scene)) {
+    c.layout = read_scene_layout(scene);
+  } else {
+    // No scene file: a row of 12 wells and the cleaning station beside the canvas.
+    for (int i = 0; i < 12; ++i)
+      c.layout.palette.wells.emplace_back(0.33 + 0.026 * (i % 6), 0.15 + 0.03 * (i / 6), 0.015);
+  }
+  c.well_colors = well_colors;
+  if (c.well_colors.size() > c.layout.palette.wells.size()) c.well_colors.resize(c.layout.palette.wells.size());
+  const auto it = c.layout.home.find(robot);
+  if (it != c.layout.home.end()) {
+    c.home = it->second;
+  } else {
+    // Home: the brush 10 cm over the canvas centre, pointing down.
+    IkSolver ik(c.robot);
+    JointVector seed = JointVector::Zero(c.robot.dof());
+    if (c.robot.dof() >= 6) {
+      seed[1] = 0.3;
+      seed[3] = c.robot.dof() == 7 ? 0.8 : -0.8;
+    }
+    const IkResult r = ik.solve_axis(c.layout.canvas.center_W() + c.layout.canvas.normal_W() * 0.1,
+                                     -c.layout.canvas.normal_W(), seed);
+    if (!r.ok()) throw InputError("scene", "home", "no home configuration and none found over the canvas");
+    c.home.assign(r.q.data(), r.q.data() + r.q.size());
+  }
+  return c;
+}
+
+}  // namespace sfrida::sim

@@ -1,0 +1,141 @@
+// Audio input, features, the cross-modal sound encoder and the prosody model
+// on the generated sample sounds (scripts/make_assets.sh).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <numbers>
+
+#include "sfrida/guidance/audio_clip.hpp"
+#include "sfrida/guidance/audio_features.hpp"
+#include "sfrida/core/error.hpp"
+#include "sfrida/guidance/sound_encoder.hpp"
+#include "sfrida/guidance/speech_prosody.hpp"
+
+namespace sfrida {
+namespace {
+
+std::filesystem::path asset(const std::string& rel) { return std::filesystem::path(SFRIDA_SOURCE_DIR) / "assets" / rel; }
+
+std::vector<double> encode(const std::string& rel) { return CrossModalAudioEncoder().encode(read_audio(asset(rel))); }
+
+int axis(std::string_view name) {
+  const auto names = shared_axis_names();
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == name) return static_cast<int>(i);
+  return -1;
+}
+
+void print(const std::string& what, const std::vector<double>& v) {
+  std::printf("%-14s", what.c_str());
+  for (std::size_t i = 0; i < v.size(); ++i) std::printf(" %s %+.2f", std::string(shared_axis_names()[i]).c_str(), v[i]);
+  std::printf("\n");
+}
+
+TEST(AudioClip, ReadsWavFlacOggAsMono16k) {
+  for (const char* f : {"sounds/rain.wav", "sounds/rain.flac", "sounds/bell.ogg", "speech/sad.wav"}) {
+    const AudioClip c = read_audio(asset(f));
+    EXPECT_EQ(c.sample_rate, 16000) << f;
+    EXPECT_GT(c.duration_s(), 1.0) << f;
+  }
+}
+
+TEST(AudioClip, ResamplesOtherRates) {
+  std::vector<float> tone(44100);
+  for (std::size_t i = 0; i < tone.size(); ++i) tone[i] = 0.5F * std::sin(2.0 * std::numbers::pi * 440.0 * i / 44100.0);
+  const AudioClip c = make_clip(tone, 44100, "tone");
+  EXPECT_NEAR(c.duration_s(), 1.0, 1e-3);
+  EXPECT_NEAR(extract_audio_features(c).pitch_hz, 440.0, 2.0);
+}
+
+TEST(AudioClip, BadFilesAreInputErrors) {
+  const auto dir = std::filesystem::temp_directory_path() / "sfrida_guidance_audio_test";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "corrupt.wav") << "RIFF this is not a wave file";
+  std::ofstream(dir / "empty.wav");
+  EXPECT_THROW(read_audio(dir / "missing.wav"), InputError);
+  EXPECT_THROW(read_audio(dir / "corrupt.wav"), InputError);
+  EXPECT_THROW(read_audio(dir / "empty.wav"), InputError);
+  EXPECT_THROW(make_clip(std::vector<float>(16000, 0.0F), 16000, "silence"), InputError);
+  EXPECT_THROW(make_clip({}, 16000, "nothing"), InputError);
+  try {
+    make_clip(std::vector<float>(16000, 0.0F), 16000, "quiet.wav");
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("silent"), std::string::npos) << e.what();
+  }
+}
+
+TEST(AudioFeatures, MeasureWhatTheSoundsWereMadeOf) {
+  const auto bell = extract_audio_features(read_audio(asset("sounds/bell.wav")));
+  const auto drone = extract_audio_features(read_audio(asset("sounds/drone.wav")));
+  const auto rain = extract_audio_features(read_audio(asset("sounds/rain.wav")));
+  const auto fire = extract_audio_features(read_audio(asset("sounds/survey_fire.wav")));
+  // The bell's partials 1760, 2640, 4400 Hz share the fundamental 880 Hz.
+  EXPECT_NEAR(bell.pitch_hz, 880.0, 15.0);
+  EXPECT_GT(bell.centroid_hz, 5.0 * drone.centroid_hz);
+  EXPECT_GT(rain.flatness, 50.0 * bell.flatness);  // noise vs partials
+  EXPECT_LT(drone.onset_rate, 0.5);                // a steady tone
+  EXPECT_GT(fire.onset_rate, 4.0);                 // crackles
+  EXPECT_GT(bell.rolloff_hz, drone.rolloff_hz);
+  EXPECT_GT(bell.bandwidth_hz, 0.0);
+  for (double m : bell.mfcc) EXPECT_TRUE(std::isfinite(m));
+  EXPECT_EQ(bell.rms_envelope.size(), static_cast<std::size_t>(1 + (read_audio(asset("sounds/bell.wav")).samples.size() - kAudioFrame + kAudioHop - 1) / kAudioHop));
+}
+
+TEST(SoundEncoder, ContrastingSoundsPointOppositeWays) {
+  const auto thunder = encode("sounds/thunder.wav"), bird = encode("sounds/birdsong.wav");
+  const auto drone = encode("sounds/drone.wav"), bell = encode("sounds/bell.wav");
+  print("thunder", thunder);
+  print("birdsong", bird);
+  print("drone", drone);
+  print("bell", bell);
+  // Thunder: darker, less saturated, larger shapes, bluer than birdsong.
+  EXPECT_LT(thunder[axis("lightness")], bird[axis("lightness")] - 1.0);
+  EXPECT_LT(thunder[axis("saturation")], bird[axis("saturation")] - 0.5);
+  EXPECT_GT(thunder[axis("size")], bird[axis("size")] + 0.5);
+  EXPECT_LT(thunder[axis("yellowness")], bird[axis("yellowness")]);
+  // The drone: darker and larger than the bell.
+  EXPECT_LT(drone[axis("lightness")], bell[axis("lightness")] - 1.0);
+  EXPECT_GT(drone[axis("size")], bell[axis("size")] + 0.5);
+  EXPECT_LT(cosine_similarity(thunder, bird), 0.3);
+  EXPECT_LT(cosine_similarity(drone, bell), 0.3);
+}
+
+TEST(SoundEncoder, SurveySoundsAreDistinct) {
+  const char* names[] = {"drill", "explosion", "fire", "raining", "thunder", "thunderstorm"};
+  std::vector<std::vector<double>> v;
+  for (const char* n : names) v.push_back(encode(std::string("sounds/survey_") + n + ".wav"));
+  std::printf("audio-audio cosine of the six survey sounds:\n");
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    std::printf("%-13s", names[i]);
+    for (std::size_t j = 0; j < v.size(); ++j) {
+      std::printf(" %+.2f", cosine_similarity(v[i], v[j]));
+      if (i != j) {
+        EXPECT_LT(cosine_similarity(v[i], v[j]), 0.995) << names[i] << " vs " << names[j];
+      }
+    }
+    std::printf("\n");
+  }
+}
+
+TEST(Prosody, ExcitedAndSadReadingsOfOneSentence) {
+  const ProsodyEmotionModel model;
+  const auto fe = extract_audio_features(read_audio(asset("speech/excited.wav")));
+  const auto fs = extract_audio_features(read_audio(asset("speech/sad.wav")));
+  const Pad pe = prosody_pad(measure_prosody(fe)), ps = prosody_pad(measure_prosody(fs));
+  const auto ee = model.predict(read_audio(asset("speech/excited.wav")));
+  const auto es = model.predict(read_audio(asset("speech/sad.wav")));
+  std::printf("excited: f0 %.0f Hz range %.1f st level %.1f dB rate %.1f/s -> P %+.2f A %+.2f D %+.2f top %s\n",
+              fe.pitch_hz, fe.pitch_range_st, fe.level_p95_db, fe.onset_rate, pe.pleasure, pe.arousal, pe.dominance,
+              std::string(emotion_names()[top_emotion(ee)]).c_str());
+  std::printf("sad:     f0 %.0f Hz range %.1f st level %.1f dB rate %.1f/s -> P %+.2f A %+.2f D %+.2f top %s\n",
+              fs.pitch_hz, fs.pitch_range_st, fs.level_p95_db, fs.onset_rate, ps.pleasure, ps.arousal, ps.dominance,
+              std::string(emotion_names()[top_emotion(es)]).c_str());
+  EXPECT_GT(pe.arousal, ps.arousal + 0.3);
+  EXPECT_NE(top_emotion(ee), top_emotion(es));
+  EXPECT_EQ(top_emotion(es), 7);  // sadness
+}
+
+}  // namespace
+}  // namespace sfrida

@@ -1,0 +1,255 @@
+// The guidance terms: finite-difference checks of every differentiable term,
+// E_img on images of known colour statistics, the lexicon and emotion inputs.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <random>
+
+#include "sfrida/guidance/emotion_model.hpp"
+#include "sfrida/core/error.hpp"
+#include "sfrida/guidance/guidance_terms.hpp"
+#include "sfrida/guidance/image_descriptors.hpp"
+#include "sfrida/guidance/sketch_term.hpp"
+#include "sfrida/guidance/sound_encoder.hpp"
+#include "sfrida/guidance/style_term.hpp"
+#include "sfrida/guidance/text_lexicon.hpp"
+
+namespace sfrida {
+namespace {
+
+// A smooth random image with a few blobs and edges, values inside (0.05, 0.95)
+// so the sRGB clamp never bites.
+Image random_image(int w, int h, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Image img(w, h);
+  const double fx = 1.0 + 3.0 * u(rng), fy = 1.0 + 3.0 * u(rng);
+  for (int v = 0; v < h; ++v)
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < 3; ++c) {
+        const double s = 0.5 + 0.25 * std::sin(fx * x * 0.3 + c) * std::cos(fy * v * 0.25 - c) + 0.15 * (u(rng) - 0.5);
+        img.at(x, v, c) = std::clamp(s, 0.06, 0.94);
+      }
+  return img;
+}
+
+using LossFn = std::function<double(const Image&, double, std::span<double>)>;
+
+// Directional derivative along random directions against central differences,
+// and a handful of single pixels.
+void check_gradient(const std::string& what, const LossFn& loss, const Image& x0, double tol = 1e-5) {
+  std::vector<double> grad(x0.size(), 0.0);
+  const double scale = 1.7;  // checks that `scale` multiplies the gradient
+  loss(x0, scale, grad);
+  std::mt19937_64 rng(99);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const double h = 1e-5;
+  std::vector<double> sink(x0.size());
+  for (int trial = 0; trial < 3; ++trial) {
+    std::vector<double> dir(x0.size());
+    for (double& d : dir) d = n(rng) * 0.01;
+    Image xp = x0, xm = x0;
+    for (std::size_t i = 0; i < dir.size(); ++i) {
+      xp.rgb[i] += h * dir[i];
+      xm.rgb[i] -= h * dir[i];
+    }
+    const double fd = (loss(xp, 0.0, sink) - loss(xm, 0.0, sink)) / (2.0 * h);
+    double an = 0.0;
+    for (std::size_t i = 0; i < dir.size(); ++i) an += grad[i] * dir[i] / scale;
+    const double denom = std::max({std::abs(fd), std::abs(an), 1e-9});
+    EXPECT_LT(std::abs(fd - an), tol * denom + 1e-9) << what << ": directional fd " << fd << " analytic " << an;
+  }
+  for (std::size_t i : {std::size_t{5}, x0.size() / 3 + 1, x0.size() / 2 + 7, x0.size() - 11}) {
+    Image xp = x0, xm = x0;
+    xp.rgb[i] += h;
+    xm.rgb[i] -= h;
+    const double fd = (loss(xp, 0.0, sink) - loss(xm, 0.0, sink)) / (2.0 * h);
+    const double an = grad[i] / scale;
+    EXPECT_NEAR(fd, an, 1e-6 + 1e-4 * std::abs(fd)) << what << ": pixel component " << i;
+  }
+}
+
+LossFn of(const ObjectiveTerm& t) {
+  return [&t](const Image& img, double s, std::span<double> g) { return t.image_loss(img, s, g); };
+}
+
+TEST(GuidanceGradient, EveryDescriptor) {
+  const Image img = random_image(32, 26, 1);
+  for (int k = 0; k < kDescriptorCount; ++k) {
+    const LossFn f = [k](const Image& im, double s, std::span<double> g) {
+      const LabImage lab = to_lab_image(im);
+      std::array<double, kDescriptorCount> d{};
+      d[k] = 1.0;
+      if (s != 0.0) descriptors_backward(lab, d, s, g);
+      return compute_descriptors(lab).values[k];
+    };
+    check_gradient(std::string(descriptor_name(static_cast<Descriptor>(k))), f, img);
+  }
+}
+
+TEST(GuidanceGradient, SoundTerm) {
+  const SoundTerm t({-0.8, -0.5, 0.7, 0.9, -0.6, 0.2, -0.9}, std::make_shared<CrossModalImageEncoder>());
+  check_gradient("audio", of(t), random_image(32, 26, 2));
+}
+
+TEST(GuidanceGradient, EmotionTerm) {
+  const auto model = std::make_shared<ColourEmotionModel>();
+  check_gradient("emotion awe", of(EmotionTerm(parse_emotion_name("awe"), model)), random_image(32, 26, 3));
+  check_gradient("emotion mix", of(EmotionTerm(parse_emotion_weights("0,0,0,0,.5,0,.5,0,0"), model)),
+                 random_image(32, 26, 4));
+}
+
+TEST(GuidanceGradient, TextAndSpeechTerms) {
+  const auto model = std::make_shared<ColourEmotionModel>();
+  check_gradient("text", of(TextTerm(interpret_text("paint a happy blue sea under a red sky"), model)),
+                 random_image(32, 26, 5));
+  EmotionVector tone{};
+  tone[7] = 1.0;
+  check_gradient("speech", of(SpeechTerm("a green tree on a yellow field", tone, model)), random_image(32, 26, 6));
+}
+
+TEST(GuidanceGradient, SketchTerm) {
+  Image sketch(32, 26);
+  for (int u = 4; u < 28; ++u) sketch.at(u, 12, 0) = sketch.at(u, 12, 1) = sketch.at(u, 12, 2) = 0.1;
+  check_gradient("sketch", of(SketchTerm(sketch)), random_image(32, 26, 7));
+}
+
+TEST(GuidanceGradient, StyleTerm) {
+  check_gradient("style", of(StyleTerm(random_image(32, 26, 8))), random_image(32, 26, 9), 2e-5);
+}
+
+// Images 256 px and wider are read on a 2x2 area-averaged analysis frame;
+// odd sizes give partial boxes at the right and bottom edges. The checks
+// cover the box average's adjoint as well as the terms.
+TEST(GuidanceGradient, TermsOnTheAnalysisFrame) {
+  const int w = 263, h = 17;  // frame 132 x 9, last column and row partial
+  const auto model = std::make_shared<ColourEmotionModel>();
+  check_gradient("audio 2x", of(SoundTerm({-0.8, -0.5, 0.7, 0.9, -0.6, 0.2, -0.9}, std::make_shared<CrossModalImageEncoder>())),
+                 random_image(w, h, 12));
+  check_gradient("emotion 2x", of(EmotionTerm(parse_emotion_name("fear"), model)), random_image(w, h, 13));
+  EmotionVector tone{};
+  tone[3] = 1.0;
+  check_gradient("speech 2x", of(SpeechTerm("a happy green tree on a yellow field", tone, model)), random_image(w, h, 14));
+  Image sketch(w, h);
+  for (int u = 10; u < 250; ++u) sketch.at(u, 8, 0) = sketch.at(u, 8, 1) = sketch.at(u, 8, 2) = 0.1;
+  check_gradient("sketch 2x", of(SketchTerm(sketch)), random_image(w, h, 15));
+  check_gradient("style 2x", of(StyleTerm(random_image(w, h, 16))), random_image(w, h, 17), 2e-5);
+}
+
+Image flat(const Rgb& c) { return Image(48, 40, c); }
+
+TEST(ImageEmotion, OrdersImagesOfKnownColourStatistics) {
+  const ColourEmotionModel model;
+  const auto warm = model.predict(flat({0.98, 0.62, 0.12}));   // bright, saturated, warm (orange)
+  const auto dark = model.predict(flat({0.16, 0.16, 0.18}));   // dark, desaturated
+  const auto blue = model.predict(flat({0.20, 0.30, 0.65}));   // mid-dark blue
+  auto show = [](const char* n, const EmotionVector& e) {
+    std::printf("E_img %-6s", n);
+    for (int k = 0; k < kEmotionCount; ++k) std::printf(" %s %.3f", std::string(emotion_names()[k]).c_str(), e[k]);
+    std::printf("\n");
+  };
+  show("warm", warm);
+  show("dark", dark);
+  show("blue", blue);
+  constexpr int amusement = 0, excitement = 3, fear = 6, sadness = 7;
+  EXPECT_GT(warm[amusement], dark[amusement]);
+  EXPECT_GT(warm[excitement], dark[excitement]);
+  EXPECT_GT(dark[sadness], warm[sadness]);
+  EXPECT_GT(dark[fear], warm[fear]);
+  EXPECT_NE(top_emotion(warm), top_emotion(dark));
+  double sum = 0.0;
+  for (double v : warm) sum += v;
+  EXPECT_NEAR(sum, 1.0, 1e-12);
+}
+
+TEST(ImageEmotion, PadFollowsValdezMehrabian) {
+  // Brighter -> more pleasant and less dominant; more saturated -> more arousing.
+  const auto bright = ColourEmotionModel::pad_from_descriptors(compute_descriptors(flat({0.8, 0.8, 0.8})));
+  const auto darker = ColourEmotionModel::pad_from_descriptors(compute_descriptors(flat({0.3, 0.3, 0.3})));
+  const auto vivid = ColourEmotionModel::pad_from_descriptors(compute_descriptors(flat({0.9, 0.2, 0.2})));
+  EXPECT_GT(bright.pleasure, darker.pleasure);
+  EXPECT_LT(bright.dominance, darker.dominance);
+  EXPECT_GT(vivid.arousal, bright.arousal);
+}
+
+TEST(EmotionInput, NamesAndWeights) {
+  EXPECT_EQ(parse_emotion_name("awe")[1], 1.0);
+  EXPECT_EQ(parse_emotion_name("Something_Else")[8], 1.0);
+  EXPECT_THROW(parse_emotion_name("joy"), InputError);
+  try {
+    parse_emotion_name("joy");
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown emotion 'joy'"), std::string::npos) << e.what();
+  }
+  const auto w = parse_emotion_weights("0,0,0,0,.5,0,.5,0,0");
+  EXPECT_EQ(w[4], 0.5);
+  EXPECT_EQ(w[6], 0.5);
+  EXPECT_THROW(parse_emotion_weights("0,0,0,0,0,0,0,0,0"), InputError);
+  EXPECT_THROW(parse_emotion_weights("0,0,0,0,-1,0,1,0,0"), InputError);
+  EXPECT_THROW(parse_emotion_weights("1,2,3"), InputError);
+  EXPECT_THROW(parse_emotion_weights("1,2,3,4,5,6,7,8,x"), InputError);
+}
+
+TEST(EmotionInput, PaperTable1IsData) {
+  EXPECT_EQ(artemis_emotion_of("IEMOCAP", "exc"), 0);
+  EXPECT_EQ(artemis_emotion_of("iemocap", "fru"), 4);
+  EXPECT_EQ(artemis_emotion_of("RAVDESS", "calm"), 2);
+  EXPECT_EQ(artemis_emotion_of("SAVEE", "su"), 3);
+  EXPECT_EQ(artemis_emotion_of("CREMA-D", "NEU"), 8);
+  EXPECT_FALSE(artemis_emotion_of("SAVEE", "happy").has_value());
+  for (const auto& row : speech_emotion_labels()) EXPECT_NE(row.emotion, 1) << "no dataset has awe";
+}
+
+TEST(Lexicon, PromptBecomesRegionalColourGoals) {
+  const TextMeaning m = interpret_text("Paint a blue sea under a red sky!");
+  ASSERT_EQ(m.colours.size(), 2u);
+  EXPECT_EQ(m.colours[0].words, "blue sea");
+  EXPECT_EQ(m.colours[0].region, Region::bottom);
+  EXPECT_EQ(m.colours[1].words, "red sky");
+  EXPECT_EQ(m.colours[1].region, Region::top);
+  EXPECT_FALSE(m.has_emotion);
+  const TextMeaning s = interpret_text("a sad gray city");
+  EXPECT_TRUE(s.has_emotion);
+  EXPECT_EQ(top_emotion(s.emotion), 7);
+  const TextMeaning u = interpret_text("xylophone trees");
+  EXPECT_EQ(u.unknown_words, std::vector<std::string>{"xylophone"});
+  EXPECT_EQ(u.colours.size(), 1u);  // "trees" -> tree
+}
+
+TEST(Lexicon, ColourGoalLossPrefersTheRightLayout) {
+  // Blue bottom and red top satisfies "a blue sea under a red sky"; swapped does not.
+  Image right(40, 32), wrong(40, 32);
+  for (int v = 0; v < 32; ++v)
+    for (int u = 0; u < 40; ++u)
+      for (int c = 0; c < 3; ++c) {
+        const Rgb red{0.85, 0.12, 0.10}, blue{0.12, 0.30, 0.80};  // the lexicon's "red" and "blue"
+        right.at(u, v, c) = v < 16 ? red[c] : blue[c];
+        wrong.at(u, v, c) = v < 16 ? blue[c] : red[c];
+      }
+  const auto goals = interpret_text("a blue sea under a red sky").colours;
+  std::vector<double> g(right.size());
+  const double lr = colour_goal_loss(goals, right, 0.0, g), lw = colour_goal_loss(goals, wrong, 0.0, g);
+  std::printf("colour goal loss: right layout %.3f, swapped %.3f\n", lr, lw);
+  EXPECT_LT(lr, 0.3);
+  EXPECT_GT(lw, 0.7);
+}
+
+TEST(StyleStatistics, TextureDistanceSeparatesOrientations) {
+  Image horiz(64, 48), diag(64, 48), horiz2(64, 48);
+  for (int v = 0; v < 48; ++v)
+    for (int u = 0; u < 64; ++u)
+      for (int c = 0; c < 3; ++c) {
+        horiz.at(u, v, c) = (v / 4) % 2 ? 0.9 : 0.2;
+        horiz2.at(u, v, c) = ((v + 3) / 4) % 2 ? 0.9 : 0.2;  // shifted by 3 px
+        diag.at(u, v, c) = ((u + v) / 4) % 2 ? 0.9 : 0.2;
+      }
+  const auto sh = style_statistics(horiz), sh2 = style_statistics(horiz2), sd = style_statistics(diag);
+  std::printf("texture distance: shifted stripes %.3f, rotated stripes %.3f\n", texture_distance(sh2, sh),
+              texture_distance(sd, sh));
+  EXPECT_LT(texture_distance(sh2, sh), 0.2 * texture_distance(sd, sh));
+}
+
+}  // namespace
+}  // namespace sfrida

@@ -1,0 +1,79 @@
+// The calibration pipeline without the twin: the calibration set painted by
+// the planner's renderer with a known "true" brush model, photographed by a
+// tilted pinhole camera, registered, cut out and fitted. The fit must recover
+// the model well enough to beat the default model on held-out strokes.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "sfrida/core/error.hpp"
+#include "sfrida/calibration/calibrate.hpp"
+#include "sfrida/calibration/calibrate_strokes.hpp"
+
+namespace sfrida::sim {
+namespace {
+
+BrushModel truth_model() {
+  BrushModel m;
+  m.width_min = 0.0022;
+  m.width_max = 0.0065;
+  m.width_gamma = 1.6;
+  m.edge_softness = 0.0003;
+  m.opacity = 0.8;
+  m.depletion = 8.0;
+  m.length_gain = 1.1;
+  m.length_offset = 0.002;
+  m.bend_gain = 0.8;
+  return m;
+}
+
+TEST(CalibrationStrokes, DefaultGridFitsWithoutOverlaps) {
+  const Plan plan = make_calibration_plan({});
+  EXPECT_EQ(plan.strokes.size(), 48u);
+  EXPECT_NO_THROW(check_calibration_layout(plan, 0.0055, {}, "grid"));
+  for (const auto& s : plan.strokes) {
+    EXPECT_GE(s.x, 0.0);
+    EXPECT_LE(s.x + s.length, plan.canvas.width);
+  }
+  CalibrationGrid too_many;
+  too_many.lengths = {0.09, 0.095, 0.1};
+  too_many.depths = {0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9};
+  EXPECT_THROW((void)make_calibration_plan(too_many), InputError);
+  Plan overlapping = plan;
+  overlapping.strokes[1] = overlapping.strokes[0];
+  EXPECT_THROW(check_calibration_layout(overlapping, 0.0055, {}, "grid"), InputError);
+}
+
+TEST(CalibrationFit, RecoversAKnownModelThroughATiltedCamera) {
+  CalibrationGrid grid;
+  grid.lengths = {0.015, 0.03, 0.045};
+  grid.depths = {0.2, 0.5, 0.8, 0.95};
+  const Plan plan = make_calibration_plan(grid);
+  PinholeCamera cam;
+  cam.centre_C = {0.16, 0.07, 0.36};
+  cam.focal_px = 900.0;
+  cam.width = 1000;
+  cam.height = 800;
+  ModelPainter painter(plan.canvas, truth_model(), cam, 1016, 0.01, 3);
+  CalibrationOptions opt;
+  opt.width_px = 512;
+  opt.batch_size = 12;
+  const CalibrationRun run = run_calibration(painter, plan, BrushModel{}, opt);
+  const auto& f = run.fit;
+  std::printf("model painter: held-out IoU default %.3f -> fitted %.3f, SSIM %.3f -> %.3f, loss %.5f -> %.5f, %d it\n",
+              f.mean_iou_before, f.mean_iou_after, f.mean_ssim_before, f.mean_ssim_after, f.loss_before, f.loss_after,
+              f.iterations);
+  std::printf("fitted: wmin %.4f wmax %.4f gamma %.2f edge %.5f opacity %.3f depletion %.2f lgain %.3f loff %.4f bend %.2f\n",
+              f.model.width_min, f.model.width_max, f.model.width_gamma, f.model.edge_softness, f.model.opacity,
+              f.model.depletion, f.model.length_gain, f.model.length_offset, f.model.bend_gain);
+  EXPECT_EQ(f.heldout.size(), 9u);
+  EXPECT_LT(f.loss_after, f.loss_before);
+  EXPECT_GT(f.mean_iou_after, f.mean_iou_before + 0.05);
+  EXPECT_GT(f.mean_iou_after, 0.85);
+  EXPECT_NEAR(f.model.width_max, truth_model().width_max, 0.1 * truth_model().width_max);
+  EXPECT_NEAR(f.model.opacity, truth_model().opacity, 0.08);
+  for (double rms : run.registration_rms) EXPECT_LT(rms, 0.3e-3);
+}
+
+}  // namespace
+}  // namespace sfrida::sim

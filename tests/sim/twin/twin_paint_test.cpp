@@ -1,0 +1,182 @@
+// The twin paints where the plan says, only through contact, and the brush's
+// paint load follows dips and cleaning.
+#include <array>
+#include <cmath>
+#include <cstdio>
+
+#include "sfrida/stroke/brush_model.hpp"
+#include "sfrida/stroke/stroke.hpp"
+#include "sim/twin/twin_test_util.hpp"
+
+namespace sfrida::sim::test {
+namespace {
+
+// Planned footprint: the centreline swept by a disc of the default stroke
+// model's width at the local press depth.
+std::vector<char> planned_mask(const Stroke& s, const CanvasRaster& r) {
+  const BrushModel model;
+  std::vector<char> mask(static_cast<std::size_t>(r.width_px) * r.height_px, 0);
+  for (int i = 0; i <= 400; ++i) {
+    const double t = i / 400.0;
+    const Eigen::Vector2d uv = r.to_pixel(centerline_point(s, t));
+    const double rad = 0.5 * model.width_at(press_depth_at(s.z, t)) * r.scale();
+    for (int v = static_cast<int>(uv.y() - rad) - 1; v <= static_cast<int>(uv.y() + rad) + 1; ++v)
+      for (int u = static_cast<int>(uv.x() - rad) - 1; u <= static_cast<int>(uv.x() + rad) + 1; ++u) {
+        if (u < 0 || v < 0 || u >= r.width_px || v >= r.height_px) continue;
+        const double du = u + 0.5 - uv.x(), dv = v + 0.5 - uv.y();
+        if (du * du + dv * dv <= rad * rad) mask[static_cast<std::size_t>(v) * r.width_px + u] = 1;
+      }
+  }
+  return mask;
+}
+
+Eigen::Vector2d centroid(const std::vector<char>& m, const CanvasRaster& r) {
+  Eigen::Vector2d sum(0, 0);
+  double n = 0;
+  for (int v = 0; v < r.height_px; ++v)
+    for (int u = 0; u < r.width_px; ++u)
+      if (m[static_cast<std::size_t>(v) * r.width_px + u]) {
+        sum += r.to_canvas({u + 0.5, v + 0.5});
+        n += 1;
+      }
+  return n > 0 ? Eigen::Vector2d(sum / n) : Eigen::Vector2d(-1, -1);
+}
+
+class OneStroke : public TwinTest, public ::testing::WithParamInterface<bool> {};
+
+TEST_P(OneStroke, PaintsWhereThePlanPutIt) {
+  const Plan plan = one_stroke_plan();
+  Twin twin(config_for(plan));
+  const TwinTrajectory traj = GetParam() ? routine_for(twin, plan)
+                                         : build_routine(plan, twin.config().robot, twin.config().brush,
+                                                         twin.config().layout, twin.config().home);
+  const TwinRunResult r = twin.run(traj, 0, traj.segments.size(), 0.0);
+  ASSERT_EQ(r.status, TwinStatus::ok) << r.message;
+  PaintBuffer& paint = twin.paint();
+  const CanvasRaster& raster = paint.raster();
+  std::vector<char> painted(static_cast<std::size_t>(raster.width_px) * raster.height_px, 0);
+  for (int v = 0; v < raster.height_px; ++v)
+    for (int u = 0; u < raster.width_px; ++u) painted[static_cast<std::size_t>(v) * raster.width_px + u] = paint.amount(u, v) > 0.05;
+  const auto planned = planned_mask(plan.strokes[0], raster);
+  long inter = 0, uni = 0, np = 0;
+  for (std::size_t i = 0; i < painted.size(); ++i) {
+    inter += painted[i] && planned[i];
+    uni += painted[i] || planned[i];
+    np += painted[i];
+  }
+  ASSERT_GT(np, 0) << "nothing painted";
+  const double iou = static_cast<double>(inter) / static_cast<double>(uni);
+  const double offset = (centroid(painted, raster) - centroid(planned, raster)).norm();
+  const Eigen::Vector2d d = centroid(painted, raster) - centroid(planned, raster);
+  const Eigen::Vector2d dir(std::cos(plan.strokes[0].angle), std::sin(plan.strokes[0].angle));
+  std::printf("offset along the stroke %.3f mm, across %.3f mm\n", d.dot(dir) * 1000, (d.x() * dir.y() - d.y() * dir.x()) * 1000);
+  std::printf("one stroke (%s): centroid offset %.3f mm, IoU %.3f (painted %ld texels)\n", GetParam() ? "painting routine" : "twin routine", offset * 1000, iou, np);
+  RecordProperty("centroid_offset_mm", std::to_string(offset * 1000));
+  RecordProperty("iou", std::to_string(iou));
+  // Issue 5's acceptance, for both routines (the painting routine is the default).
+  EXPECT_GE(iou, 0.5);
+  EXPECT_LT(offset, 0.002);
+}
+INSTANTIATE_TEST_SUITE_P(Routines, OneStroke, ::testing::Bool());
+
+// The drag trail is the brush's (its spec's drag_trail_scale): the stiff tuft
+// hardly folds back, so led by its own measured trail its stroke lands where
+// planned, and led by the default brush's trail it lands ahead of the plan.
+TEST_F(TwinTest, StiffBrushLandsWithItsOwnDragTrail) {
+  Plan plan = one_stroke_plan();
+  plan.brush = "round_8mm_stiff";
+  auto run = [&](const DragLead& lead) {
+    Twin twin(config_for(plan));
+    const auto& c = twin.config();
+    JointVector home(c.robot.dof());
+    for (int j = 0; j < c.robot.dof(); ++j) home[j] = c.home[static_cast<std::size_t>(j)];
+    PaintingRoutineOptions o;
+    o.drag = lead;
+    const TwinTrajectory traj = sample_for_twin(build_painting_routine(plan, c.robot, c.layout, c.brush, home, o).trajectory, 0.004);
+    const TwinRunResult r = twin.run(traj, 0, traj.segments.size(), 0.0);
+    EXPECT_EQ(r.status, TwinStatus::ok) << r.message;
+    const CanvasRaster& raster = twin.paint().raster();
+    std::vector<char> painted(static_cast<std::size_t>(raster.width_px) * raster.height_px, 0);
+    for (int v = 0; v < raster.height_px; ++v)
+      for (int u = 0; u < raster.width_px; ++u)
+        painted[static_cast<std::size_t>(v) * raster.width_px + u] = twin.paint().amount(u, v) > 0.05;
+    const auto planned = planned_mask(plan.strokes[0], raster);
+    long inter = 0, uni = 0;
+    for (std::size_t i = 0; i < painted.size(); ++i) {
+      inter += painted[i] && planned[i];
+      uni += painted[i] || planned[i];
+    }
+    const Eigen::Vector2d d = centroid(painted, raster) - centroid(planned, raster);
+    const Eigen::Vector2d dir(std::cos(plan.strokes[0].angle), std::sin(plan.strokes[0].angle));
+    return std::array<double, 3>{d.norm(), d.dot(dir), uni > 0 ? static_cast<double>(inter) / static_cast<double>(uni) : 0.0};
+  };
+  const BrushSpec stiff = load_brush(SFRIDA_SOURCE_DIR "/models", "round_8mm_stiff");
+  const auto own = run(DragLead{});
+  const auto other = run(DragLead{.scale = BrushSpec{}.drag_trail_scale});
+  std::printf("round_8mm_stiff, its trail scale %.2f: offset %.3f mm (along %.3f), IoU %.3f; round_8mm's %.2f: %.3f mm (along %.3f), IoU %.3f\n",
+              stiff.drag_trail_scale, own[0] * 1e3, own[1] * 1e3, own[2], BrushSpec{}.drag_trail_scale, other[0] * 1e3,
+              other[1] * 1e3, other[2]);
+  EXPECT_LT(own[0], 0.002);
+  EXPECT_GE(own[2], 0.5);
+  EXPECT_GT(other[1], 0.0015);  // led too far: the paint lands ahead
+  EXPECT_LT(own[0], other[0]);
+}
+
+TEST_F(TwinTest, NoPaintWithoutContact) {
+  const Plan plan = one_stroke_plan();
+  Twin twin(config_for(plan));
+  // Load the brush fully, then hover: hold home for a while.
+  for (int k = 0; k < twin.brush_load().size(); ++k) twin.brush_load().reload(k, ks_from_rgb({0.8, 0.1, 0.1}), 10.0);
+  TwinTrajectory hover;
+  hover.dof = twin.config().robot.dof();
+  hover.dt = 0.004;
+  for (int i = 0; i < 250; ++i)
+    for (double q : twin.config().home) {
+      hover.q.push_back(q);
+      hover.qd.push_back(0);
+      hover.qdd.push_back(0);
+    }
+  hover.segments = {{SegmentKind::travel, -1, -1, 0, 250}};
+  ASSERT_EQ(twin.run(hover, 0, 1, 0.0).status, TwinStatus::ok);
+  EXPECT_EQ(twin.paint().total_volume(), 0.0);
+  EXPECT_EQ(twin.stats().canvas_contacts, 0);
+  const auto& bytes = twin.paint().rgb8();
+  for (unsigned char b : bytes) ASSERT_EQ(b, 255);
+}
+
+TEST_F(TwinTest, DipColoursTheBristlesAndCleaningRemovesIt) {
+  Plan plan = one_stroke_plan(0.12, 0.1, 0.0, 0.03, 0.5, {0.9, 0.1, 0.1});
+  Stroke second = plan.strokes[0];
+  second.y = 0.05;
+  second.color = {0.1, 0.1, 0.9};
+  plan.strokes.push_back(second);
+  plan.palette = {{0.9, 0.1, 0.1}, {0.1, 0.1, 0.9}};
+  Twin twin(config_for(plan));
+  const TwinTrajectory traj = build_routine(plan, twin.config().robot, twin.config().brush, twin.config().layout,
+                                            twin.config().home);
+  EXPECT_EQ(twin.brush_load().total_volume(), 0.0);
+  std::size_t i = 0;
+  auto run_through = [&](SegmentKind kind) {
+    while (i < traj.segments.size() && traj.segments[i].kind != kind) ++i;
+    ASSERT_LT(i, traj.segments.size());
+    const TwinRunResult r = twin.run(traj, 0, i + 1, 0.0);
+    ASSERT_EQ(r.status, TwinStatus::ok) << r.message;
+    ++i;
+  };
+  // Fresh twin per prefix is slow; run the prefix once, then continue.
+  run_through(SegmentKind::dip);
+  const Rgb red = twin.brush_load().mean_color();
+  EXPECT_GT(twin.brush_load().total_volume(), 0.5 * twin.brush_load().capacity_per_bristle() * twin.brush_load().size());
+  EXPECT_GT(red.r, red.b + 0.3) << "a dip in the red well makes the bristles red";
+  const std::size_t after_dip = i;
+  while (i < traj.segments.size() && traj.segments[i].kind != SegmentKind::rag) ++i;
+  ASSERT_LT(i, traj.segments.size());
+  ASSERT_EQ(twin.run(traj, after_dip, i + 1, 0.0).status, TwinStatus::ok);
+  EXPECT_GT(twin.stats().water_contacts, 0);
+  EXPECT_GT(twin.stats().rag_contacts, 0);
+  EXPECT_LT(twin.brush_load().total_volume(), 0.02 * twin.brush_load().capacity_per_bristle() * twin.brush_load().size())
+      << "water and rag remove the paint";
+}
+
+}  // namespace
+}  // namespace sfrida::sim::test
