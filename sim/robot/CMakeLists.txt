@@ -5,3 +5,4 @@ sfrida_add_library(robot
           src/scene_layout.cpp src/reachability.cpp
   PUBLIC sfrida::stroke
   PRIVATE sfrida_urdfdom)
+target_compile_definitions(sfrida_robot PRIVATE SFRIDA_SOURCE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

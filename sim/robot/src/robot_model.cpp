@@ -160,6 +160,8 @@ std::filesystem::path find_models_dir() {
     }
   }
   if (holds("models")) return fs::absolute("models");
+  // Last, the source tree this program was built from (an out-of-tree build).
+  if (holds(SFRIDA_SOURCE_MODELS_DIR)) return SFRIDA_SOURCE_MODELS_DIR;
   throw InputError("models", "", "cannot find the models folder (set SFRIDA_MODELS_DIR)");
 }
 

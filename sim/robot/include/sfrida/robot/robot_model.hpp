@@ -72,7 +72,8 @@ void attach_brush(RobotModel& robot, const BrushSpec& brush);
 
 /// The models folder: $SFRIDA_MODELS_DIR when set, else `models/` next to the
 /// source tree found from the running executable (../models, ../../models),
-/// else ./models. Throws InputError when none holds xarm7.urdf.
+/// else ./models, else the models/ of the source tree it was built from.
+/// Throws InputError when none holds xarm7.urdf.
 std::filesystem::path find_models_dir();
 
 /// models/<robot>.urdf for robot "xarm7" or "xarm6"; throws InputError(`--robot`) otherwise.
