@@ -34,6 +34,7 @@ nlohmann::json to_json(const BrushSpec& b) {
   j["press_range"] = b.press_range;
   j["paint_capacity"] = b.paint_capacity;
   j["drag_trail_scale"] = b.drag_trail_scale;
+  if (b.point_length > 0.0) j["point_length"] = b.point_length;
   return j;
 }
 
@@ -60,6 +61,8 @@ BrushSpec brush_spec_from_json(const nlohmann::json& j, const std::string& file)
   // Optional, so files written before it existed stay valid and keep the
   // drag lead they were painted with.
   b.drag_trail_scale = r.number_or("drag_trail_scale", kDragTrailScaleUnmeasured, 0.0, 2.0);
+  b.point_length = r.number_or("point_length", 0.0, 0.0, 0.05);
+  if (b.point_length > 0.5 * b.tuft_length) r.fail("point_length", "must not exceed half the tuft_length");
   r.finish();
   return b;
 }

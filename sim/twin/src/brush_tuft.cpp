@@ -38,8 +38,8 @@ std::string bristle_geom_name(int k, int s) { return "bristle" + std::to_string(
 
 std::string brush_mjcf(const BrushSpec& brush, const TuftOptions& o) {
   const int segs = brush.segments_per_bristle;
-  const double seg = brush.tuft_length / segs;
   const double r = 0.5 * brush.bristle_diameter;
+  const double root_radius = std::max(0.5 * brush.tuft_diameter - r, 1e-12);
   const double seg_mass = brush.tuft_mass / (brush.bristle_count * segs);
   std::ostringstream x;
   x << "<body name=\"brush\">\n";
@@ -49,6 +49,9 @@ std::string brush_mjcf(const BrushSpec& brush, const TuftOptions& o) {
     << "\" mass=\"0.03\" contype=\"2\" conaffinity=\"0\" rgba=\"0.62 0.62 0.66 1\"/>\n";
   const auto roots = bristle_roots(brush);
   for (int k = 0; k < brush.bristle_count; ++k) {
+    // The point: outer bristles are shorter (docs/twin.md#the-pointed-tuft).
+    const double rho = roots[k].norm() / root_radius;
+    const double seg = (brush.tuft_length - brush.point_length * rho * rho) / segs;
     std::string indent = "  ";
     for (int s = 0; s < segs; ++s) {
       const double z0 = s == 0 ? brush.ferrule_length : seg;

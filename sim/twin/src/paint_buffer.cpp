@@ -4,6 +4,7 @@
 #include <cmath>
 #include <istream>
 #include <ostream>
+#include <stdexcept>
 #include <string>
 
 #include "sfrida/core/error.hpp"
@@ -17,18 +18,72 @@ TexelRect unite(const TexelRect& a, const TexelRect& b) {
   return {std::min(a.u0, b.u0), std::min(a.v0, b.v0), std::max(a.u1, b.u1), std::max(a.v1, b.v1)};
 }
 
-constexpr std::uint32_t kMagic = 0x53465042;  // "SFPB"
+constexpr std::uint32_t kMagic = 0x53465043;  // "SFPC": wet over dry (v2 of the buffer)
+
+/// SplitMix64: a well-mixed 64-bit hash (deterministic grain).
+std::uint64_t mix64(std::uint64_t z) {
+  z += 0x9e3779b97f4a7c15ull;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+
+double lattice(std::uint64_t seed, int i, int j) {
+  const std::uint64_t h = mix64(seed ^ mix64((static_cast<std::uint64_t>(static_cast<std::uint32_t>(i)) << 32) |
+                                             static_cast<std::uint32_t>(j)));
+  return static_cast<double>(h >> 11) * 0x1.0p-53;
+}
+
+/// Value noise on a lattice of `cell` texels, bilinear between the nodes.
+double value_noise(std::uint64_t seed, int u, int v, int cell) {
+  const int i = u / cell, j = v / cell;
+  const double fx = (u % cell + 0.5) / cell, fy = (v % cell + 0.5) / cell;
+  const double a = lattice(seed, i, j), b = lattice(seed, i + 1, j);
+  const double c = lattice(seed, i, j + 1), d = lattice(seed, i + 1, j + 1);
+  return (1 - fy) * ((1 - fx) * a + fx * b) + fy * ((1 - fx) * c + fx * d);
+}
+
+// The grain: weave-sized bumps (1 mm at 0.25 mm texels) with finer noise on
+// top, docs/twin.md#paint-transfer. Values are ranked so the grain is uniform
+// in [0, 1): a film of fraction x of the tooth depth covers fraction x of texels.
+std::vector<float> canvas_tooth(int width, int height, std::uint64_t seed) {
+  const std::size_t n = static_cast<std::size_t>(width) * height;
+  std::vector<std::pair<double, std::size_t>> raw(n);
+  for (int v = 0; v < height; ++v)
+    for (int u = 0; u < width; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * width + u;
+      raw[i] = {0.6 * value_noise(seed, u, v, 4) + 0.3 * value_noise(seed + 1, u, v, 2) + 0.1 * lattice(seed + 2, u, v), i};
+    }
+  std::sort(raw.begin(), raw.end());
+  std::vector<float> tooth(n);
+  for (std::size_t r = 0; r < n; ++r) tooth[raw[r].second] = static_cast<float>(static_cast<double>(r) / static_cast<double>(n));
+  return tooth;
+}
+
+template <class T>
+void write_vector(std::ostream& out, const std::vector<T>& v) {
+  out.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(T)));
+}
+template <class T>
+void read_vector(std::istream& in, std::vector<T>& v) {
+  in.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(T)));
+}
 
 }  // namespace
 
-PaintBuffer::PaintBuffer(const CanvasSize& canvas, double texel_size, double hiding)
+PaintBuffer::PaintBuffer(const CanvasSize& canvas, double texel_size, double hiding, std::uint64_t tooth_seed)
     : raster_(CanvasRaster::with_width(canvas, static_cast<int>(std::lround(canvas.width / texel_size)))),
       hiding_(hiding) {
   if (!(texel_size > 0.0) || raster_.width_px < 1 || raster_.height_px < 1)
     throw InputError("paint", "texel_size", "must give at least one texel");
   const std::size_t n = static_cast<std::size_t>(raster_.width_px) * raster_.height_px;
-  amount_.assign(n, 0.0);
-  ks_sum_.assign(3 * n, 0.0);
+  wet_amount_.assign(n, 0.0);
+  wet_ks_sum_.assign(3 * n, 0.0);
+  wet_since_.assign(n, 0.0);
+  dry_amount_.assign(n, 0.0);
+  dry_alpha_.assign(n, 0.0);
+  dry_color_.assign(3 * n, 0.0);
+  tooth_ = canvas_tooth(raster_.width_px, raster_.height_px, tooth_seed);
   rgb8_.assign(3 * n, 255);
 }
 
@@ -37,70 +92,82 @@ double PaintBuffer::texel_area() const {
   return s * s;
 }
 
-double PaintBuffer::deposit(const Eigen::Vector2d& p_C, double radius, double volume, const KsColor& ks) {
-  if (!(volume > 0.0)) return 0.0;
-  const Eigen::Vector2d uv = raster_.to_pixel(p_C);
-  const double r_px = std::max(radius, 0.0) * raster_.scale();
-  const int W = raster_.width_px, H = raster_.height_px;
-  // Texel i's centre is at i + 0.5 (continuous pixel coordinates).
-  int u0 = static_cast<int>(std::ceil(uv.x() - r_px - 0.5)), u1 = static_cast<int>(std::floor(uv.x() + r_px - 0.5));
-  int v0 = static_cast<int>(std::ceil(uv.y() - r_px - 0.5)), v1 = static_cast<int>(std::floor(uv.y() + r_px - 0.5));
-  // Count texels in the disc (also those off the canvas: their share is lost).
-  long inside = 0, on_canvas = 0;
-  for (int v = v0; v <= v1; ++v)
-    for (int u = u0; u <= u1; ++u) {
-      const double du = u + 0.5 - uv.x(), dv = v + 0.5 - uv.y();
-      if (du * du + dv * dv <= r_px * r_px) {
-        ++inside;
-        if (u >= 0 && u < W && v >= 0 && v < H) ++on_canvas;
-      }
-    }
-  const bool nearest_only = inside == 0;
-  if (nearest_only) {  // footprint smaller than a texel: the nearest one
-    u0 = u1 = static_cast<int>(std::floor(uv.x()));
-    v0 = v1 = static_cast<int>(std::floor(uv.y()));
-    inside = 1;
-    on_canvas = (u0 >= 0 && u0 < W && v0 >= 0 && v0 < H) ? 1 : 0;
-  }
-  if (on_canvas == 0) return 0.0;
-  const double coats = volume / (static_cast<double>(inside) * texel_area());
-  TexelRect touched{W, H, 0, 0};
-  for (int v = std::max(v0, 0); v <= std::min(v1, H - 1); ++v)
-    for (int u = std::max(u0, 0); u <= std::min(u1, W - 1); ++u) {
-      const double du = u + 0.5 - uv.x(), dv = v + 0.5 - uv.y();
-      if (!nearest_only && du * du + dv * dv > r_px * r_px) continue;
-      const std::size_t i = index(u, v);
-      amount_[i] += coats;
-      for (int c = 0; c < 3; ++c) ks_sum_[3 * i + c] += coats * ks[c];
-      touched = {std::min(touched.u0, u), std::min(touched.v0, v), std::max(touched.u1, u + 1), std::max(touched.v1, v + 1)};
-    }
-  dirty_ = unite(dirty_, touched);
-  rgb8_stale_ = unite(rgb8_stale_, touched);
-  return volume * static_cast<double>(on_canvas) / static_cast<double>(inside);
+KsColor PaintBuffer::wet_ks(std::size_t i) const {
+  KsColor k{};
+  const double a = wet_amount_[i];
+  if (a <= 0.0) return k;
+  for (int c = 0; c < 3; ++c) k[c] = wet_ks_sum_[3 * i + c] / a;
+  return k;
 }
 
-KsColor PaintBuffer::ks(int u, int v) const {
+void PaintBuffer::touch(int u, int v) {
+  const TexelRect t{u, v, u + 1, v + 1};
+  dirty_ = unite(dirty_, t);
+  rgb8_stale_ = unite(rgb8_stale_, t);
+}
+
+void PaintBuffer::set_wet(int u, int v, double amount, const KsColor& ks, double now) {
   const std::size_t i = index(u, v);
-  KsColor k{};
-  if (amount_[i] <= 0.0) return k;
-  for (int c = 0; c < 3; ++c) k[c] = ks_sum_[3 * i + c] / amount_[i];
-  return k;
+  wet_amount_[i] = std::max(amount, 0.0);
+  for (int c = 0; c < 3; ++c) wet_ks_sum_[3 * i + c] = wet_amount_[i] * ks[c];
+  wet_since_[i] = now;
+  wet_ = unite(wet_, {u, v, u + 1, v + 1});
+  touch(u, v);
+}
+
+void PaintBuffer::dry(double before) {
+  if (wet_.empty()) return;
+  TexelRect still_wet{};
+  for (int v = wet_.v0; v < wet_.v1; ++v)
+    for (int u = wet_.u0; u < wet_.u1; ++u) {
+      const std::size_t i = index(u, v);
+      const double a = wet_amount_[i];
+      if (a <= 0.0) continue;
+      if (wet_since_[i] >= before) {
+        still_wet = unite(still_wet, {u, v, u + 1, v + 1});
+        continue;
+      }
+      // The wet film becomes a dry layer over what was there: "over" compositing.
+      const double o = 1.0 - std::exp(-hiding_ * a);
+      for (int c = 0; c < 3; ++c) {
+        const double paint = reflectance_from_ks(wet_ks_sum_[3 * i + c] / a);
+        dry_color_[3 * i + c] = o * paint + (1.0 - o) * dry_color_[3 * i + c];
+        wet_ks_sum_[3 * i + c] = 0.0;
+      }
+      dry_alpha_[i] = o + (1.0 - o) * dry_alpha_[i];
+      dry_amount_[i] += a;
+      wet_amount_[i] = 0.0;
+      // The displayed colour does not change: no texel is dirtied.
+    }
+  wet_ = still_wet;
+}
+
+double PaintBuffer::amount(int u, int v) const {
+  const std::size_t i = index(u, v);
+  return wet_amount_[i] + dry_amount_[i];
+}
+
+double PaintBuffer::coverage(int u, int v) const {
+  const std::size_t i = index(u, v);
+  const double o = 1.0 - std::exp(-hiding_ * wet_amount_[i]);
+  return 1.0 - (1.0 - o) * (1.0 - dry_alpha_[i]);
 }
 
 double PaintBuffer::total_volume() const {
   double sum = 0.0;
-  for (double a : amount_) sum += a;
+  for (std::size_t i = 0; i < wet_amount_.size(); ++i) sum += wet_amount_[i] + dry_amount_[i];
   return sum * texel_area();
 }
 
 void PaintBuffer::texel_over(std::size_t i, const double* ground, unsigned char out[3]) const {
   static constexpr double kWhite[3] = {1.0, 1.0, 1.0};
   if (ground == nullptr) ground = kWhite;
-  const double a = amount_[i];
+  const double a = wet_amount_[i];
   const double opacity = a > 0.0 ? 1.0 - std::exp(-hiding_ * a) : 0.0;
   for (int c = 0; c < 3; ++c) {
-    const double paint = a > 0.0 ? reflectance_from_ks(ks_sum_[3 * i + c] / a) : 0.0;
-    const double r = (1.0 - opacity) * ground[c] + opacity * paint;
+    const double under = dry_color_[3 * i + c] + (1.0 - dry_alpha_[i]) * ground[c];
+    const double paint = a > 0.0 ? reflectance_from_ks(wet_ks_sum_[3 * i + c] / a) : 0.0;
+    const double r = (1.0 - opacity) * under + opacity * paint;
     const double s = std::clamp(linear_to_srgb(r), 0.0, 1.0);
     out[c] = static_cast<unsigned char>(std::lround(s * 255.0));
   }
@@ -125,8 +192,8 @@ const std::vector<unsigned char>& PaintBuffer::rgb8() {
 
 void PaintBuffer::set_ground(const Image& ground) {
   if (ground.width != raster_.width_px || ground.height != raster_.height_px)
-    throw InputError("paint", "ground", "must be " + std::to_string(raster_.width_px) + " x " +
-                                            std::to_string(raster_.height_px) + " texels");
+    throw std::invalid_argument("PaintBuffer::set_ground: the ground must be " + std::to_string(raster_.width_px) +
+                                " x " + std::to_string(raster_.height_px) + " texels");
   ground_.resize(ground.rgb.size());
   for (std::size_t k = 0; k < ground.rgb.size(); ++k) ground_[k] = srgb_to_linear(std::clamp(ground.rgb[k], 0.0, 1.0));
   shown_rgb8_.assign(ground.rgb.size(), 255);
@@ -156,8 +223,14 @@ void PaintBuffer::save(std::ostream& out) const {
   const std::uint32_t header[3] = {kMagic, static_cast<std::uint32_t>(raster_.width_px),
                                    static_cast<std::uint32_t>(raster_.height_px)};
   out.write(reinterpret_cast<const char*>(header), sizeof header);
-  out.write(reinterpret_cast<const char*>(amount_.data()), static_cast<std::streamsize>(amount_.size() * sizeof(double)));
-  out.write(reinterpret_cast<const char*>(ks_sum_.data()), static_cast<std::streamsize>(ks_sum_.size() * sizeof(double)));
+  const int wet[4] = {wet_.u0, wet_.v0, wet_.u1, wet_.v1};
+  out.write(reinterpret_cast<const char*>(wet), sizeof wet);
+  write_vector(out, wet_amount_);
+  write_vector(out, wet_ks_sum_);
+  write_vector(out, wet_since_);
+  write_vector(out, dry_amount_);
+  write_vector(out, dry_alpha_);
+  write_vector(out, dry_color_);
 }
 
 void PaintBuffer::load(std::istream& in) {
@@ -167,8 +240,15 @@ void PaintBuffer::load(std::istream& in) {
       header[2] != static_cast<std::uint32_t>(raster_.height_px))
     throw RuntimeFailure("checkpoint: paint buffer does not match the canvas (" + std::to_string(raster_.width_px) +
                          "x" + std::to_string(raster_.height_px) + " texels)");
-  in.read(reinterpret_cast<char*>(amount_.data()), static_cast<std::streamsize>(amount_.size() * sizeof(double)));
-  in.read(reinterpret_cast<char*>(ks_sum_.data()), static_cast<std::streamsize>(ks_sum_.size() * sizeof(double)));
+  int wet[4] = {};
+  in.read(reinterpret_cast<char*>(wet), sizeof wet);
+  wet_ = {wet[0], wet[1], wet[2], wet[3]};
+  read_vector(in, wet_amount_);
+  read_vector(in, wet_ks_sum_);
+  read_vector(in, wet_since_);
+  read_vector(in, dry_amount_);
+  read_vector(in, dry_alpha_);
+  read_vector(in, dry_color_);
   if (!in) throw RuntimeFailure("checkpoint: paint buffer truncated");
   dirty_ = rgb8_stale_ = {0, 0, raster_.width_px, raster_.height_px};
 }

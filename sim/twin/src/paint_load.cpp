@@ -33,12 +33,37 @@ Rgb BrushLoad::mean_color() const {
   return rgb_from_ks(sum);
 }
 
-double BrushLoad::take_for_deposit(int k, double force, double dt) {
-  BristleLoad& b = loads_[static_cast<std::size_t>(k)];
-  if (!(force > 0.0) || b.volume <= 0.0) return 0.0;
-  const double dv = std::min(b.volume, params_.deposit_rate * force * dt * b.volume);
-  b.volume -= dv;
-  return dv;
+double BrushLoad::fill() const {
+  const double cap = capacity_ * static_cast<double>(loads_.size());
+  return cap > 0.0 ? std::clamp(total_volume() / cap, 0.0, 1.0) : 0.0;
+}
+
+KsColor BrushLoad::mean_ks() const {
+  KsColor sum{};
+  double v = 0.0;
+  for (const auto& b : loads_) {
+    for (int c = 0; c < 3; ++c) sum[c] += b.volume * b.ks[c];
+    v += b.volume;
+  }
+  if (v <= 0.0) return {};
+  for (auto& s : sum) s /= v;
+  return sum;
+}
+
+void BrushLoad::take(double volume) {
+  const double total = total_volume();
+  if (!(volume > 0.0) || total <= 0.0) return;
+  const double keep = std::max(1.0 - volume / total, 0.0);
+  for (auto& b : loads_) b.volume *= keep;
+}
+
+void BrushLoad::receive(double volume, const KsColor& ks) {
+  if (!(volume > 0.0) || loads_.empty()) return;
+  const double share = volume / static_cast<double>(loads_.size());
+  for (auto& b : loads_) {
+    b.ks = mix_ks(b.ks, b.volume, ks, share);
+    b.volume += share;
+  }
 }
 
 void BrushLoad::reload(int k, const KsColor& ks, double dt) {

@@ -7,17 +7,19 @@
 #include <cmath>
 #include <cstring>
 #include <sstream>
+#include <stdexcept>
 
 #include "sfrida/core/atomic_file.hpp"
 #include "sfrida/core/error.hpp"
 #include "sfrida/robot/ik.hpp"
 #include "sfrida/render/mujoco_runtime.hpp"
+#include "sfrida/twin/paint_transfer.hpp"
 
 namespace sfrida::sim {
 namespace {
 
 constexpr std::uint32_t kCheckpointMagic = 0x53464350;  // "SFCP"
-constexpr std::uint32_t kCheckpointVersion = 1;
+constexpr std::uint32_t kCheckpointVersion = 2;  // 2: wet/dry paint, tuft contact state
 
 std::uint64_t fnv1a(std::string_view s) {
   std::uint64_t h = 1469598103934665603ull;
@@ -35,6 +37,24 @@ void put(std::ostream& o, const T& v) {
 template <class T>
 void get(std::istream& i, T& v) {
   i.read(reinterpret_cast<char*>(&v), sizeof v);
+}
+
+/// The run statistics a checkpoint carries, in file order: one table for
+/// writing and reading (`f` is called on each field).
+template <class Stats, class F>
+void for_each_stat(Stats& s, F&& f) {
+  f(s.steps);
+  f(s.sim_time);
+  f(s.wall_physics);
+  f(s.max_tracking_error);
+  f(s.sum_sq_tracking_error);
+  f(s.tracking_samples);
+  f(s.canvas_contacts);
+  f(s.well_contacts);
+  f(s.water_contacts);
+  f(s.rag_contacts);
+  f(s.ferrule_contacts);
+  f(s.max_contacts);
 }
 
 mjModel* compile_xml(const std::string& xml) {
@@ -146,7 +166,12 @@ Twin::Twin(TwinConfig config)
   d_ = mj_makeData(m_);
   classify_geoms();
   for (const Rgb& c : config_.well_colors) well_ks_.push_back(ks_from_rgb(c));
-  footprint_radius_ = bristle_footprint_radius(config_.brush) * config_.paint.footprint_scale;
+  // The film reaches past the outermost contact points by a bristle radius.
+  patch_margin_ = 0.5 * sim_brush_.bristle_diameter;
+  const auto nb = static_cast<std::size_t>(sim_brush_.bristle_count);
+  step_.resize(arm_qpos_.size(), static_cast<std::size_t>(m_->nv), nb);
+  bristle_touched_.assign(nb, 0);
+  bristle_contact_.assign(nb, Eigen::Vector2d::Zero());
   if (config_.canvas_markers) {
     Image ground(paint_.width(), paint_.height());
     std::fill(ground.rgb.begin(), ground.rgb.end(), 1.0);
@@ -210,7 +235,8 @@ void Twin::classify_geoms() {
 
 void Twin::set_arm(const std::vector<double>& q) {
   if (q.size() != arm_qpos_.size())
-    throw InputError("twin", "home", "expected " + std::to_string(arm_qpos_.size()) + " joint values");
+    throw std::invalid_argument("Twin::set_arm: expected " + std::to_string(arm_qpos_.size()) + " joint values, got " +
+                                std::to_string(q.size()));
   const double t = d_->time;
   mj_resetData(m_, d_);
   d_->time = t;
@@ -222,28 +248,163 @@ void Twin::set_arm(const std::vector<double>& q) {
   mj_forward(m_, d_);
 }
 
+// One physics step of a run, in its stages: the desired state from the
+// trajectory, tracking, the step and its checks, the contacts, paint, the
+// video frame (docs/twin.md#control).
+
+void Twin::desired_state(const TwinTrajectory& traj, double t0) {
+  const int dof = static_cast<int>(arm_qpos_.size());
+  const std::size_t n = traj.samples();
+  // Linear between samples.
+  const double s = std::clamp((d_->time - t0) / traj.dt, 0.0, static_cast<double>(n - 1));
+  const std::size_t i0 = std::min(static_cast<std::size_t>(s), n - 1), i1 = std::min(i0 + 1, n - 1);
+  const double a = s - static_cast<double>(i0);
+  for (int j = 0; j < dof; ++j) {
+    const std::size_t k0 = i0 * dof + j, k1 = i1 * dof + j;
+    step_.q_des[j] = (1 - a) * traj.q[k0] + a * traj.q[k1];
+    step_.qd_des[j] = (1 - a) * traj.qd[k0] + a * traj.qd[k1];
+    step_.qdd_des[j] = (1 - a) * traj.qdd[k0] + a * traj.qdd[k1];
+  }
+}
+
+void Twin::track() {
+  const std::size_t dof = arm_qpos_.size();
+  // Tracking error of the state we are in.
+  for (std::size_t j = 0; j < dof; ++j) {
+    const double e = d_->qpos[arm_qpos_[j]] - step_.q_des[j];
+    stats_.max_tracking_error = std::max(stats_.max_tracking_error, std::abs(e));
+    stats_.sum_sq_tracking_error += e * e;
+    ++stats_.tracking_samples;
+  }
+  // PD through the actuators; gravity, Coriolis and M*qdd_des as feed-forward
+  // (qfrc_bias and qM are from the forward pass of the last step).
+  std::fill(step_.acc.begin(), step_.acc.end(), 0.0);
+  for (std::size_t j = 0; j < dof; ++j) {
+    d_->ctrl[pos_act_[j]] = step_.q_des[j];
+    d_->ctrl[vel_act_[j]] = step_.qd_des[j];
+    step_.acc[arm_dof_[j]] = step_.qdd_des[j];
+  }
+  mj_mulM(m_, d_, step_.tau.data(), step_.acc.data());
+  for (std::size_t j = 0; j < dof; ++j) d_->qfrc_applied[arm_dof_[j]] = d_->qfrc_bias[arm_dof_[j]] + step_.tau[arm_dof_[j]];
+}
+
+std::optional<std::pair<TwinStatus, std::string>> Twin::step_and_check(const int* warn_before) {
+  const auto w0 = std::chrono::steady_clock::now();
+  mj_step(m_, d_);
+  stats_.wall_physics += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  ++stats_.steps;
+  stats_.sim_time = d_->time;
+  const auto grew = [&](int w) { return d_->warning[w].number > warn_before[w]; };
+  if (grew(mjWARN_CONTACTFULL) || grew(mjWARN_CNSTRFULL))
+    return std::pair{TwinStatus::contact_full, std::string("the contact buffer is full (raise nconmax/njmax)")};
+  if (grew(mjWARN_BADQACC) || grew(mjWARN_BADQPOS) || grew(mjWARN_BADQVEL))
+    return std::pair{TwinStatus::unstable, std::string("the simulation went unstable (MuJoCo reset the state)")};
+  for (int j = 0; j < m_->nq; ++j)
+    if (!std::isfinite(d_->qpos[j])) return std::pair{TwinStatus::unstable, std::string("NaN in the joint positions")};
+  return std::nullopt;
+}
+
+std::optional<std::string> Twin::gather_contacts() {
+  StepWorkspace& w = step_;
+  std::fill(w.f_canvas.begin(), w.f_canvas.end(), 0.0);
+  std::fill(w.p_canvas.begin(), w.p_canvas.end(), Eigen::Vector2d::Zero());
+  std::fill(w.in_well.begin(), w.in_well.end(), -1);
+  std::fill(w.in_water.begin(), w.in_water.end(), 0);
+  std::fill(w.on_rag.begin(), w.on_rag.end(), 0);
+  w.touch_points.clear();
+  stats_.max_contacts = std::max(stats_.max_contacts, d_->ncon);
+  const Eigen::Isometry3d X_CW = config_.layout.canvas.X_WC().inverse();
+  for (int c = 0; c < d_->ncon; ++c) {
+    const mjContact& con = d_->contact[c];
+    int g = con.geom1, other = con.geom2;
+    if (geom_bristle_[static_cast<std::size_t>(g)] < 0 && geom_arm_[static_cast<std::size_t>(g)] == 0 &&
+        g != ferrule_geom_)
+      std::swap(g, other);
+    if (geom_arm_[static_cast<std::size_t>(g)] != 0 && (other == canvas_geom_ || other == table_geom_)) {
+      const char* body = mj_id2name(m_, mjOBJ_BODY, m_->geom_bodyid[g]);
+      return std::string(body ? body : "an arm link") + " touched the " + (other == canvas_geom_ ? "canvas" : "table");
+    }
+    if (g == ferrule_geom_) {
+      if (other == canvas_geom_) ++stats_.ferrule_contacts;
+      continue;
+    }
+    const int k = geom_bristle_[static_cast<std::size_t>(g)];
+    if (k < 0) continue;
+    const auto kk = static_cast<std::size_t>(k);
+    if (other == canvas_geom_) {
+      mjtNum f[6];
+      mj_contactForce(m_, d_, c, f);
+      const double fn = std::max<double>(f[0], 0.0);
+      const Eigen::Vector2d p_C = (X_CW * Eigen::Vector3d(con.pos[0], con.pos[1], con.pos[2])).head<2>();
+      w.touch_points.push_back(p_C);
+      w.f_canvas[kk] += fn;
+      w.p_canvas[kk] += fn * p_C;
+      ++stats_.canvas_contacts;
+    } else if (other == water_geom_) {
+      w.in_water[kk] = 1;
+      ++stats_.water_contacts;
+    } else if (other == rag_geom_) {
+      w.on_rag[kk] = 1;
+      ++stats_.rag_contacts;
+    } else if (geom_well_[static_cast<std::size_t>(other)] >= 0) {
+      w.in_well[kk] = geom_well_[static_cast<std::size_t>(other)];
+      ++stats_.well_contacts;
+    }
+  }
+  return std::nullopt;
+}
+
+double Twin::tuft_slide() {
+  // How far the touching bristles slid over the canvas this step: the mean
+  // displacement of the force centroids of the bristles that touched in both
+  // steps (a bristle that sticks while the tip moves on slides 0).
+  StepWorkspace& w = step_;
+  double sum = 0.0;
+  int sliding = 0;
+  for (std::size_t k = 0; k < w.f_canvas.size(); ++k) {
+    const bool touching = w.f_canvas[k] > 0.0;
+    Eigen::Vector2d p = Eigen::Vector2d::Zero();
+    if (touching) p = w.p_canvas[k] / w.f_canvas[k];
+    if (touching && bristle_touched_[k]) {
+      sum += (p - bristle_contact_[k]).norm();
+      ++sliding;
+    }
+    bristle_touched_[k] = touching ? 1 : 0;
+    bristle_contact_[k] = p;
+  }
+  return sliding > 0 ? sum / sliding : 0.0;
+}
+
+void Twin::apply_paint(double h, StrokeRecord& rec) {
+  StepWorkspace& w = step_;
+  double total_force = 0.0;
+  for (std::size_t k = 0; k < w.f_canvas.size(); ++k) {
+    const int bristle = static_cast<int>(k);
+    total_force += w.f_canvas[k];
+    if (w.in_well[k] >= 0 && static_cast<std::size_t>(w.in_well[k]) < well_ks_.size())
+      load_.reload(bristle, well_ks_[static_cast<std::size_t>(w.in_well[k])], h);
+    if (w.in_water[k]) load_.rinse(bristle, h);
+    if (w.on_rag[k]) load_.wipe(bristle, h);
+  }
+  const double slide = tuft_slide();
+  if (w.touch_points.empty()) return;
+  ++rec.contact_steps;
+  rec.max_force = std::max(rec.max_force, total_force);
+  const ContactPatch patch(w.touch_points, patch_margin_);
+  patch.texels(paint_.raster(), w.patch_texels);
+  const TransferAmounts moved =
+      transfer_paint(w.patch_texels, transfer_exposure(slide, h, config_.paint), d_->time, config_.paint, paint_, load_);
+  rec.deposited += moved.deposited;
+  rec.picked_up += moved.picked_up;
+}
+
 TwinRunResult Twin::run(const TwinTrajectory& traj, std::size_t first, std::size_t last, double t0,
                         const TwinCallbacks& cb) {
-  const int dof = static_cast<int>(arm_qpos_.size());
-  if (traj.dof != dof) throw InputError("trajectory", "dof", "expected " + std::to_string(dof));
+  if (traj.dof != static_cast<int>(arm_qpos_.size()))
+    throw std::invalid_argument("Twin::run: the trajectory has " + std::to_string(traj.dof) + " DoFs, the arm " +
+                                std::to_string(arm_qpos_.size()));
   last = std::min(last, traj.segments.size());
   const double h = m_->opt.timestep;
-  const std::size_t n = traj.samples();
-  std::vector<double> qd_des(static_cast<std::size_t>(dof)), q_des(static_cast<std::size_t>(dof)),
-      qdd_des(static_cast<std::size_t>(dof));
-  std::vector<mjtNum> acc(static_cast<std::size_t>(m_->nv)), tau(static_cast<std::size_t>(m_->nv));
-  const int nb = sim_brush_.bristle_count;
-  std::vector<double> f_canvas(static_cast<std::size_t>(nb));
-  std::vector<int> in_well(static_cast<std::size_t>(nb));
-  std::vector<char> in_water(static_cast<std::size_t>(nb)), on_rag(static_cast<std::size_t>(nb));
-  struct Touch {
-    int bristle;
-    double force;
-    Eigen::Vector2d p_C;
-  };
-  std::vector<Touch> touches;
-  touches.reserve(static_cast<std::size_t>(m_->nconmax));
-  const Eigen::Isometry3d X_CW = config_.layout.canvas.X_WC().inverse();
   // The next video frame is due at the next multiple of the period.
   double next_frame = cb.video_period > 0 ? std::ceil(d_->time / cb.video_period - 1e-9) * cb.video_period : 0.0;
   int warn_before[mjNWARNING];
@@ -268,116 +429,14 @@ TwinRunResult Twin::run(const TwinTrajectory& traj, std::size_t first, std::size
       r.message = msg.str();
       return r;
     };
+    // Paint left alone for the open time has dried (docs/twin.md#paint-transfer).
+    paint_.dry(d_->time - config_.paint.open_time);
     while (d_->time < seg_t1 - 0.5 * h) {
-      // Desired state at the time of this step: linear between samples.
-      const double s = std::clamp((d_->time - t0) / traj.dt, 0.0, static_cast<double>(n - 1));
-      const std::size_t i0 = std::min(static_cast<std::size_t>(s), n - 1), i1 = std::min(i0 + 1, n - 1);
-      const double a = s - static_cast<double>(i0);
-      for (int j = 0; j < dof; ++j) {
-        const std::size_t k0 = i0 * dof + j, k1 = i1 * dof + j;
-        q_des[j] = (1 - a) * traj.q[k0] + a * traj.q[k1];
-        qd_des[j] = (1 - a) * traj.qd[k0] + a * traj.qd[k1];
-        qdd_des[j] = (1 - a) * traj.qdd[k0] + a * traj.qdd[k1];
-      }
-      // Tracking error of the state we are in.
-      for (int j = 0; j < dof; ++j) {
-        const double e = d_->qpos[arm_qpos_[j]] - q_des[j];
-        stats_.max_tracking_error = std::max(stats_.max_tracking_error, std::abs(e));
-        stats_.sum_sq_tracking_error += e * e;
-        ++stats_.tracking_samples;
-      }
-      // PD through the actuators; gravity, Coriolis and M*qdd_des as feed-forward
-      // (qfrc_bias and qM are from the forward pass of the last step).
-      std::fill(acc.begin(), acc.end(), 0.0);
-      for (int j = 0; j < dof; ++j) {
-        d_->ctrl[pos_act_[j]] = q_des[j];
-        d_->ctrl[vel_act_[j]] = qd_des[j];
-        acc[arm_dof_[j]] = qdd_des[j];
-      }
-      mj_mulM(m_, d_, tau.data(), acc.data());
-      for (int j = 0; j < dof; ++j) d_->qfrc_applied[arm_dof_[j]] = d_->qfrc_bias[arm_dof_[j]] + tau[arm_dof_[j]];
-
-      const auto w0 = std::chrono::steady_clock::now();
-      mj_step(m_, d_);
-      stats_.wall_physics += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-      ++stats_.steps;
-      stats_.sim_time = d_->time;
-      if (d_->warning[mjWARN_CONTACTFULL].number > warn_before[mjWARN_CONTACTFULL] ||
-          d_->warning[mjWARN_CNSTRFULL].number > warn_before[mjWARN_CNSTRFULL])
-        return fail(TwinStatus::contact_full, "the contact buffer is full (raise nconmax/njmax)");
-      if (d_->warning[mjWARN_BADQACC].number > warn_before[mjWARN_BADQACC] ||
-          d_->warning[mjWARN_BADQPOS].number > warn_before[mjWARN_BADQPOS] ||
-          d_->warning[mjWARN_BADQVEL].number > warn_before[mjWARN_BADQVEL])
-        return fail(TwinStatus::unstable, "the simulation went unstable (MuJoCo reset the state)");
-      for (int j = 0; j < m_->nq; ++j)
-        if (!std::isfinite(d_->qpos[j])) return fail(TwinStatus::unstable, "NaN in the joint positions");
-
-      // Contacts -> paint.
-      std::fill(f_canvas.begin(), f_canvas.end(), 0.0);
-      std::fill(in_well.begin(), in_well.end(), -1);
-      std::fill(in_water.begin(), in_water.end(), 0);
-      std::fill(on_rag.begin(), on_rag.end(), 0);
-      touches.clear();
-      stats_.max_contacts = std::max(stats_.max_contacts, d_->ncon);
-      for (int c = 0; c < d_->ncon; ++c) {
-        const mjContact& con = d_->contact[c];
-        int g = con.geom1, other = con.geom2;
-        if (geom_bristle_[static_cast<std::size_t>(g)] < 0 && geom_arm_[static_cast<std::size_t>(g)] == 0 &&
-            g != ferrule_geom_)
-          std::swap(g, other);
-        if (geom_arm_[static_cast<std::size_t>(g)] != 0 && (other == canvas_geom_ || other == table_geom_)) {
-          const char* body = mj_id2name(m_, mjOBJ_BODY, m_->geom_bodyid[g]);
-          return fail(TwinStatus::arm_contact, std::string(body ? body : "an arm link") + " touched the " +
-                                                   (other == canvas_geom_ ? "canvas" : "table"));
-        }
-        if (g == ferrule_geom_) {
-          if (other == canvas_geom_) ++stats_.ferrule_contacts;
-          continue;
-        }
-        const int k = geom_bristle_[static_cast<std::size_t>(g)];
-        if (k < 0) continue;
-        if (other == canvas_geom_) {
-          mjtNum f[6];
-          mj_contactForce(m_, d_, c, f);
-          const double fn = std::max<double>(f[0], 0.0);
-          const Eigen::Vector3d p_C = X_CW * Eigen::Vector3d(con.pos[0], con.pos[1], con.pos[2]);
-          touches.push_back({k, fn, p_C.head<2>()});
-          f_canvas[static_cast<std::size_t>(k)] += fn;
-          ++stats_.canvas_contacts;
-        } else if (other == water_geom_) {
-          in_water[static_cast<std::size_t>(k)] = 1;
-          ++stats_.water_contacts;
-        } else if (other == rag_geom_) {
-          on_rag[static_cast<std::size_t>(k)] = 1;
-          ++stats_.rag_contacts;
-        } else if (geom_well_[static_cast<std::size_t>(other)] >= 0) {
-          in_well[static_cast<std::size_t>(k)] = geom_well_[static_cast<std::size_t>(other)];
-          ++stats_.well_contacts;
-        }
-      }
-      double total_force = 0.0;
-      for (int k = 0; k < nb; ++k) {
-        const auto kk = static_cast<std::size_t>(k);
-        total_force += f_canvas[kk];
-        if (in_well[kk] >= 0 && static_cast<std::size_t>(in_well[kk]) < well_ks_.size())
-          load_.reload(k, well_ks_[static_cast<std::size_t>(in_well[kk])], h);
-        if (in_water[kk]) load_.rinse(k, h);
-        if (on_rag[kk]) load_.wipe(k, h);
-      }
-      if (!touches.empty()) {
-        ++rec.contact_steps;
-        rec.max_force = std::max(rec.max_force, total_force);
-        // Each bristle gives dV = rate * F * dt * V, spread over its contact
-        // points in proportion to their normal forces.
-        std::vector<double> given(static_cast<std::size_t>(nb), -1.0);
-        for (const Touch& t : touches) {
-          const auto kk = static_cast<std::size_t>(t.bristle);
-          if (given[kk] < 0.0) given[kk] = load_.take_for_deposit(t.bristle, f_canvas[kk], h);
-          if (given[kk] <= 0.0 || f_canvas[kk] <= 0.0) continue;
-          rec.deposited += paint_.deposit(t.p_C, footprint_radius_, given[kk] * t.force / f_canvas[kk],
-                                          load_.bristle(t.bristle).ks);
-        }
-      }
+      desired_state(traj, t0);
+      track();
+      if (const auto failure = step_and_check(warn_before)) return fail(failure->first, failure->second);
+      if (const auto arm = gather_contacts()) return fail(TwinStatus::arm_contact, *arm);
+      apply_paint(h, rec);
       if (cb.video_period > 0 && cb.video_frame && d_->time + 1e-9 >= next_frame) {
         cb.video_frame(render_overview());
         next_frame += cb.video_period;
@@ -458,18 +517,9 @@ void Twin::save_checkpoint(const std::filesystem::path& path, const std::string&
   o.write(static_cast<const char*>(d_->buffer), d_->nbuffer);
   paint_.save(o);
   load_.save(o);
-  put(o, stats_.steps);
-  put(o, stats_.sim_time);
-  put(o, stats_.wall_physics);
-  put(o, stats_.max_tracking_error);
-  put(o, stats_.sum_sq_tracking_error);
-  put(o, stats_.tracking_samples);
-  put(o, stats_.canvas_contacts);
-  put(o, stats_.well_contacts);
-  put(o, stats_.water_contacts);
-  put(o, stats_.rag_contacts);
-  put(o, stats_.ferrule_contacts);
-  put(o, stats_.max_contacts);
+  for (char t : bristle_touched_) put(o, t);
+  for (const auto& p : bristle_contact_) put(o, p);
+  for_each_stat(stats_, [&](const auto& field) { put(o, field); });
   const std::uint64_t ns = stats_.strokes.size();
   put(o, ns);
   for (const auto& r : stats_.strokes) put(o, r);
@@ -507,19 +557,12 @@ std::string Twin::load_checkpoint(const std::filesystem::path& path) {
     if (!in) throw RuntimeFailure("truncated state");
     paint_.load(in);
     load_.load(in);
+    std::vector<char> touched(bristle_touched_.size());
+    std::vector<Eigen::Vector2d> contact(bristle_contact_.size());
+    for (char& t : touched) get(in, t);
+    for (auto& p : contact) get(in, p);
     TwinStats s;
-    get(in, s.steps);
-    get(in, s.sim_time);
-    get(in, s.wall_physics);
-    get(in, s.max_tracking_error);
-    get(in, s.sum_sq_tracking_error);
-    get(in, s.tracking_samples);
-    get(in, s.canvas_contacts);
-    get(in, s.well_contacts);
-    get(in, s.water_contacts);
-    get(in, s.rag_contacts);
-    get(in, s.ferrule_contacts);
-    get(in, s.max_contacts);
+    for_each_stat(s, [&](auto& field) { get(in, field); });
     std::uint64_t ns = 0;
     get(in, ns);
     if (!in || ns > 1000000) throw RuntimeFailure("bad stroke records");
@@ -538,6 +581,8 @@ std::string Twin::load_checkpoint(const std::filesystem::path& path) {
     d_->ncon = ncon;
     d_->time = time;
     stats_ = std::move(s);
+    bristle_touched_ = std::move(touched);
+    bristle_contact_ = std::move(contact);
     return extra;
   } catch (const RuntimeFailure& e) {
     throw InputError(file, "", std::string("corrupt checkpoint: ") + e.what());

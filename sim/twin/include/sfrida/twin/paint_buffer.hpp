@@ -1,7 +1,8 @@
 #pragma once
-/// The canvas paint buffer: per texel, the amount of wet paint (in coats) and
-/// its Kubelka–Munk K/S, over a white ground. It is what the twin paints on
-/// and the texture the renderer shows (docs/twin.md, "Paint").
+/// The canvas paint buffer: per texel a wet layer (amount in coats and its
+/// Kubelka–Munk K/S) over the dry paint (composited colour and opacity) over
+/// the ground. It is what the twin paints on and the texture the renderer
+/// shows (docs/twin.md#paint-model).
 #include <cstdint>
 #include <iosfwd>
 #include <vector>
@@ -20,37 +21,49 @@ struct TexelRect {
   bool empty() const { return u1 <= u0 || v1 <= v0; }
 };
 
-/// Paint on the canvas. Linear reflectance per channel over a ground of
-/// reflectance g: R = (1 - o) * g + o * R_KM(ks), o = 1 - exp(-hiding * amount).
+/// Paint on the canvas. Displayed linear reflectance per channel over a ground
+/// of reflectance g: under = dry + (1 - dry_opacity) g (dry paint premultiplied),
+/// R = (1 - o) under + o R_KM(ks), o = 1 - exp(-hiding * wet amount).
 /// Two views: the paint over white (canvas.png: what was painted) and the
 /// paint over the canvas's own ground (the texture: white with the printed
 /// registration markers, when a ground is set).
 class PaintBuffer {
  public:
   /// `texel_size` [m] (> 0); the raster is round(width / texel_size) texels
-  /// wide (CanvasRaster::with_width). `hiding` > 0 [1/coat].
-  PaintBuffer(const CanvasSize& canvas, double texel_size, double hiding);
+  /// wide (CanvasRaster::with_width). `hiding` > 0 [1/coat]. `tooth_seed`
+  /// fixes the canvas's grain (tooth()).
+  PaintBuffer(const CanvasSize& canvas, double texel_size, double hiding, std::uint64_t tooth_seed = 1);
 
   const CanvasRaster& raster() const { return raster_; }
   int width() const { return raster_.width_px; }    ///< texels along x
   int height() const { return raster_.height_px; }  ///< texels along y
   double texel_area() const;                        ///< [m^2]
+  std::size_t index(int u, int v) const { return static_cast<std::size_t>(v) * raster_.width_px + u; }
 
-  /// Spreads `volume` [coat*m^2] of paint `ks` uniformly over the texels whose
-  /// centres lie within `radius` [m] of `p_C` (at least the nearest texel).
-  /// Returns the volume that landed on the canvas (0 when off the canvas).
-  double deposit(const Eigen::Vector2d& p_C, double radius, double volume, const KsColor& ks);
+  /// Wet paint of texel i: amount [coat] and K/S (zero when dry).
+  double wet_amount(std::size_t i) const { return wet_amount_[i]; }
+  KsColor wet_ks(std::size_t i) const;
+  /// Replaces the wet paint of texel i (amount >= 0 [coat], K/S) at sim time
+  /// `now` [s]; it dries open_time after the last such change (dry()).
+  void set_wet(int u, int v, double amount, const KsColor& ks, double now);
+  /// The canvas's grain at texel i in [0, 1): how far the weave stands
+  /// proud of the film; a thinning brush misses the high texels first.
+  double tooth(std::size_t i) const { return tooth_[i]; }
+  /// Dries all wet paint last changed before sim time `before` [s]: it
+  /// becomes part of the dry layer (covering what is under it, no longer
+  /// picked up by the brush).
+  void dry(double before);
 
-  double amount(int u, int v) const { return amount_[index(u, v)]; }  ///< [coat]
-  KsColor ks(int u, int v) const;                                     ///< mixture K/S of texel
-  double total_volume() const;                                        ///< [coat*m^2]
+  double amount(int u, int v) const;    ///< wet + dry paint [coat]
+  double coverage(int u, int v) const;  ///< opacity of all the paint over the ground, in [0, 1]
+  double total_volume() const;          ///< wet + dry [coat*m^2]
 
   /// The displayed sRGB colour of one texel, 8 bits per channel.
   void texel_rgb8(int u, int v, unsigned char out[3]) const;
   /// The whole buffer over white as 8-bit sRGB, rows top-down (canvas.png's bytes).
   const std::vector<unsigned char>& rgb8();
   /// Sets the ground the paint lies on (sRGB, raster size), e.g. white with
-  /// the corner markers. Throws InputError when the size differs.
+  /// the corner markers. Throws std::invalid_argument when the size differs.
   void set_ground(const Image& ground);
   /// The buffer over its ground as 8-bit sRGB, rows top-down (the texture);
   /// the same as rgb8() when no ground was set.
@@ -60,22 +73,28 @@ class PaintBuffer {
   /// Texels changed since the last call (and forgets them).
   TexelRect take_dirty();
 
-  /// Raw state (amounts and K/S sums) for checkpoints; exact round trip.
+  /// Raw state for checkpoints; exact round trip.
   void save(std::ostream& out) const;
   /// Throws RuntimeFailure when the stream does not hold a buffer of this size.
   void load(std::istream& in);
 
  private:
-  std::size_t index(int u, int v) const { return static_cast<std::size_t>(v) * raster_.width_px + u; }
+  void touch(int u, int v);
   void refresh_rgb8(const TexelRect& r);
   void texel_over(std::size_t i, const double* ground, unsigned char out[3]) const;
   CanvasRaster raster_;
   double hiding_;
-  std::vector<double> amount_;   // coats
-  std::vector<double> ks_sum_;   // 3 per texel: sum of amount * K/S
+  std::vector<double> wet_amount_;   // coats
+  std::vector<double> wet_ks_sum_;   // 3 per texel: sum of amount * K/S
+  std::vector<double> wet_since_;    // sim time of the last change [s]
+  std::vector<double> dry_amount_;   // coats (accounting)
+  std::vector<double> dry_alpha_;    // opacity of the dry layer
+  std::vector<double> dry_color_;    // 3 per texel: premultiplied linear reflectance
+  std::vector<float> tooth_;
   std::vector<unsigned char> rgb8_;
   std::vector<double> ground_;             // 3 per texel, linear; empty: white
   std::vector<unsigned char> shown_rgb8_;  // over the ground (when set)
+  TexelRect wet_{};         // holds every wet texel
   TexelRect dirty_{};       // for take_dirty()
   TexelRect rgb8_stale_{};  // rgb8_ needs refresh here
 };

@@ -12,16 +12,22 @@
 
 namespace sfrida::sim {
 
-/// Parameters of the paint model (in-class defaults are the twin's defaults).
+/// Parameters of the paint model (in-class defaults are the twin's defaults;
+/// docs/twin.md#paint-transfer gives each one's source).
 struct PaintParams {
   double texel_size{0.00025};    ///< canvas paint buffer resolution [m/texel]
   double coat_thickness{5e-5};   ///< wet film of one coat [m]; brush capacity [m^3] / this = coat·m²
   double hiding{3.0};            ///< opacity = 1 - exp(-hiding * coats)
-  double deposit_rate{0.5};      ///< dV/dt = deposit_rate * F_bristle * V_bristle [1/(N s)]
+  double full_film{2.4};         ///< film the loaded tuft offers at the contact patch [coat]
+  double film_knee{0.3};         ///< the tuft offers its full film while it holds more than this share of its capacity, less in proportion below
+  double film_split{0.5};        ///< share of the film between tuft and canvas left on the canvas when they part
+  double transfer_length{0.001}; ///< sliding distance over which a texel's film reaches the split [m]
+  double dwell_time{2.0};        ///< pressing still this long transfers as much as sliding transfer_length [s]
+  double tooth_depth{0.4};       ///< film [coat] the tuft must offer to reach the canvas's highest grain
+  double open_time{15.0};        ///< wet paint dries (covers, no longer mixes) this long after it was last touched [s]
   double reload_rate{6.0};       ///< in a well: V -> capacity at this rate [1/s]
   double water_rate{10.0};       ///< in water: V decays at this rate [1/s]
   double rag_rate{30.0};         ///< on the rag: V decays at this rate [1/s]
-  double footprint_scale{1.0};   ///< bristle footprint radius multiplier
 };
 
 /// What one simulated bristle carries.
@@ -43,9 +49,16 @@ class BrushLoad {
   /// Volume-weighted mean colour of the loads as sRGB (white when empty).
   Rgb mean_color() const;
 
-  /// Volume bristle k gives to the canvas during `dt` [s] under normal force
-  /// `force` [N], removed from its load: deposit_rate * force * dt * V (capped at V).
-  double take_for_deposit(int k, double force, double dt);
+  /// Load as a share of the capacity, in [0, 1].
+  double fill() const;
+  /// Volume-weighted mean K/S of the loads (0 when empty).
+  KsColor mean_ks() const;
+  /// Removes `volume` [coat·m²] (capped at the load) from every bristle in
+  /// proportion to its load: the tuft's film is shared by its bristles.
+  void take(double volume);
+  /// Adds `volume` [coat·m²] of paint `ks` picked up from the canvas, shared
+  /// equally among the bristles.
+  void receive(double volume, const KsColor& ks);
   /// Bristle k in a well of colour `ks` for `dt`: the load tends to capacity,
   /// the colours mix by volume (the old paint stays in the mixture).
   void reload(int k, const KsColor& ks, double dt);

@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sfrida/core/color.hpp"
@@ -15,6 +16,7 @@
 #include "sfrida/robot/brush_spec.hpp"
 #include "sfrida/capture/markers.hpp"
 #include "sfrida/render/offscreen_renderer.hpp"
+#include "sfrida/twin/contact_patch.hpp"
 #include "sfrida/twin/paint_buffer.hpp"
 #include "sfrida/twin/paint_load.hpp"
 #include "sfrida/robot/robot_model.hpp"
@@ -72,6 +74,7 @@ struct StrokeRecord {
   long contact_steps{};          ///< steps with at least one bristle on the canvas
   double max_force{};            ///< largest total normal force on the canvas [N]
   double deposited{};            ///< paint volume put on the canvas [coat·m²]
+  double picked_up{};            ///< wet paint taken back from the canvas [coat·m²]
   double load_before{}, load_after{};  ///< brush load [coat·m²]
 };
 
@@ -146,6 +149,35 @@ class Twin {
   std::string load_checkpoint(const std::filesystem::path& path);
 
  private:
+  /// Buffers of one step, sized once (no allocation in the step loop).
+  struct StepWorkspace {
+    std::vector<double> q_des, qd_des, qdd_des;  // per arm joint
+    std::vector<double> acc, tau;                // per DoF of the model
+    std::vector<double> f_canvas;                // per bristle: normal force on the canvas [N]
+    std::vector<Eigen::Vector2d> p_canvas;       // per bristle: force-weighted sum of contact points [N m]
+    std::vector<int> in_well;                    // per bristle: well index or -1
+    std::vector<char> in_water, on_rag;          // per bristle
+    std::vector<Eigen::Vector2d> touch_points;   // bristle-canvas contact points in C [m]
+    std::vector<TexelSpan> patch_texels;
+    void resize(std::size_t dof, std::size_t nv, std::size_t bristles) {
+      q_des.assign(dof, 0.0);
+      qd_des.assign(dof, 0.0);
+      qdd_des.assign(dof, 0.0);
+      acc.assign(nv, 0.0);
+      tau.assign(nv, 0.0);
+      f_canvas.assign(bristles, 0.0);
+      p_canvas.assign(bristles, Eigen::Vector2d::Zero());
+      in_well.assign(bristles, -1);
+      in_water.assign(bristles, 0);
+      on_rag.assign(bristles, 0);
+    }
+  };
+  void desired_state(const TwinTrajectory& traj, double t0);
+  void track();
+  std::optional<std::pair<TwinStatus, std::string>> step_and_check(const int* warn_before);
+  std::optional<std::string> gather_contacts();  ///< the failure when an arm link touched
+  double tuft_slide();
+  void apply_paint(double h, StrokeRecord& rec);
   void classify_geoms();
   void upload_paint();
   void set_bristle_colors();
@@ -168,7 +200,10 @@ class Twin {
   int overview_cam_{-1}, top_cam_{-1}, paint_tex_{-1};
   std::vector<int> arm_qpos_, arm_dof_, pos_act_, vel_act_;
   std::vector<KsColor> well_ks_;
-  double footprint_radius_{};
+  double patch_margin_{};                     // [m]
+  StepWorkspace step_;
+  std::vector<char> bristle_touched_;          // per bristle: touched the canvas in the last step
+  std::vector<Eigen::Vector2d> bristle_contact_;  // per bristle: its force centroid then [m]
 };
 
 }  // namespace sfrida::sim
