@@ -7,7 +7,7 @@ add_executable(sfrida
   encode/cmd_encode.cpp
   motion/cmd_kin.cpp motion/cmd_otg.cpp motion/cmd_trajectory.cpp
   paint/twin_run.cpp paint/cmd_execute.cpp
-  calibrate/cmd_calibrate.cpp calibrate/sweep.cpp
+  calibrate/cmd_calibrate.cpp calibrate/cmd_probe.cpp calibrate/sweep.cpp
 )
 target_include_directories(sfrida PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sfrida PRIVATE sfrida::sim sfrida::planner CLI11::CLI11 sfrida_warnings)

@@ -12,5 +12,6 @@ void add_trajectory_command(CLI::App& app);  // cmd_trajectory.cpp
 void add_execute_command(CLI::App& app);     // cmd_execute.cpp (execute and paint)
 void add_calibrate_command(CLI::App& app);   // cmd_calibrate.cpp (calibrate and sweep)
 void add_encode_command(CLI::App& app);      // cmd_encode.cpp
+void add_probe_command(CLI::App& app);       // calibrate/cmd_probe.cpp
 
 }  // namespace sfrida::app

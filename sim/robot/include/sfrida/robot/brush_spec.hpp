@@ -29,13 +29,13 @@ struct BrushSpec {
   double bristle_damping{2e-5};    ///< rotational damper per joint of a chain [N m s/rad]
   double tuft_mass{0.002};         ///< whole tuft [kg]
   double press_range{0.008};       ///< tip travel below the canvas at press depth 1 [m]
-  double paint_capacity{5e-8};     ///< paint the tuft holds when loaded [m^3]
+  double paint_capacity{2e-7};     ///< paint the tuft holds when loaded [m^3]
   /// How much shorter the outermost bristles are than the central ones [m]:
   /// a round brush's point. A bristle at root radius r is tuft_length -
   /// point_length (r / R)^2 long (R the tuft radius), so a light press
   /// touches with the point only and a deep one with the whole splayed tuft
   /// (docs/twin.md#the-pointed-tuft). Optional in the file: absent = 0, flat.
-  double point_length{0.0};
+  double point_length{0.004};
   /// Trail of the dragged contact patch behind the tip point over the reach of
   /// a rigid bristle pivoting at its root, sqrt(2 L p - p²) (L tuft_length, p
   /// press) [-], in [0, 2]; measured per brush on the twin (docs/twin.md,

@@ -1,0 +1,109 @@
+// `sfrida probe`: the twin's stroke shape for one brush (width against press,
+// centre-line continuity, touch-down dots, placement, speed independence,
+// repeatability), each stroke painted alone on a fresh twin. Thin: parsing,
+// then sim::probe_brush; the figures go to DIR/probe.json, the strokes to
+// DIR/grid.png (docs/twin.md#stroke-shape).
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "common/commands.hpp"
+#include "sfrida/calibration/stroke_probe.hpp"
+#include "sfrida/core/atomic_file.hpp"
+#include "sfrida/core/error.hpp"
+#include "sfrida/core/image.hpp"
+#include "sfrida/robot/brush_spec.hpp"
+#include "sfrida/robot/robot_model.hpp"
+
+namespace sfrida::app {
+namespace {
+
+struct ProbeCli {
+  std::string brush{"round_8mm"};
+  std::string out;
+  int repeats{5};
+  bool quiet{false};
+};
+
+nlohmann::json shape_json(const sim::ProbeStroke& p) {
+  return {{"length_m", p.stroke.length}, {"bend_m", p.stroke.bend}, {"z", p.stroke.z},
+          {"width_m", p.shape.width}, {"continuity", p.shape.continuity}, {"coverage_sum_m2", p.shape.coverage_sum},
+          {"peak_coverage", p.shape.peak_coverage}, {"dots", p.shape.dots}, {"offset_m", p.shape.offset}};
+}
+
+double mean(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += x;
+  return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+}
+
+void run_probe(const ProbeCli& c) {
+  if (c.out.empty()) throw InputError("sfrida probe", "--out", "is required");
+  if (c.repeats < 2 || c.repeats > 50) throw InputError("sfrida probe", "--repeats = " + std::to_string(c.repeats), "must be in [2, 50]");
+  namespace fs = std::filesystem;
+  const fs::path brush = fs::exists(c.brush) ? fs::path(c.brush) : sim::find_models_dir() / "brushes" / (c.brush + ".json");
+  const sim::BrushSpec spec = sim::read_brush_spec(brush);  // a bad file fails before any work
+  sim::ProbeOptions options;
+  options.brush_file = brush;
+  options.repeats = c.repeats;
+  if (!c.quiet) options.progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+  const sim::ProbeReport report = sim::probe_brush(options);
+
+  nlohmann::json j;
+  j["format"] = "sfrida.probe";
+  j["version"] = 1;
+  j["brush"] = spec.name;
+  double continuity = 0.0, width_low = 0.0, width_high = 0.0, offset_max = 0.0;
+  int dots = 0, low = 0, high = 0;
+  for (const auto& p : report.grid) {
+    j["grid"].push_back(shape_json(p));
+    continuity += p.shape.continuity / static_cast<double>(report.grid.size());
+    dots += p.shape.dots;
+    offset_max = std::max(offset_max, p.shape.offset);
+    if (p.stroke.z == 0.2) width_low += p.shape.width, ++low;
+    if (p.stroke.z == 0.8) width_high += p.shape.width, ++high;
+  }
+  double speed_worst = 0.0;
+  for (std::size_t i = 0; i < report.half_speed.size(); ++i) {
+    j["half_speed"].push_back(shape_json(report.half_speed[i]));
+    // The grid stroke with the same parameters.
+    for (const auto& g : report.grid)
+      if (g.stroke.length == report.half_speed[i].stroke.length && g.stroke.bend == report.half_speed[i].stroke.bend &&
+          g.stroke.z == report.half_speed[i].stroke.z)
+        speed_worst = std::max(speed_worst, std::abs(report.half_speed[i].shape.coverage_sum / g.shape.coverage_sum - 1.0));
+  }
+  j["repeat_soft_iou"] = report.repeat_soft_iou;
+  j["summary"] = {{"centerline_continuity_mean", continuity},
+                  {"width_z02_mean_m", width_low / std::max(low, 1)},
+                  {"width_z08_mean_m", width_high / std::max(high, 1)},
+                  {"width_ratio_z08_z02", width_high / std::max(width_low, 1e-12)},
+                  {"dots_total", dots},
+                  {"offset_max_m", offset_max},
+                  {"half_speed_coverage_change_max", speed_worst},
+                  {"repeat_soft_iou_mean", mean(report.repeat_soft_iou)}};
+  fs::create_directories(c.out);
+  write_png(fs::path(c.out) / "grid.png", report.grid_image);
+  write_json_atomic(fs::path(c.out) / "probe.json", j);
+  if (!c.quiet) std::printf("probe %s: %s\n", spec.name.c_str(), j["summary"].dump().c_str());
+}
+
+}  // namespace
+
+void add_probe_command(CLI::App& app) {
+  auto cli = std::make_shared<ProbeCli>();
+  auto* cmd = app.add_subcommand(
+      "probe",
+      "The twin's stroke shape for one brush: the 27-stroke grid (lengths 20/35/50 mm x bends -10/0/+10 mm x\n"
+      "press 0.2/0.5/0.8), its unbent strokes at half speed, and one stroke repeated, each alone on a fresh\n"
+      "twin. Writes DIR/probe.json (per stroke: width, centre-line continuity, dots, offset; summary) and grid.png.");
+  cmd->add_option("--brush", cli->brush, "brush spec: a file or a name in models/brushes/")->capture_default_str();
+  cmd->add_option("--out", cli->out, "output folder")->required();
+  cmd->add_option("--repeats", cli->repeats, "paintings of the repeated stroke (2-50)")->capture_default_str();
+  cmd->add_flag("--quiet", cli->quiet, "no progress or summary");
+  cmd->callback([cli] { run_probe(*cli); });
+}
+
+}  // namespace sfrida::app

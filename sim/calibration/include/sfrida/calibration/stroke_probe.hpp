@@ -1,0 +1,67 @@
+#pragma once
+/// What one stroke of the twin looks like: strokes painted one by one on a
+/// fresh twin, each measured from the paint buffer's coverage map (width,
+/// centre-line continuity, touch-down dots, placement), the same stroke
+/// repeated, and at half speed (docs/twin.md#stroke-shape).
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "sfrida/core/canvas.hpp"
+#include "sfrida/core/image.hpp"
+#include "sfrida/stroke/stroke.hpp"
+#include "sfrida/calibration/calibrate_twin.hpp"
+#include "sfrida/twin/paint_buffer.hpp"
+
+namespace sfrida::sim {
+
+/// Coverage of the canvas by paint (opacity over the ground, [0, 1]) per texel.
+struct CoverageMap {
+  CanvasRaster raster;
+  std::vector<double> coverage;  ///< row-major, raster size
+  double at(int u, int v) const { return coverage[static_cast<std::size_t>(v) * raster.width_px + u]; }
+};
+CoverageMap coverage_map(const PaintBuffer& paint);
+
+/// Σ min(c1, c2) / Σ max(c1, c2) over the texels (1 when both are empty).
+double soft_iou(const CoverageMap& a, const CoverageMap& b);
+
+/// A camera sees paint where coverage >= this (the cut-outs' mask threshold).
+inline constexpr double kSeenCoverage = 0.5;
+
+/// Shape figures of one painted stroke against its plan.
+struct StrokeShape {
+  double width{};            ///< median mask width across the middle 60% of the centreline [m]
+  double continuity{};       ///< share of the planned centreline with paint seen within 1 mm
+  double coverage_sum{};     ///< Σ coverage * texel area [m^2]
+  double peak_coverage{};    ///< largest coverage
+  int dots{};                ///< mask components under 2 mm² apart from the stroke (touch-down rosettes)
+  double offset{};           ///< coverage centroid to planned centreline centroid [m]
+};
+StrokeShape measure_stroke_shape(const CoverageMap& map, const Stroke& planned);
+
+/// The probe: a grid of single strokes, repeats of one, and the grid's
+/// straight strokes at half speed, each on a fresh twin with a fresh load.
+struct ProbeOptions {
+  std::filesystem::path brush_file;
+  TwinPainterOptions painter{};
+  int repeats{5};  ///< paintings of the repeated stroke (>= 2)
+  /// Progress lines ("probe: stroke 3/27"); empty: silent.
+  std::function<void(const std::string&)> progress{};
+};
+struct ProbeStroke {
+  Stroke stroke;
+  StrokeShape shape;
+};
+struct ProbeReport {
+  std::vector<ProbeStroke> grid;        ///< lengths 20/35/50 mm x bends -10/0/+10 mm x press 0.2/0.5/0.8
+  std::vector<ProbeStroke> half_speed;  ///< the grid's unbent strokes at half the stroke speed
+  std::vector<double> repeat_soft_iou;  ///< soft IoU of each pair of repeats
+  Image grid_image;                     ///< the grid's strokes side by side (canvas.png crops)
+};
+/// The 27 strokes of the grid, centred on the canvas, in one colour.
+std::vector<Stroke> probe_grid(const CanvasSize& canvas, const Rgb& color);
+ProbeReport probe_brush(const ProbeOptions& options);
+
+}  // namespace sfrida::sim

@@ -1,0 +1,212 @@
+#include "sfrida/calibration/stroke_probe.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "sfrida/core/error.hpp"
+
+namespace sfrida::sim {
+namespace {
+
+constexpr double kDotArea = 2e-6;          // [m^2] a mask component smaller than this is a dot
+constexpr double kContinuityRadius = 1e-3;  // [m] paint this near the centreline counts
+constexpr double kWidthReach = 0.008;       // [m] half the span searched across the stroke
+constexpr double kCropWidth = 0.07, kCropHeight = 0.035;  // [m] grid image cell
+
+double sample_max(const CoverageMap& map, const Eigen::Vector2d& p_C, double radius) {
+  const Eigen::Vector2d uv = map.raster.to_pixel(p_C);
+  const double r = radius * map.raster.scale();
+  double best = 0.0;
+  for (int v = static_cast<int>(std::floor(uv.y() - r)); v <= static_cast<int>(std::ceil(uv.y() + r)); ++v)
+    for (int u = static_cast<int>(std::floor(uv.x() - r)); u <= static_cast<int>(std::ceil(uv.x() + r)); ++u) {
+      if (u < 0 || v < 0 || u >= map.raster.width_px || v >= map.raster.height_px) continue;
+      const double du = u + 0.5 - uv.x(), dv = v + 0.5 - uv.y();
+      if (du * du + dv * dv <= r * r) best = std::max(best, map.at(u, v));
+    }
+  return best;
+}
+
+double coverage_at(const CoverageMap& map, const Eigen::Vector2d& p_C) {
+  const Eigen::Vector2d uv = map.raster.to_pixel(p_C);
+  const int u = static_cast<int>(std::floor(uv.x())), v = static_cast<int>(std::floor(uv.y()));
+  if (u < 0 || v < 0 || u >= map.raster.width_px || v >= map.raster.height_px) return 0.0;
+  return map.at(u, v);
+}
+
+/// Components of the seen mask other than the largest, under kDotArea.
+int count_dots(const CoverageMap& map) {
+  cv::Mat mask(map.raster.height_px, map.raster.width_px, CV_8U);
+  for (int v = 0; v < mask.rows; ++v)
+    for (int u = 0; u < mask.cols; ++u) mask.at<unsigned char>(v, u) = map.at(u, v) >= kSeenCoverage ? 255 : 0;
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8);
+  const double texel = 1.0 / map.raster.scale();
+  int largest = 0, dots = 0;
+  for (int i = 1; i < n; ++i)
+    if (largest == 0 || stats.at<int>(i, cv::CC_STAT_AREA) > stats.at<int>(largest, cv::CC_STAT_AREA)) largest = i;
+  for (int i = 1; i < n; ++i)
+    if (i != largest && stats.at<int>(i, cv::CC_STAT_AREA) * texel * texel < kDotArea) ++dots;
+  return dots;
+}
+
+Image crop(const Image& canvas, const CanvasRaster& raster, const Eigen::Vector2d& centre_C) {
+  const int w = static_cast<int>(std::lround(kCropWidth * raster.scale()));
+  const int h = static_cast<int>(std::lround(kCropHeight * raster.scale()));
+  const Eigen::Vector2d c = raster.to_pixel(centre_C);
+  const int u0 = static_cast<int>(std::lround(c.x())) - w / 2, v0 = static_cast<int>(std::lround(c.y())) - h / 2;
+  Image out(w, h);
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u)
+      for (int k = 0; k < 3; ++k) {
+        const int cu = u0 + u, cv_ = v0 + v;
+        const bool inside = cu >= 0 && cv_ >= 0 && cu < canvas.width && cv_ < canvas.height;
+        out.rgb[3 * (static_cast<std::size_t>(v) * w + u) + k] =
+            inside ? canvas.rgb[3 * (static_cast<std::size_t>(cv_) * canvas.width + cu) + k] : 1.0;
+      }
+  return out;
+}
+
+struct Painted {
+  CoverageMap map;
+  Image canvas;
+};
+
+Painted paint_alone(const ProbeOptions& options, const Plan& palette, const Stroke& stroke, double speed_scale) {
+  TwinPainterOptions painter = options.painter;
+  painter.routine.stroke_speed *= speed_scale;
+  TwinPainter twin(options.brush_file, palette, painter);
+  const Stroke strokes[] = {stroke};
+  twin.paint(strokes);
+  return {coverage_map(twin.twin().paint()), twin.twin().canvas_image()};
+}
+
+}  // namespace
+
+CoverageMap coverage_map(const PaintBuffer& paint) {
+  CoverageMap map{paint.raster(), {}};
+  map.coverage.resize(static_cast<std::size_t>(paint.width()) * paint.height());
+  for (int v = 0; v < paint.height(); ++v)
+    for (int u = 0; u < paint.width(); ++u) map.coverage[static_cast<std::size_t>(v) * paint.width() + u] = paint.coverage(u, v);
+  return map;
+}
+
+double soft_iou(const CoverageMap& a, const CoverageMap& b) {
+  if (a.coverage.size() != b.coverage.size()) throw std::invalid_argument("soft_iou: maps of different sizes");
+  double lo = 0.0, hi = 0.0;
+  for (std::size_t i = 0; i < a.coverage.size(); ++i) {
+    lo += std::min(a.coverage[i], b.coverage[i]);
+    hi += std::max(a.coverage[i], b.coverage[i]);
+  }
+  return hi > 0.0 ? lo / hi : 1.0;
+}
+
+StrokeShape measure_stroke_shape(const CoverageMap& map, const Stroke& planned) {
+  StrokeShape s;
+  const double texel = 1.0 / map.raster.scale();
+  Eigen::Vector2d weighted = Eigen::Vector2d::Zero();
+  for (int v = 0; v < map.raster.height_px; ++v)
+    for (int u = 0; u < map.raster.width_px; ++u) {
+      const double c = map.at(u, v);
+      if (c <= 0.0) continue;
+      s.coverage_sum += c;
+      s.peak_coverage = std::max(s.peak_coverage, c);
+      weighted += c * map.raster.to_canvas({u + 0.5, v + 0.5});
+    }
+  const Eigen::Vector2d painted_centroid = s.coverage_sum > 0.0 ? Eigen::Vector2d(weighted / s.coverage_sum) : Eigen::Vector2d::Zero();
+  s.coverage_sum *= texel * texel;
+  // The planned centreline at ~0.25 mm steps.
+  const int n = std::max(8, static_cast<int>(std::ceil(arc_length(planned) / texel)));
+  const auto line = sample_centerline(planned, n + 1);
+  Eigen::Vector2d planned_centroid = Eigen::Vector2d::Zero();
+  int seen = 0;
+  for (const auto& p : line) {
+    planned_centroid += p;
+    if (sample_max(map, p, kContinuityRadius) >= kSeenCoverage) ++seen;
+  }
+  planned_centroid /= static_cast<double>(line.size());
+  s.continuity = static_cast<double>(seen) / static_cast<double>(line.size());
+  s.offset = s.coverage_sum > 0.0 ? (painted_centroid - planned_centroid).norm() : INFINITY;
+  // Width: the seen span across the stroke at 21 points of its middle 60%.
+  std::vector<double> widths;
+  for (int i = 0; i <= 20; ++i) {
+    const double t = 0.2 + 0.6 * i / 20.0;
+    const Eigen::Vector2d p = centerline_point(planned, t);
+    const Eigen::Vector2d d = centerline_tangent(planned, t).normalized();
+    const Eigen::Vector2d normal(-d.y(), d.x());
+    int inside = 0;
+    for (double q = -kWidthReach; q <= kWidthReach; q += 0.5 * texel)
+      if (coverage_at(map, p + q * normal) >= kSeenCoverage) ++inside;
+    widths.push_back(inside * 0.5 * texel);
+  }
+  std::nth_element(widths.begin(), widths.begin() + 10, widths.end());
+  s.width = widths[10];
+  s.dots = count_dots(map);
+  return s;
+}
+
+std::vector<Stroke> probe_grid(const CanvasSize& canvas, const Rgb& color) {
+  std::vector<Stroke> grid;
+  for (double length : {0.020, 0.035, 0.050})
+    for (double bend : {-0.010, 0.0, 0.010})
+      for (double z : {0.2, 0.5, 0.8}) {
+        Stroke s;
+        s.x = 0.5 * canvas.width - 0.5 * length;
+        s.y = 0.5 * canvas.height;
+        s.length = length;
+        s.bend = bend;
+        s.z = z;
+        s.color = color;
+        s.palette_index = 0;
+        grid.push_back(s);
+      }
+  return grid;
+}
+
+ProbeReport probe_brush(const ProbeOptions& options) {
+  if (options.repeats < 2) throw std::invalid_argument("probe_brush: repeats must be >= 2");
+  const Rgb color{0.12, 0.12, 0.45};
+  Plan palette;
+  palette.palette = {color};
+  const auto say = [&](const std::string& line) {
+    if (options.progress) options.progress(line);
+  };
+  ProbeReport report;
+  const auto grid = probe_grid(palette.canvas, color);
+  std::vector<Image> cells;
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    say("probe: grid stroke " + std::to_string(i + 1) + "/" + std::to_string(grid.size()));
+    const Painted p = paint_alone(options, palette, grid[i], 1.0);
+    report.grid.push_back({grid[i], measure_stroke_shape(p.map, grid[i])});
+    cells.push_back(crop(p.canvas, p.map.raster, centerline_point(grid[i], 0.5)));
+    if (grid[i].bend == 0.0) {
+      say("probe: grid stroke " + std::to_string(i + 1) + " at half speed");
+      const Painted slow = paint_alone(options, palette, grid[i], 0.5);
+      report.half_speed.push_back({grid[i], measure_stroke_shape(slow.map, grid[i])});
+    }
+  }
+  // The grid image: one row per (length, bend), press across.
+  const int cw = cells.front().width, ch = cells.front().height;
+  report.grid_image = Image(3 * cw, 9 * ch);
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const int col = static_cast<int>(i % 3), row = static_cast<int>(i / 3);
+    for (int v = 0; v < ch; ++v)
+      for (int u = 0; u < cw; ++u)
+        for (int k = 0; k < 3; ++k)
+          report.grid_image.rgb[3 * (static_cast<std::size_t>(row * ch + v) * (3 * cw) + col * cw + u) + k] =
+              cells[i].rgb[3 * (static_cast<std::size_t>(v) * cw + u) + k];
+  }
+  // Repeats of the middle stroke (35 mm, unbent, press 0.5).
+  const Stroke& repeated = grid[13];
+  std::vector<CoverageMap> maps;
+  for (int r = 0; r < options.repeats; ++r) {
+    say("probe: repeat " + std::to_string(r + 1) + "/" + std::to_string(options.repeats));
+    maps.push_back(paint_alone(options, palette, repeated, 1.0).map);
+  }
+  for (std::size_t a = 0; a < maps.size(); ++a)
+    for (std::size_t b = a + 1; b < maps.size(); ++b) report.repeat_soft_iou.push_back(soft_iou(maps[a], maps[b]));
+  return report;
+}
+
+}  // namespace sfrida::sim
