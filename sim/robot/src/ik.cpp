@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <stdexcept>
+#include <string>
 
 #include <Eigen/Cholesky>
 
@@ -56,7 +58,9 @@ IkSolver::IkSolver(const RobotModel& robot, IkOptions options)
 }
 
 void IkSolver::set_rest(const JointVector& q_rest) {
-  if (q_rest.size() != robot_->dof()) return;
+  if (q_rest.size() != robot_->dof())
+    throw std::invalid_argument("IkSolver::set_rest: " + std::to_string(q_rest.size()) + " joint values for a " +
+                                std::to_string(robot_->dof()) + "-joint robot");
   rest_ = q_rest.cwiseMax(lower_).cwiseMin(upper_);
 }
 

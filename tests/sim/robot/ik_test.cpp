@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <random>
+#include <stdexcept>
 
 #include "sfrida/robot/brush_spec.hpp"
 #include "sfrida/robot/ik.hpp"
@@ -182,6 +183,18 @@ TEST_P(IkTest, SeedsOutsideTheLimitsAreClampedAndTheResultStaysInside) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Arms, IkTest, ::testing::Values("xarm7", "xarm6"));
+
+TEST(IkNullSpace, SetRestRejectsAWrongSizedPostureAndKeepsTheOldOne) {
+  const RobotModel r = arm("xarm7");
+  IkSolver ik(r);
+  const JointVector before = ik.rest();
+  EXPECT_THROW(ik.set_rest(JointVector::Zero(6)), std::invalid_argument);
+  EXPECT_THROW(ik.set_rest(JointVector()), std::invalid_argument);
+  EXPECT_EQ(ik.rest(), before);
+  JointVector q = JointVector::Constant(7, 0.1);
+  ik.set_rest(q);
+  EXPECT_EQ(ik.rest(), q);
+}
 
 TEST(IkNullSpace, RepeatedSolvesDriftTowardsTheRestPostureOnTheSevenDofArm) {
   const RobotModel r = arm("xarm7");

@@ -61,7 +61,8 @@ class IkSolver {
 
   const IkOptions& options() const { return options_; }
   void set_options(const IkOptions& options) { options_ = options; }
-  /// Posture the null-space term pulls towards (size dof, clamped to the limits).
+  /// Posture the null-space term pulls towards (clamped to the limits).
+  /// Throws std::invalid_argument unless q_rest has dof() values.
   void set_rest(const JointVector& q_rest);
   const JointVector& rest() const { return rest_; }
 
