@@ -19,13 +19,36 @@ std::string_view to_word(SegmentKind kind) {
 }
 
 void JointTrajectory::append_move(const OtgTrajectory& move, SegmentLabel label) {
-  pieces_.push_back({duration(), move.duration(), label, false, false, moves_.size()});
+  pieces_.push_back({duration(), move.duration(), label, false, Piece::Type::move, moves_.size()});
   moves_.push_back(move);
 }
 
 void JointTrajectory::append_path(TimedPath path, SegmentLabel label, bool contact) {
-  pieces_.push_back({duration(), path.duration(), label, contact, true, paths_.size()});
+  pieces_.push_back({duration(), path.duration(), label, contact, Piece::Type::path, paths_.size()});
   paths_.push_back(std::move(path));
+}
+
+void JointTrajectory::append_samples(SampledPath samples, SegmentLabel label, bool contact) {
+  pieces_.push_back({duration(), samples.duration(), label, contact, Piece::Type::samples, samples_.size()});
+  samples_.push_back(std::move(samples));
+}
+
+void SampledPath::at_time(double t, Eigen::VectorXd& q_out, Eigen::VectorXd& qd_out, Eigen::VectorXd& qdd_out) const {
+  const std::size_t n = q.size();
+  double u = std::clamp(t / dt, 0.0, static_cast<double>(n - 1));
+  const double nearest = std::round(u);
+  if (std::abs(u - nearest) < 1e-6) u = nearest;  // a time on the sample grid gives that sample exactly
+  const std::size_t i = std::min(static_cast<std::size_t>(u), n - 1);
+  const double a = u - static_cast<double>(i);
+  if (i + 1 >= n || a == 0.0) {
+    q_out = q[i];
+    qd_out = qd[i];
+    qdd_out = qdd[i];
+  } else {
+    q_out = (1.0 - a) * q[i] + a * q[i + 1];
+    qd_out = (1.0 - a) * qd[i] + a * qd[i + 1];
+    qdd_out = (1.0 - a) * qdd[i] + a * qdd[i + 1];
+  }
 }
 
 std::size_t JointTrajectory::at_time(double t, Eigen::VectorXd& q, Eigen::VectorXd& qd, Eigen::VectorXd& qdd) const {
@@ -43,8 +66,10 @@ std::size_t JointTrajectory::at_time(double t, Eigen::VectorXd& q, Eigen::Vector
   const std::size_t k = it == pieces_.begin() ? 0 : static_cast<std::size_t>(it - pieces_.begin()) - 1;
   const Piece& p = pieces_[k];
   const double local = std::clamp(t - p.start, 0.0, p.duration);
-  if (p.is_path) {
+  if (p.type == Piece::Type::path) {
     paths_[p.index].at_time(local, q, qd, qdd);
+  } else if (p.type == Piece::Type::samples) {
+    samples_[p.index].at_time(local, q, qd, qdd);
   } else {
     const OtgTrajectory& m = moves_[p.index];
     m.at_time(local, {q.data(), static_cast<std::size_t>(dof_)}, {qd.data(), static_cast<std::size_t>(dof_)},

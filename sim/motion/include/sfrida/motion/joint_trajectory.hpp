@@ -1,7 +1,7 @@
 #pragma once
-/// A labelled joint trajectory: a sequence of timed pieces, each either a
-/// point-to-point OTG move in joint space or a timed Cartesian path (IK'd
-/// joint waypoints), each carrying the routine segment it belongs to
+/// A labelled joint trajectory: a sequence of timed pieces, each a
+/// point-to-point OTG move in joint space, a timed Cartesian path (IK'd
+/// joint waypoints) or joint samples at a fixed period, each carrying the routine segment it belongs to
 /// (stroke k, dip well i, water, rag, travel).
 #include <cstddef>
 #include <string_view>
@@ -29,6 +29,15 @@ struct SegmentLabel {
   bool operator==(const SegmentLabel&) const = default;
 };
 
+/// Joint samples at a fixed period (e.g. IK at every sample of a Cartesian
+/// path): sample i at time i * dt; linear between samples, the last one held.
+struct SampledPath {
+  double dt{};                                ///< [s] (> 0)
+  std::vector<Eigen::VectorXd> q, qd, qdd;    ///< [rad], [rad/s], [rad/s²]; same size, >= 1
+  double duration() const { return q.empty() ? 0.0 : static_cast<double>(q.size() - 1) * dt; }
+  void at_time(double t, Eigen::VectorXd& q_out, Eigen::VectorXd& qd_out, Eigen::VectorXd& qdd_out) const;
+};
+
 /// The whole joint trajectory of a routine; it starts and ends at rest.
 class JointTrajectory {
  public:
@@ -38,7 +47,7 @@ class JointTrajectory {
     double duration{};    ///< [s]
     SegmentLabel label{};
     bool contact{};       ///< the brush may touch the canvas in this piece
-    bool is_path{};       ///< true: paths_[index]; false: moves_[index]
+    enum class Type { move, path, samples } type{Type::move};  ///< moves_, paths_ or samples_[index]
     std::size_t index{};
   };
 
@@ -47,6 +56,8 @@ class JointTrajectory {
   void append_move(const OtgTrajectory& move, SegmentLabel label);
   /// Appends a timed path; `contact` marks pieces in which the brush presses.
   void append_path(TimedPath path, SegmentLabel label, bool contact);
+  /// Appends fixed-period joint samples.
+  void append_samples(SampledPath samples, SegmentLabel label, bool contact);
 
   int dof() const { return dof_; }
   double duration() const { return pieces_.empty() ? 0.0 : pieces_.back().start + pieces_.back().duration; }
@@ -63,6 +74,7 @@ class JointTrajectory {
   std::vector<Piece> pieces_;
   std::vector<OtgTrajectory> moves_;
   std::vector<TimedPath> paths_;
+  std::vector<SampledPath> samples_;
 };
 
 /// Samples a trajectory at `rate` Hz (both ends included) with TCP poses from
