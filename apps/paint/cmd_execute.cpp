@@ -21,7 +21,7 @@
 #include "sfrida/stroke/render.hpp"
 #include "sfrida/calibration/batch_painting.hpp"
 #include "sfrida/calibration/calibrate_twin.hpp"
-#include "sfrida/motion/twin_routine.hpp"
+#include "sfrida/motion/painting_routine.hpp"
 
 namespace sfrida::app {
 namespace {

@@ -11,7 +11,6 @@
 #include "sfrida/calibration/calibrate_twin.hpp"
 #include "sfrida/motion/painting_routine.hpp"
 #include "sfrida/robot/robot_model.hpp"
-#include "sfrida/motion/twin_routine.hpp"
 
 namespace sfrida::app {
 namespace {
@@ -82,16 +81,13 @@ sim::TwinConfig twin_config_for(const ExecuteCli& cli, const Plan& plan, const s
 
 sim::TwinTrajectory routine_trajectory(const ExecuteCli& cli, const Plan& plan, const sim::TwinConfig& config,
                                        int first_stroke) {
-  sim::TwinTrajectory traj;
-  if (cli.routine == "twin") {
-    traj = sim::build_routine(plan, config.robot, config.brush, config.layout, config.home);
-  } else {
-    sim::JointVector home(config.robot.dof());
-    for (int j = 0; j < config.robot.dof(); ++j) home[j] = config.home[static_cast<std::size_t>(j)];
-    const sim::PaintingRoutine routine =
-        sim::build_painting_routine(plan, config.robot, config.layout, config.brush, home);
-    traj = sim::sample_for_twin(routine.trajectory, 0.004);
-  }
+  sim::JointVector home(config.robot.dof());
+  for (int j = 0; j < config.robot.dof(); ++j) home[j] = config.home[static_cast<std::size_t>(j)];
+  sim::PaintingRoutineOptions options;
+  if (cli.routine == "twin") options.motion = sim::Motion::cartesian_min_jerk;
+  const sim::PaintingRoutine routine =
+      sim::build_painting_routine(plan, config.robot, config.layout, config.brush, home, options);
+  sim::TwinTrajectory traj = sim::sample_for_twin(routine.trajectory, sim::kTwinSamplePeriod);
   for (auto& seg : traj.segments)
     if (seg.stroke >= 0) seg.stroke += first_stroke;
   return traj;

@@ -9,7 +9,7 @@
 #include "sfrida/render/mujoco_runtime.hpp"
 #include "sfrida/motion/painting_routine.hpp"
 #include "sfrida/twin/twin.hpp"
-#include "sfrida/motion/twin_routine.hpp"
+#include "sfrida/motion/twin_trajectory.hpp"
 
 namespace sfrida::sim {
 namespace {
@@ -30,7 +30,7 @@ struct Setup {
 TwinTrajectory routine_for(const TwinConfig& c, const Plan& plan) {
   JointVector home(c.robot.dof());
   for (int j = 0; j < c.robot.dof(); ++j) home[j] = c.home[static_cast<std::size_t>(j)];
-  return sample_for_twin(build_painting_routine(plan, c.robot, c.layout, c.brush, home).trajectory, 0.004);
+  return sample_for_twin(build_painting_routine(plan, c.robot, c.layout, c.brush, home).trajectory, kTwinSamplePeriod);
 }
 
 void run_segments(benchmark::State& state, bool stroke_only) {

@@ -34,7 +34,11 @@ void TwinPainter::paint(std::span<const Stroke> strokes) {
   Plan batch = plan_;
   batch.strokes.assign(strokes.begin(), strokes.end());
   const TwinConfig& cfg = twin_->config();
-  const TwinTrajectory traj = build_routine(batch, cfg.robot, cfg.brush, cfg.layout, cfg.home, options_.routine);
+  JointVector home(cfg.robot.dof());
+  for (int j = 0; j < cfg.robot.dof(); ++j) home[j] = cfg.home[static_cast<std::size_t>(j)];
+  const TwinTrajectory traj = sample_for_twin(
+      build_painting_routine(batch, cfg.robot, cfg.layout, cfg.brush, home, options_.routine).trajectory,
+      kTwinSamplePeriod);
   const TwinRunResult r = twin_->run(traj, 0, traj.segments.size(), t_);
   t_ += traj.duration() + traj.dt;
   if (r.status != TwinStatus::ok)

@@ -13,16 +13,31 @@
 
 namespace sfrida::sim {
 
+std::vector<Rgb> plan_well_colors(const Plan& plan, std::size_t wells) {
+  if (!plan.palette.empty()) {
+    std::vector<Rgb> c = plan.palette;
+    if (c.size() > wells) c.resize(wells);
+    return c;
+  }
+  std::vector<Rgb> c;
+  for (const Stroke& s : plan.strokes)
+    if (c.size() < wells && std::find(c.begin(), c.end(), s.color) == c.end()) c.push_back(s.color);
+  return c;
+}
+
 int well_of_stroke(const Plan& plan, const Stroke& stroke, int wells) {
   if (wells <= 0) return 0;
   int index = 0;
   if (stroke.palette_index) {
     index = *stroke.palette_index;
-  } else if (!plan.palette.empty()) {
+  } else {
+    // The plan's palette, or without one the colours the twin fills its wells with.
+    const std::vector<Rgb> colours =
+        plan.palette.empty() ? plan_well_colors(plan, static_cast<std::size_t>(wells)) : plan.palette;
     const Lab c = rgb_to_lab(stroke.color);
     double best = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < plan.palette.size(); ++i) {
-      const Lab p = rgb_to_lab(plan.palette[i]);
+    for (std::size_t i = 0; i < colours.size(); ++i) {
+      const Lab p = rgb_to_lab(colours[i]);
       const double d = (c.L - p.L) * (c.L - p.L) + (c.a - p.a) * (c.a - p.a) + (c.b - p.b) * (c.b - p.b);
       if (d < best) {
         best = d;
@@ -127,6 +142,15 @@ namespace {
 
 using Vec3 = Eigen::Vector3d;
 
+constexpr double kCanvasMargin = 0.02;       // margin around the canvas in which travel keeps the clearance [m]
+constexpr double kCupRim = 0.01;             // the water cup's rim above its water surface [m]
+constexpr double kToolFloorMargin = 0.0005;  // a tool point lower than the canvas is reached this far above its plane [m]
+constexpr double kMaxSampleIkError = 1e-4;   // largest IK position error of a min-jerk sample [m]
+constexpr double kMinJerkPeak = 1.875;       // peak / mean speed of a minimum-jerk move
+
+// Minimum-jerk time scaling s(u) in [0, 1].
+double min_jerk_scaling(double u) { return u * u * u * (10.0 + u * (-15.0 + 6.0 * u)); }
+
 class Builder {
  public:
   Builder(const Plan& plan, const RobotModel& robot, const SceneLayout& scene, const BrushSpec& brush,
@@ -153,11 +177,12 @@ class Builder {
     // The safe travel height clears the canvas, the wells, the cup and the rag.
     double top = scene.canvas.origin_W.z();
     for (const Vec3& w : scene.palette.wells) top = std::max(top, w.z());
-    top = std::max({top, scene.water.position.z() + 0.01, scene.rag.position.z()});
+    top = std::max({top, scene.water.position.z() + kCupRim, scene.rag.position.z()});
     z_safe_ = top + o.safe_height;
     q_ = home;
     home_ = home;
     p_ = tcp(home);
+    if (min_jerk()) mj_p_.push_back(p_);
   }
 
   PaintingRoutine run() {
@@ -185,6 +210,7 @@ class Builder {
       prev_well = well;
     }
     go_home();
+    if (min_jerk()) mj_finish();
     out_.strokes = static_cast<int>(plan_.strokes.size());
     return std::move(out_);
   }
@@ -246,7 +272,7 @@ class Builder {
       for (int j = 0; j < robot_.dof(); ++j) qv[j] = q[j];
       const Vec3 p = tcp(qv), c = scene_.canvas.to_canvas(p);
       z_world = std::min(z_world, p.z());
-      const double m = 0.02;  // margin around the canvas
+      const double m = kCanvasMargin;
       if (c.x() > -m && c.x() < size.width + m && c.y() > -m && c.y() < size.height + m)
         z_canvas = std::min(z_canvas, c.z());
     }
@@ -321,8 +347,12 @@ class Builder {
       for (const Vec3& c : pts_C) w.push_back(scene_.canvas.to_world(c));
       return w;
     };
-    travel_to(scene_.canvas.to_world(path.hover_C()), direct, what);
     const SegmentLabel label{SegmentKind::stroke, k};
+    if (min_jerk()) {
+      mj_stroke(label, path, to_w, what);
+      return;
+    }
+    travel_to(scene_.canvas.to_world(path.hover_C()), direct, what);
     for (const BrushPathPiece& piece : path.pieces) {
       const bool contact = piece.kind != BrushPieceKind::descend;
       const double t0 = out_.trajectory.duration();
@@ -333,43 +363,179 @@ class Builder {
 
   /// Down into a point, optional moves there, back up (tool actions).
   void tool_action(const Vec3& above, const std::vector<Vec3>& inside, SegmentLabel label, const std::string& what) {
-    travel_to(above, false, what);
     std::vector<Vec3> pts{above};
     // The brush goes below the canvas plane only when pressing a stroke: a
     // well, the cup or the rag lower than the canvas is reached 0.5 mm above the plane.
-    const double floor = scene_.canvas.origin_W.z() + 0.0005;  // margin for the spline between IK points
+    const double floor = scene_.canvas.origin_W.z() + kToolFloorMargin;  // margin for the spline between IK points
     for (Vec3 p : inside) {
       p.z() = std::max(p.z(), floor);
       pts.push_back(p);
     }
     pts.push_back(above);
+    if (min_jerk()) {
+      mj_tool_action(pts, label, what);
+      return;
+    }
+    travel_to(above, false, what);
     for (std::size_t i = 0; i + 1 < pts.size(); ++i)
       cartesian(straight_path(pts[i], pts[i + 1], o_.free_spacing), label, false, what);
   }
 
   void dip_well(int i) {
     const Vec3 w = scene_.palette.wells[static_cast<std::size_t>(i)];
-    tool_action(w + Vec3(0, 0, 0.02), {w - Vec3(0, 0, o_.dip_depth)}, {SegmentKind::dip, i},
+    tool_action(w + Vec3(0, 0, o_.tool_approach), {w - Vec3(0, 0, o_.dip_depth)}, {SegmentKind::dip, i},
                 "palette.wells[" + std::to_string(i) + "]");
   }
 
   void water() {
     const Vec3 c = scene_.water.position, d = c - Vec3(0, 0, o_.water_depth);
     const double r = 0.25 * scene_.water.diameter;
-    tool_action(c + Vec3(0, 0, 0.02), {d, d + Vec3(r, 0, 0), d - Vec3(r, 0, 0), d}, {SegmentKind::water, -1}, "water");
+    tool_action(c + Vec3(0, 0, o_.tool_approach), {d, d + Vec3(r, 0, 0), d - Vec3(r, 0, 0), d}, {SegmentKind::water, -1}, "water");
   }
 
   void rag() {
     const Vec3 c = scene_.rag.position, d = c - Vec3(0, 0, o_.rag_press);
-    tool_action(c + Vec3(0, 0, 0.02), {d, d + Vec3(o_.rag_wipe, 0, 0)}, {SegmentKind::rag, -1}, "rag");
+    tool_action(c + Vec3(0, 0, o_.tool_approach), {d, d + Vec3(o_.rag_wipe, 0, 0)}, {SegmentKind::rag, -1}, "rag");
   }
 
   void go_home() {
+    if (min_jerk()) {
+      mj_begin({SegmentKind::travel, -1}, false, "home");
+      mj_move(tcp(home_), o_.min_jerk.travel_speed, o_.min_jerk.min_move_time);
+      return;
+    }
     if (p_.z() < z_safe_)
       cartesian(straight_path(p_, Vec3(p_.x(), p_.y(), z_safe_), o_.free_spacing), {SegmentKind::travel, -1}, false,
                 "home");
     append_move(home_, "home");
   }
+
+  // --- Motion::cartesian_min_jerk: straight TCP moves sampled every
+  // min_jerk.sample_period, IK at every sample once the routine is laid out.
+
+  bool min_jerk() const { return o_.motion == Motion::cartesian_min_jerk; }
+
+  /// Samples from here on belong to `label`; a segment starts at the current (last) sample.
+  void mj_begin(SegmentLabel label, bool contact, const std::string& what) {
+    if (!mj_segs_.empty() && mj_segs_.back().label == label && mj_segs_.back().contact == contact) return;
+    mj_segs_.push_back({label, contact, mj_p_.size() - 1, what});
+  }
+
+  /// Straight to `target` with minimum-jerk timing, peaking at `speed` [m/s].
+  void mj_move(const Vec3& target, double speed, double min_time) {
+    const Vec3 a = mj_p_.back();
+    const double T = std::max(min_time, kMinJerkPeak * (target - a).norm() / speed);
+    const int n = std::max(1, static_cast<int>(std::ceil(T / o_.min_jerk.sample_period)));
+    for (int i = 1; i <= n; ++i) mj_p_.push_back(a + (target - a) * min_jerk_scaling(static_cast<double>(i) / n));
+  }
+
+  void mj_hold(double T) {
+    const int n = static_cast<int>(std::ceil(T / o_.min_jerk.sample_period));
+    for (int i = 0; i < n; ++i) mj_p_.push_back(mj_p_.back());
+  }
+
+  /// Along a polyline (starting at the current point) with minimum-jerk timing over its length at mean `speed`.
+  void mj_polyline(const std::vector<Vec3>& pts, double speed) {
+    std::vector<double> along(pts.size(), 0.0);
+    for (std::size_t i = 1; i < pts.size(); ++i) along[i] = along[i - 1] + (pts[i] - pts[i - 1]).norm();
+    if (pts.size() < 2) return;
+    const double L = std::max(along.back(), 1e-4);
+    const int n = std::max(2, static_cast<int>(std::ceil(L / speed / o_.min_jerk.sample_period)));
+    std::size_t seg = 1;
+    for (int i = 1; i <= n; ++i) {
+      const double u = min_jerk_scaling(static_cast<double>(i) / n) * along.back();
+      while (seg + 1 < pts.size() && along[seg] < u) ++seg;
+      const double len = along[seg] - along[seg - 1];
+      const double a = len > 0.0 ? std::clamp((u - along[seg - 1]) / len, 0.0, 1.0) : 1.0;
+      mj_p_.push_back(pts[seg - 1] + a * (pts[seg] - pts[seg - 1]));
+    }
+  }
+
+  template <class ToWorld>
+  void mj_stroke(SegmentLabel label, const StrokeBrushPath& path, const ToWorld& to_w, const std::string& what) {
+    const MinJerkTiming& m = o_.min_jerk;
+    const double dt = m.sample_period;
+    mj_begin({SegmentKind::travel, -1}, false, what);
+    mj_move(scene_.canvas.to_world(path.hover_C()), m.travel_speed, m.min_move_time);
+    for (const BrushPathPiece& piece : path.pieces) {
+      const std::vector<Vec3> pts = to_w(piece.points_C);
+      mj_begin(label, piece.kind != BrushPieceKind::descend, what);
+      switch (piece.kind) {
+        case BrushPieceKind::descend:
+        case BrushPieceKind::lift: mj_move(pts.back(), 0.5 * m.travel_speed, m.min_move_time); break;
+        case BrushPieceKind::press: mj_move(pts.back(), m.press_speed, m.min_press_time); break;
+        case BrushPieceKind::paint: {
+          const double t0 = static_cast<double>(mj_p_.size() - 1) * dt;
+          mj_polyline(pts, m.stroke_speed);
+          out_.paint_times.emplace_back(t0, static_cast<double>(mj_p_.size() - 1) * dt);
+          break;
+        }
+      }
+    }
+  }
+
+  /// Through `pts` (above, the points inside, above): down, a dwell in a well or the water, moves inside, up.
+  void mj_tool_action(const std::vector<Vec3>& pts, SegmentLabel label, const std::string& what) {
+    const MinJerkTiming& m = o_.min_jerk;
+    mj_begin({SegmentKind::travel, -1}, false, what);
+    mj_move(pts.front(), m.travel_speed, m.min_move_time);
+    mj_begin(label, false, what);
+    for (std::size_t i = 1; i < pts.size(); ++i) {
+      const bool down = i == 1, up = i + 1 == pts.size();
+      mj_move(pts[i], down || up ? 0.5 * m.travel_speed : m.wipe_speed, m.min_move_time);
+      if (down && label.kind != SegmentKind::rag) mj_hold(m.dwell);
+    }
+  }
+
+  /// IK at every sample (seeded by the previous solution, pulled towards home),
+  /// velocities and accelerations by central differences, one piece per segment.
+  void mj_finish() {
+    const int dof = robot_.dof();
+    const double dt = o_.min_jerk.sample_period;
+    const std::size_t n = mj_p_.size();
+    std::vector<Eigen::VectorXd> q(n), qd(n, Eigen::VectorXd::Zero(dof)), qdd(n, Eigen::VectorXd::Zero(dof));
+    ik_.set_rest(home_);
+    JointVector qi = home_;
+    std::size_t seg = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      while (seg + 1 < mj_segs_.size() && i > mj_segs_[seg + 1].first) ++seg;
+      const IkResult r = ik_.solve_axis(mj_p_[i], axis_, qi);
+      if (!r.ok() || r.position_error > kMaxSampleIkError) {
+        const MjSegment& s = mj_segs_[seg];
+        throw InputError("plan", s.what,
+                         "unreachable: the brush cannot reach (" + format_number(mj_p_[i].x()) + ", " +
+                             format_number(mj_p_[i].y()) + ", " + format_number(mj_p_[i].z()) + ") m in W in the " +
+                             std::string(to_word(s.label.kind)) + " (IK error " + format_number(r.position_error) +
+                             " m)");
+      }
+      qi = r.q;
+      q[i] = qi;
+    }
+    // Feed-forward accelerations bounded so that corners of the path do not kick the arm.
+    const double amax = o_.joint_acceleration;
+    for (std::size_t i = 1; i + 1 < n; ++i) {
+      qd[i] = (q[i + 1] - q[i - 1]) / (2 * dt);
+      qdd[i] = ((q[i + 1] - 2 * q[i] + q[i - 1]) / (dt * dt)).cwiseMax(-amax).cwiseMin(amax);
+    }
+    for (std::size_t k = 0; k < mj_segs_.size(); ++k) {
+      const std::size_t first = mj_segs_[k].first, last = k + 1 < mj_segs_.size() ? mj_segs_[k + 1].first : n - 1;
+      if (last <= first) continue;
+      SampledPath piece;
+      piece.dt = dt;
+      piece.q.assign(q.begin() + static_cast<std::ptrdiff_t>(first), q.begin() + static_cast<std::ptrdiff_t>(last + 1));
+      piece.qd.assign(qd.begin() + static_cast<std::ptrdiff_t>(first), qd.begin() + static_cast<std::ptrdiff_t>(last + 1));
+      piece.qdd.assign(qdd.begin() + static_cast<std::ptrdiff_t>(first),
+                       qdd.begin() + static_cast<std::ptrdiff_t>(last + 1));
+      out_.trajectory.append_samples(std::move(piece), mj_segs_[k].label, mj_segs_[k].contact);
+    }
+  }
+
+  struct MjSegment {
+    SegmentLabel label;
+    bool contact{};
+    std::size_t first{};  ///< its first sample (the last of the previous segment)
+    std::string what;     ///< for errors: "strokes[k]", "palette.wells[i]", "water", "rag", "home"
+  };
 
   const Plan& plan_;
   const RobotModel& robot_;
@@ -386,6 +552,8 @@ class Builder {
   JointVector q_, home_;
   Vec3 p_;
   PaintingRoutine out_;
+  std::vector<Vec3> mj_p_;           // TCP samples in W (Motion::cartesian_min_jerk)
+  std::vector<MjSegment> mj_segs_;
 };
 
 }  // namespace
@@ -397,6 +565,8 @@ PaintingRoutine build_painting_routine(const Plan& plan, const RobotModel& robot
     throw InputError("scene", "home." + robot.name, "needs " + std::to_string(robot.dof()) + " joint values");
   if (options.dip_every < 1 || options.clean_every < 1)
     throw InputError("options", "dip_every/clean_every", "must be >= 1");
+  if (options.motion == Motion::cartesian_min_jerk && !(options.min_jerk.sample_period > 0.0))
+    throw InputError("options", "min_jerk.sample_period", "must be > 0");
   Builder b(plan, robot, scene, brush, home, options);
   return b.run();
 }

@@ -1,7 +1,8 @@
 // The painting routine on a 20-stroke plan: joint limits everywhere (sampled),
 // the brush above the canvas plane outside strokes, the TCP on each stroke's
 // drag-led path, the dip and cleaning schedule, the labels, the trajectory file;
-// the drag-led path itself (the contact patch follows the centreline).
+// the drag-led path itself (the contact patch follows the centreline); the
+// well choice; the min-jerk motion of the same routine.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,6 +16,7 @@
 #include "sfrida/robot/brush_spec.hpp"
 #include "sfrida/robot/ik.hpp"
 #include "sfrida/robot/kinematics.hpp"
+#include "sfrida/motion/joint_trajectory.hpp"
 #include "sfrida/motion/painting_routine.hpp"
 #include "sfrida/robot/robot_model.hpp"
 #include "sfrida/robot/scene_layout.hpp"
@@ -286,6 +288,107 @@ TEST(PaintingRoutine, DragTrailIsThePropertyOfTheBrush) {
   // The stiff tuft hardly folds back (docs/twin.md): far less trail than the default.
   EXPECT_LT(load_brush(kModels, "round_8mm_stiff").drag_trail_scale, 0.5 * BrushSpec{}.drag_trail_scale);
   EXPECT_EQ(load_brush(kModels, "round_8mm"), BrushSpec{});
+}
+
+// CIELAB, not sRGB: a 30 % grey is nearer the 10 % grey in sRGB but the 52 % grey in lightness.
+TEST(PaintingRoutine, WellOfStrokeIsTheNearestPaletteColourInCielab) {
+  Plan plan;
+  plan.palette = {{0.1, 0.1, 0.1}, {0.52, 0.52, 0.52}};
+  Stroke s;
+  s.color = {0.3, 0.3, 0.3};
+  EXPECT_EQ(well_of_stroke(plan, s, 6), 1);
+  s.palette_index = 0;
+  EXPECT_EQ(well_of_stroke(plan, s, 6), 0);
+  s.palette_index = 7;
+  EXPECT_EQ(well_of_stroke(plan, s, 6), 1) << "modulo the wells";
+  // Without a palette: the plan's distinct stroke colours, as the twin fills its wells.
+  Plan bare;
+  for (const Rgb c : {Rgb{0.9, 0.1, 0.1}, Rgb{0.1, 0.1, 0.9}, Rgb{0.9, 0.1, 0.1}, Rgb{0.1, 0.8, 0.1}}) {
+    Stroke t;
+    t.color = c;
+    bare.strokes.push_back(t);
+  }
+  ASSERT_EQ(plan_well_colors(bare, 12).size(), 3U);
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(well_of_stroke(bare, bare.strokes[k], 12), k == 3 ? 2 : k % 2) << k;
+  EXPECT_EQ(plan_well_colors(plan, 1).size(), 1U);
+}
+
+// Motion::cartesian_min_jerk is the same routine (schedule, wells, dip depth,
+// stroke paths) moved by straight min-jerk lines, IK'd at every 4 ms sample.
+TEST(PaintingRoutine, MinJerkMotionIsTheSameRoutineSampledEveryPeriod) {
+  const RoutineSetup st = make_setup();
+  const Plan plan = make_plan(20);
+  const PaintingRoutine otg = build_painting_routine(plan, st.robot, st.scene, st.brush, st.home);
+  PaintingRoutineOptions o;
+  o.motion = Motion::cartesian_min_jerk;
+  const PaintingRoutine mj = build_painting_routine(plan, st.robot, st.scene, st.brush, st.home, o);
+  EXPECT_EQ(mj.strokes, otg.strokes);
+  EXPECT_EQ(mj.dips, otg.dips);
+  EXPECT_EQ(mj.cleanings, otg.cleanings);
+  auto tools = [](const JointTrajectory& tr) {  // the segments that are not travel
+    std::vector<std::pair<std::string, int>> out;
+    for (const auto& s : tr.segments())
+      if (s.kind != "travel") out.emplace_back(s.kind, s.index);
+    return out;
+  };
+  EXPECT_EQ(tools(mj.trajectory), tools(otg.trajectory));
+  ASSERT_EQ(mj.paint_times.size(), 20U);
+
+  // On the 4 ms grid; the lowest tip in each dip is dip_depth under the well's surface; ends at home.
+  const double dt = o.min_jerk.sample_period;
+  EXPECT_EQ(dt, kTwinSamplePeriod);
+  const double steps = mj.trajectory.duration() / dt;
+  EXPECT_NEAR(steps, std::round(steps), 1e-6);
+  KinematicsData kin(st.robot);
+  Eigen::VectorXd q, qd, qdd;
+  JointVector qv(st.robot.dof());
+  std::vector<double> lowest(st.scene.palette.wells.size(), 1.0);
+  const double vmax = st.robot.velocity_limits().maxCoeff();
+  double worst_v = 0;
+  for (long i = 0; i <= static_cast<long>(std::round(steps)); ++i) {
+    const std::size_t piece = mj.trajectory.at_time(i * dt, q, qd, qdd);
+    for (int j = 0; j < st.robot.dof(); ++j) qv[j] = q[j];
+    worst_v = std::max(worst_v, qd.cwiseAbs().maxCoeff());
+    forward_kinematics(st.robot, kin, qv);
+    const SegmentLabel& label = mj.trajectory.pieces()[piece].label;
+    if (label.kind == SegmentKind::dip)
+      lowest[static_cast<std::size_t>(label.index)] =
+          std::min(lowest[static_cast<std::size_t>(label.index)], kin.X_WT.translation().z());
+  }
+  EXPECT_LT(worst_v, vmax);
+  const Eigen::Vector3d end_tcp = kin.X_WT.translation();
+  forward_kinematics(st.robot, kin, st.home);
+  EXPECT_LT((end_tcp - kin.X_WT.translation()).norm(), 1e-4) << "ends at home";
+  int dipped = 0;
+  for (std::size_t w = 0; w < lowest.size(); ++w) {
+    if (lowest[w] == 1.0) continue;
+    ++dipped;
+    const double expect = std::max(st.scene.palette.wells[w].z() - o.dip_depth, st.scene.canvas.origin_W.z() + 0.0005);
+    EXPECT_NEAR(lowest[w], expect, 1e-4) << "well " << w;
+  }
+  EXPECT_EQ(dipped, 3);
+}
+
+// A sampled piece gives its samples on the grid, linear between them, the last held.
+TEST(JointTrajectory, SampledPathIsLinearBetweenItsSamples) {
+  SampledPath p;
+  p.dt = 0.004;
+  for (double v : {0.0, 1.0, 3.0}) {
+    p.q.push_back(Eigen::VectorXd::Constant(2, v));
+    p.qd.push_back(Eigen::VectorXd::Constant(2, 2 * v));
+    p.qdd.push_back(Eigen::VectorXd::Zero(2));
+  }
+  JointTrajectory tr(2);
+  tr.append_samples(p, {SegmentKind::travel, -1}, false);
+  EXPECT_DOUBLE_EQ(tr.duration(), 0.008);
+  Eigen::VectorXd q, qd, qdd;
+  tr.at_time(0.004, q, qd, qdd);
+  EXPECT_EQ(q[0], 1.0);
+  EXPECT_EQ(qd[1], 2.0);
+  tr.at_time(0.006, q, qd, qdd);
+  EXPECT_NEAR(q[0], 2.0, 1e-12);
+  tr.at_time(1.0, q, qd, qdd);
+  EXPECT_EQ(q[1], 3.0);
 }
 
 TEST(PaintingRoutine, UnreachableStrokeIsAnInputError) {

@@ -47,9 +47,7 @@ class OneStroke : public TwinTest, public ::testing::WithParamInterface<bool> {}
 TEST_P(OneStroke, PaintsWhereThePlanPutIt) {
   const Plan plan = one_stroke_plan();
   Twin twin(config_for(plan));
-  const TwinTrajectory traj = GetParam() ? routine_for(twin, plan)
-                                         : build_routine(plan, twin.config().robot, twin.config().brush,
-                                                         twin.config().layout, twin.config().home);
+  const TwinTrajectory traj = routine_for(twin, plan, GetParam() ? Motion::joint_otg : Motion::cartesian_min_jerk);
   const TwinRunResult r = twin.run(traj, 0, traj.segments.size(), 0.0);
   ASSERT_EQ(r.status, TwinStatus::ok) << r.message;
   PaintBuffer& paint = twin.paint();
@@ -92,7 +90,7 @@ TEST_F(TwinTest, StiffBrushLandsWithItsOwnDragTrail) {
     for (int j = 0; j < c.robot.dof(); ++j) home[j] = c.home[static_cast<std::size_t>(j)];
     PaintingRoutineOptions o;
     o.drag = lead;
-    const TwinTrajectory traj = sample_for_twin(build_painting_routine(plan, c.robot, c.layout, c.brush, home, o).trajectory, 0.004);
+    const TwinTrajectory traj = sample_for_twin(build_painting_routine(plan, c.robot, c.layout, c.brush, home, o).trajectory, kTwinSamplePeriod);
     const TwinRunResult r = twin.run(traj, 0, traj.segments.size(), 0.0);
     EXPECT_EQ(r.status, TwinStatus::ok) << r.message;
     const CanvasRaster& raster = twin.paint().raster();
@@ -129,7 +127,7 @@ TEST_F(TwinTest, NoPaintWithoutContact) {
   for (int k = 0; k < twin.brush_load().size(); ++k) twin.brush_load().reload(k, ks_from_rgb({0.8, 0.1, 0.1}), 10.0);
   TwinTrajectory hover;
   hover.dof = twin.config().robot.dof();
-  hover.dt = 0.004;
+  hover.dt = kTwinSamplePeriod;
   for (int i = 0; i < 250; ++i)
     for (double q : twin.config().home) {
       hover.q.push_back(q);
@@ -152,8 +150,7 @@ TEST_F(TwinTest, DipColoursTheBristlesAndCleaningRemovesIt) {
   plan.strokes.push_back(second);
   plan.palette = {{0.9, 0.1, 0.1}, {0.1, 0.1, 0.9}};
   Twin twin(config_for(plan));
-  const TwinTrajectory traj = build_routine(plan, twin.config().robot, twin.config().brush, twin.config().layout,
-                                            twin.config().home);
+  const TwinTrajectory traj = routine_for(twin, plan, Motion::cartesian_min_jerk);
   EXPECT_EQ(twin.brush_load().total_volume(), 0.0);
   std::size_t i = 0;
   auto run_through = [&](SegmentKind kind) {

@@ -12,7 +12,7 @@
 #include "sfrida/motion/painting_routine.hpp"
 #include "sfrida/robot/robot_model.hpp"
 #include "sfrida/twin/twin.hpp"
-#include "sfrida/motion/twin_routine.hpp"
+#include "sfrida/motion/twin_trajectory.hpp"
 
 namespace sfrida::sim::test {
 
@@ -48,13 +48,16 @@ class TwinTest : public ::testing::Test {
     p.palette = {color};
     return p;
   }
-  /// The painting routine's joint trajectory (the trajectory part), sampled for the twin.
-  static TwinTrajectory routine_for(const Twin& twin, const Plan& plan) {
+  /// The painting routine's joint trajectory (the trajectory part), sampled for
+  /// the twin; `motion` = Motion::cartesian_min_jerk: the twin's simple routine.
+  static TwinTrajectory routine_for(const Twin& twin, const Plan& plan, Motion motion = Motion::joint_otg) {
     const auto& c = twin.config();
     JointVector home(c.robot.dof());
     for (int j = 0; j < c.robot.dof(); ++j) home[j] = c.home[static_cast<std::size_t>(j)];
-    const PaintingRoutine r = build_painting_routine(plan, c.robot, c.layout, c.brush, home);
-    return sample_for_twin(r.trajectory, 0.004);
+    PaintingRoutineOptions o;
+    o.motion = motion;
+    const PaintingRoutine r = build_painting_routine(plan, c.robot, c.layout, c.brush, home, o);
+    return sample_for_twin(r.trajectory, kTwinSamplePeriod);
   }
   static TwinConfig config_for(const Plan& plan) {
     return make_twin_config(SFRIDA_SOURCE_DIR "/models", "xarm7", {}, plan.brush, plan_well_colors(plan, 12));

@@ -13,7 +13,7 @@
 #include "sfrida/capture/markers.hpp"
 #include "sfrida/twin/paint_buffer.hpp"
 #include "sfrida/twin/twin.hpp"
-#include "sfrida/motion/twin_routine.hpp"
+#include "sfrida/motion/painting_routine.hpp"
 
 namespace sfrida::sim {
 
@@ -23,7 +23,7 @@ Image to_image(const RgbFrame& frame);
 struct TwinPainterOptions {
   std::string robot{"xarm7"};           ///< "xarm7" or "xarm6"
   std::filesystem::path models_dir{};   ///< empty: find_models_dir()
-  RoutineOptions routine{};
+  PaintingRoutineOptions routine{.motion = Motion::cartesian_min_jerk};
   MarkerLayout markers{};
   int photo_width{1000};                ///< top camera photo width [px]
 };

@@ -2,9 +2,15 @@
 /// The painting routine as one joint trajectory: home -> strokes in plan
 /// order, with a dip into the stroke's palette well every `dip_every` strokes
 /// and on a colour change, water + rag cleaning on a colour change or every
-/// `clean_every` strokes (FRIDA's defaults) -> home. Travel moves are OTG
-/// joint moves at a safe height; strokes and tool actions are Cartesian paths
-/// solved by IK (brush along the canvas's -z) and timed within the joint limits.
+/// `clean_every` strokes (FRIDA's defaults) -> home. What the brush does (the
+/// wells, the schedule, the stroke and tool paths) is one; how the arm moves
+/// is the `motion` option:
+///  - Motion::joint_otg (the default): travel moves are OTG joint moves at a
+///    safe height; strokes and tool actions are Cartesian paths solved by IK
+///    (brush along the canvas's -z) and timed within the joint limits.
+///  - Motion::cartesian_min_jerk (the twin's simple routine, `--routine twin`):
+///    every move is a straight Cartesian line with minimum-jerk timing
+///    (travel included, no safe height), solved by IK at every sample.
 #include <optional>
 #include <vector>
 
@@ -16,6 +22,7 @@
 #include "sfrida/motion/joint_trajectory.hpp"
 #include "sfrida/robot/robot_model.hpp"
 #include "sfrida/robot/scene_layout.hpp"
+#include "sfrida/motion/twin_trajectory.hpp"
 
 namespace sfrida::sim {
 
@@ -47,8 +54,24 @@ double bristle_trail(const BrushSpec& brush, double press, const DragLead& lead)
 std::vector<Eigen::Vector3d> drag_led_paint_points(const Stroke& stroke, const BrushSpec& brush, const DragLead& lead,
                                                    double spacing);
 
+/// How the arm moves through the routine (see the top of this file).
+enum class Motion { joint_otg, cartesian_min_jerk };
+
+/// Timing of Motion::cartesian_min_jerk (the twin's simple routine).
+struct MinJerkTiming {
+  double sample_period{kTwinSamplePeriod};  ///< IK sample period [s]
+  double travel_speed{0.25};    ///< mean speed of moves between points [m/s] (half of it going down or up)
+  double min_move_time{0.15};   ///< shortest move [s]
+  double press_speed{0.05};     ///< approach height -> first press depth [m/s]
+  double min_press_time{0.12};  ///< [s]
+  double stroke_speed{0.04};    ///< mean brush speed along a stroke's paint piece [m/s]
+  double wipe_speed{0.1};       ///< mean speed of moves inside the water or on the rag [m/s]
+  double dwell{0.25};           ///< time held in a well or the water [s]
+};
+
 /// Settings of the routine (in-class defaults are the project's defaults).
 struct PaintingRoutineOptions {
+  Motion motion{Motion::joint_otg};  ///< how the arm moves
   int dip_every{4};                  ///< reload paint every N strokes (and on a colour change)
   int clean_every{12};               ///< water + rag every N strokes (and on a colour change)
   double max_brush_speed{0.05};      ///< TCP speed while pressing a stroke [m/s]
@@ -62,26 +85,37 @@ struct PaintingRoutineOptions {
   double water_depth{0.02};          ///< tip below the water surface [m]
   double rag_press{0.002};           ///< tip below the rag's top [m]
   double rag_wipe{0.03};             ///< wipe length along W x [m]
+  double tool_approach{0.02};        ///< tip above a well's surface, the water or the rag before going in [m]
   double free_spacing{0.002};        ///< sample spacing of Cartesian paths out of contact [m]
   BrushPathOptions path{};           ///< stroke path heights and contact sampling
   DragLead drag{};                   ///< lead the tip against the bristles' drag
+  MinJerkTiming min_jerk{};          ///< Motion::cartesian_min_jerk only
 };
 
 /// The routine and its counts.
 struct PaintingRoutine {
+  /// Motion::cartesian_min_jerk: one SampledPath piece per segment, at
+  /// min_jerk.sample_period (sample_for_twin at that period gives back its samples).
   JointTrajectory trajectory;
   int strokes{}, dips{}, cleanings{};
   /// Per stroke: the [start, end] times [s] of its paint piece (brush on the centreline).
   std::vector<std::pair<double, double>> paint_times;
 };
 
+/// Well colours for a plan: its palette, or else its distinct stroke colours
+/// in plan order; at most `wells` of them (what the twin fills its wells with).
+std::vector<Rgb> plan_well_colors(const Plan& plan, std::size_t wells);
+
 /// Well index of a stroke: its palette_index, else the plan palette colour
-/// nearest to its colour (0 without a palette), modulo the scene's wells.
+/// nearest to its colour in CIELAB, modulo the scene's wells. Without a
+/// palette: the nearest (CIELAB) of plan_well_colors(plan, wells), which is
+/// the stroke's own colour when the plan has at most `wells` colours.
 int well_of_stroke(const Plan& plan, const Stroke& stroke, int wells);
 
-/// Builds the routine. `robot` must have the brush attached (attach_brush).
-/// Throws InputError (file "plan", path strokes[k]) when a stroke cannot be
-/// reached by IK, and InputError naming the scene for an empty palette.
+/// Builds the routine. `robot` must have the brush attached (attach_brush);
+/// `home` has robot.dof() joint values. Throws InputError (file "plan", path
+/// strokes[k]) when a stroke cannot be reached by IK, and InputError naming
+/// the scene for a scene without paint wells or a wrong-sized home.
 PaintingRoutine build_painting_routine(const Plan& plan, const RobotModel& robot, const SceneLayout& scene,
                                        const BrushSpec& brush, const JointVector& home,
                                        const PaintingRoutineOptions& options = {});

@@ -10,6 +10,9 @@
 
 namespace sfrida::sim {
 
+/// The period the twin's trajectories are sampled at (its control period) [s].
+inline constexpr double kTwinSamplePeriod = 0.004;
+
 /// Samples [first, end) of a TwinTrajectory.
 struct TwinSegment {
   SegmentKind kind{SegmentKind::travel};
