@@ -31,7 +31,7 @@ constexpr std::array<std::array<double, 3>, kEmotionCount> kPrototype = {{
     {-0.60, -0.30, -0.40}, // sadness
     {0.00, 0.00, 0.00},    // something else
 }};
-// ArtEmis label shares (DESIGN): the prior of the classifier.
+// ArtEmis label shares (docs/guidance.md#artemis-label-shares): the prior of the classifier.
 constexpr std::array<double, kEmotionCount> kShare = {0.100, 0.160, 0.277, 0.083, 0.015,
                                                       0.049, 0.091, 0.108, 0.116};
 constexpr double kPadSigma = 0.45;
@@ -55,7 +55,7 @@ std::array<T, 3> pad_head(const std::array<T, kDescriptorCount>& d) {
   // Standardised brightness and saturation (L* and C* about a mid grey).
   const T B = tanh((at(Descriptor::mean_lightness) - 50.0) / 20.0);
   const T S = tanh((at(Descriptor::mean_chroma) - 25.0) / 15.0);
-  // Valdez & Mehrabian (1994), Eq. in DESIGN.
+  // Valdez & Mehrabian (1994): docs/guidance.md#pad-from-brightness-and-saturation.
   T P = 0.69 * B + 0.22 * S;
   T A = -0.31 * B + 0.60 * S;
   T D = -0.76 * B + 0.32 * S;

@@ -4,7 +4,8 @@
 
 namespace sfrida {
 
-/// Canvas size in metres (DESIGN default 10 x 8 in).
+/// Canvas size in metres (default 10 x 8 in, FRIDA's xArm canvas;
+/// docs/stroke_model.md#canvas-frame-and-pixels).
 struct CanvasSize {
   double width{0.254};   ///< along C's x [m]
   double height{0.2032}; ///< along C's y [m]

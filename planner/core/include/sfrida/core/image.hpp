@@ -1,6 +1,7 @@
 #pragma once
 /// Planner images: RGB, double precision, sRGB values in [0, 1], row-major,
-/// channels interleaved; row 0 is the top (DESIGN's pixel convention).
+/// channels interleaved; row 0 is the top
+/// (docs/stroke_model.md#canvas-frame-and-pixels).
 #include <filesystem>
 #include <span>
 #include <vector>

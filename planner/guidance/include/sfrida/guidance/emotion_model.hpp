@@ -17,7 +17,8 @@ namespace sfrida {
 
 inline constexpr int kEmotionCount = 9;
 /// Scores (or weights) of amusement, awe, contentment, excitement, anger,
-/// disgust, fear, sadness, something else (DESIGN's order).
+/// disgust, fear, sadness, something else (ArtEmis's order;
+/// docs/guidance.md#the-nine-emotions-and-their-order).
 using EmotionVector = std::array<double, kEmotionCount>;
 
 /// The nine names in order ("something else" has a space).

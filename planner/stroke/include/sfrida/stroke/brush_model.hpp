@@ -18,7 +18,7 @@ struct BrushCalibration {
   bool operator==(const BrushCalibration&) const = default;
 };
 
-/// Analytic stroke model (DESIGN, "The planner's stroke model"):
+/// Analytic stroke model (docs/stroke_model.md#forward-model):
 ///  width(z)  = width_min + (width_max - width_min) * z^width_gamma     [m]
 ///  edge      : logistic fall-off with scale edge_softness               [m]
 ///  alpha(s)  = opacity * exp(-depletion * s), s = arc length so far    [1/m]

@@ -31,9 +31,10 @@ struct Plan {
 };
 
 nlohmann::json to_json(const Plan& plan);
-/// Strict reader: unknown fields, wrong types, values out of range (DESIGN's
-/// stroke ranges; start points on the canvas) throw InputError naming `file`,
-/// the JSON path and the value. An empty stroke list is an error.
+/// Strict reader: unknown fields, wrong types, values out of range (the stroke
+/// ranges of docs/stroke_model.md#the-stroke-and-its-valid-ranges; start points
+/// on the canvas) throw InputError naming `file`, the JSON path and the value.
+/// An empty stroke list is an error.
 Plan plan_from_json(const nlohmann::json& j, const std::string& file);
 Plan read_plan(const std::filesystem::path& path);
 void write_plan(const std::filesystem::path& path, const Plan& plan);

@@ -1,5 +1,5 @@
 #pragma once
-/// The differentiable stroke renderer (DESIGN, "The planner's stroke model").
+/// The differentiable stroke renderer (docs/stroke_model.md#forward-model).
 /// Forward: strokes composited in plan order over a background,
 /// C <- C (1 - a) + a color. Backward: d(loss)/d(every stroke parameter) from
 /// d(loss)/d(image), through overlapping strokes.

@@ -1,6 +1,7 @@
 #pragma once
 /// One brush stroke: FRIDA's action space, its valid ranges, its cubic Bézier
-/// centreline and its press profile (DESIGN, "The stroke").
+/// centreline and its press profile
+/// (docs/stroke_model.md#the-stroke-and-its-valid-ranges).
 #include <array>
 #include <optional>
 #include <vector>

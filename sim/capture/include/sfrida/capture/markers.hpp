@@ -1,8 +1,9 @@
 #pragma once
 /// ArUco markers at the canvas corners, part of the canvas texture, so a
-/// photograph of the canvas can be registered to canvas frame C (DESIGN,
-/// "Real2Sim2Real calibration"). No MuJoCo here: the twin's paint buffer and
-/// the synthetic tests draw the same markers through these functions.
+/// photograph of the canvas can be registered to canvas frame C
+/// (docs/calibration.md#markers-and-registration). No MuJoCo here: the twin's
+/// paint buffer and the synthetic tests draw the same markers through these
+/// functions.
 #include <array>
 #include <functional>
 #include <vector>

@@ -1,7 +1,8 @@
 #pragma once
-/// The brush-tip path of one stroke in canvas frame C (DESIGN, "The stroke"):
-/// hover above the start, down to the approach height, press along the press
-/// profile while following the Bézier centreline, lift.
+/// The brush-tip path of one stroke in canvas frame C: hover above the start,
+/// down to the approach height, press along the press profile while following
+/// the Bézier centreline, lift (docs/stroke_model.md#the-stroke-and-its-valid-ranges;
+/// heights: docs/trajectory.md#clearances-and-the-paint-schedule).
 #include <vector>
 
 #include <Eigen/Core>

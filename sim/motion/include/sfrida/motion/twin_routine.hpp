@@ -15,8 +15,9 @@
 
 namespace sfrida::sim {
 
-/// Motion settings (DESIGN's hover 30 mm, approach 5 mm, lift 40 mm; FRIDA's
-/// reload every 4 strokes, water + rag on a colour change or every 12).
+/// Motion settings (FRIDA's hover 30 mm, approach 5 mm, lift 40 mm; reload every
+/// 4 strokes, water + rag on a colour change or every 12: see
+/// docs/trajectory.md#clearances-and-the-paint-schedule).
 struct RoutineOptions {
   double sample_period{0.004};  ///< [s]
   double hover{0.03}, approach{0.005}, lift{0.04};  ///< [m]

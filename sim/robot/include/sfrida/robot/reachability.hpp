@@ -13,7 +13,8 @@
 
 namespace sfrida::sim {
 
-/// Sampling of a stroke for the check (DESIGN: hover 30 mm, approach 5 mm, lift 40 mm).
+/// Sampling of a stroke for the check (hover 30 mm, approach 5 mm, lift 40 mm:
+/// docs/trajectory.md#clearances-and-the-paint-schedule).
 struct ReachOptions {
   int centerline_samples{12};    ///< points along the centreline at the pressed tip height (>= 2)
   double hover_height{0.03};     ///< over the start and the end point [m]
