@@ -75,7 +75,7 @@ struct Painted {
 
 Painted paint_alone(const ProbeOptions& options, const Plan& palette, const Stroke& stroke, double speed_scale) {
   TwinPainterOptions painter = options.painter;
-  painter.routine.stroke_speed *= speed_scale;
+  painter.routine.min_jerk.stroke_speed *= speed_scale;
   TwinPainter twin(options.brush_file, palette, painter);
   const Stroke strokes[] = {stroke};
   twin.paint(strokes);

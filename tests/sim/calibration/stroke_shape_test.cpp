@@ -45,7 +45,7 @@ Painted paint(std::vector<Stroke> strokes, double speed_scale = 1.0) {
     s.palette_index = k;
   }
   TwinPainterOptions options;
-  options.routine.stroke_speed *= speed_scale;
+  options.routine.min_jerk.stroke_speed *= speed_scale;
   TwinPainter painter(kBrush, plan, options);
   painter.paint(strokes);
   return {coverage_map(painter.twin().paint()), painter.twin().canvas_image()};
