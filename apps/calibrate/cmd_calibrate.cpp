@@ -119,14 +119,24 @@ void run_calibrate(const CalibrateCli& c) {
   opt.fit.seed = c.seed;
   opt.failed_photo = fs::path(c.out) / "unregistered_photo.png";
   ProgressBar paint_bar("paint", static_cast<long>(plan.strokes.size()), progress_wanted(c.quiet));
-  const CalibrationRun run = run_calibration(*painter, plan, initial, opt, [&](const std::string& stage, int done, int) {
+  CalibrationRun run = run_calibration(*painter, plan, initial, opt, [&](const std::string& stage, int done, int) {
     if (stage == "paint") paint_bar.update(done);
     else paint_bar.finish();
   });
+  if (c.painter == "twin") {
+    run.brush = spec;
+    run.drag_trail = fit_drag_trail(run.data, spec);
+  }
   write_calibration_outputs(c.out, run);
+  if (!c.quiet && run.drag_trail)
+    std::printf("drag trail scale %.3f -> %.3f (paint %.2f mm ahead of the plan on average); %s/brush.json\n",
+                run.drag_trail->used_scale, run.drag_trail->fitted_scale, run.drag_trail->mean_along * 1e3,
+                c.out.c_str());
   if (!c.quiet)
-    std::printf("held-out mean IoU %.3f -> %.3f, SSIM %.3f -> %.3f (%zu fitted, %zu held out); %s/brush_model.json\n",
-                run.fit.mean_iou_before, run.fit.mean_iou_after, run.fit.mean_ssim_before, run.fit.mean_ssim_after,
+    std::printf("held-out mean IoU %.3f -> %.3f, soft IoU %.3f -> %.3f, SSIM %.3f -> %.3f (%zu fitted, %zu held out); "
+                "%s/brush_model.json\n",
+                run.fit.mean_iou_before, run.fit.mean_iou_after, run.fit.mean_soft_iou_before, run.fit.mean_soft_iou_after,
+                run.fit.mean_ssim_before, run.fit.mean_ssim_after,
                 run.fit.fit.size(), run.fit.heldout.size(), c.out.c_str());
 }
 

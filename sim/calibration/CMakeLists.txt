@@ -3,5 +3,5 @@
 sfrida_add_library(calibration
   SOURCES src/calibrate_strokes.cpp src/cutout.cpp src/brush_fit.cpp src/calibrate_painter.cpp
           src/calibrate.cpp src/calibrate_plot.cpp src/calibrate_twin.cpp src/batch_painting.cpp
-          src/stroke_probe.cpp
+          src/stroke_probe.cpp src/drag_trail_fit.cpp
   PUBLIC sfrida::twin sfrida::optimize)

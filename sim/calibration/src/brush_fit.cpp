@@ -123,7 +123,9 @@ std::vector<StrokeScore> score_strokes(const CalibrationData& data, const BrushM
     const StrokeCutout& cut = data.cutouts[i];
     StrokeScore s;
     s.stroke = i;
-    s.iou = mask_iou(paint_alpha(data.before, rendered, cut.region, data.strokes[i].color), cut.alpha);
+    const auto planned_alpha = paint_alpha(data.before, rendered, cut.region, data.strokes[i].color);
+    s.iou = mask_iou(planned_alpha, cut.alpha);
+    s.soft_iou = soft_coverage_iou(planned_alpha, cut.alpha);
     const Image a = crop(rendered, cut.region), b = crop(data.after, cut.region);
     s.ssim = ssim(a, b);
     s.l1 = mean_l1(a, b);
@@ -204,6 +206,8 @@ BrushFitResult fit_brush_model(const CalibrationData& data, const BrushModel& in
   res.mean_iou_before = mean_of(res.heldout_before, &StrokeScore::iou);
   res.mean_iou_after = mean_of(res.heldout_after, &StrokeScore::iou);
   res.mean_ssim_before = mean_of(res.heldout_before, &StrokeScore::ssim);
+  res.mean_soft_iou_before = mean_of(res.heldout_before, &StrokeScore::soft_iou);
+  res.mean_soft_iou_after = mean_of(res.heldout_after, &StrokeScore::soft_iou);
   res.mean_ssim_after = mean_of(res.heldout_after, &StrokeScore::ssim);
   res.model.calibration = BrushCalibration{"", static_cast<int>(res.fit.size()), static_cast<int>(res.heldout.size()),
                                            res.mean_iou_before, res.mean_iou_after};

@@ -167,6 +167,7 @@ nlohmann::json calibration_report(const CalibrationRun& run) {
   j["heldout_strokes"] = run.fit.heldout;
   const auto& f = run.fit;
   j["heldout"] = {{"mean_iou_before", f.mean_iou_before}, {"mean_iou_after", f.mean_iou_after},
+                  {"mean_soft_iou_before", f.mean_soft_iou_before}, {"mean_soft_iou_after", f.mean_soft_iou_after},
                   {"mean_ssim_before", f.mean_ssim_before}, {"mean_ssim_after", f.mean_ssim_after}};
   auto per = nlohmann::json::array();
   for (std::size_t k = 0; k < f.heldout.size(); ++k) {
@@ -198,6 +199,10 @@ nlohmann::json calibration_report(const CalibrationRun& run) {
   j["model_after"] = model_json(f.model);
   j["registration_rms_m"] = run.registration_rms;
   j["times"] = {{"painting_s", run.seconds_painting}, {"fitting_s", run.seconds_fitting}};
+  if (run.drag_trail)
+    j["drag_trail"] = {{"used_scale", run.drag_trail->used_scale}, {"fitted_scale", run.drag_trail->fitted_scale},
+                       {"mean_along_m", run.drag_trail->mean_along}, {"mean_across_m", run.drag_trail->mean_across},
+                       {"strokes", run.drag_trail->strokes}};
   return j;
 }
 
@@ -223,6 +228,11 @@ void write_calibration_outputs(const std::filesystem::path& dir, const Calibrati
   write_png(dir / "width_vs_depth.png", plot_width(run, rendered_cuts));
   write_png(dir / "heldout_error.png", plot_heldout(run));
   write_json_atomic(dir / "report.json", calibration_report(run));
+  if (run.brush && run.drag_trail) {
+    BrushSpec fitted = *run.brush;
+    fitted.drag_trail_scale = run.drag_trail->fitted_scale;
+    write_brush_spec(dir / "brush.json", fitted);
+  }
   BrushModel model = run.fit.model;
   if (model.calibration) model.calibration->run = dir.string();
   // The model last: its presence means the run finished.

@@ -70,6 +70,15 @@ StrokeCutout cut_out_stroke(const Image& before, const Image& after, const Strok
   return cut;
 }
 
+double soft_coverage_iou(const std::vector<double>& a, const std::vector<double>& b) {
+  double lo = 0.0, hi = 0.0;
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) {
+    lo += std::min(a[i], b[i]);
+    hi += std::max(a[i], b[i]);
+  }
+  return hi > 0.0 ? lo / hi : 1.0;
+}
+
 double mask_iou(const std::vector<double>& a, const std::vector<double>& b) {
   std::size_t inter = 0, uni = 0;
   for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) {

@@ -36,6 +36,7 @@ struct BrushFitOptions {
 struct StrokeScore {
   std::size_t stroke{};
   double iou{};   ///< masks at coverage kMaskAlpha
+  double soft_iou{};  ///< coverages: sum min / sum max
   double ssim{};  ///< over the stroke's region
   double l1{};    ///< mean absolute difference over the region
 };
@@ -48,6 +49,7 @@ struct BrushFitResult {
   int iterations{};
   int renders{};
   double mean_iou_before{}, mean_iou_after{}, mean_ssim_before{}, mean_ssim_after{};
+  double mean_soft_iou_before{}, mean_soft_iou_after{};
 };
 
 /// The indices held out of the fit: a seeded shuffle's first round(n * fraction)

@@ -4,6 +4,7 @@
 /// the stroke model, score it on held-out strokes, and write the run folder.
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,8 @@
 #include "sfrida/stroke/brush_model.hpp"
 #include "sfrida/stroke/plan.hpp"
 #include "sfrida/calibration/brush_fit.hpp"
+#include "sfrida/calibration/drag_trail_fit.hpp"
+#include "sfrida/robot/brush_spec.hpp"
 #include "sfrida/calibration/calibrate_painter.hpp"
 #include "sfrida/capture/registration.hpp"
 
@@ -37,6 +40,10 @@ struct CalibrationRun {
   std::string painter{};
   double region_margin{};           ///< as in the options [m]
   double seconds_painting{}, seconds_fitting{};
+  /// Twin runs: the brush spec painted with, and its drag trail fitted from
+  /// this set (written as DIR/brush.json with the fitted scale).
+  std::optional<BrushSpec> brush{};
+  std::optional<DragTrailFit> drag_trail{};
 };
 
 /// Called with a stage name ("paint", "fit") and progress in it.

@@ -52,6 +52,8 @@ StrokeCutout cut_out_stroke(const Image& before, const Image& after, const Strok
 /// Intersection over union of two coverage maps of one region, thresholded at kMaskAlpha.
 /// Two empty masks give 1.
 double mask_iou(const std::vector<double>& a, const std::vector<double>& b);
+/// Soft IoU of two coverage maps: sum min(a, b) / sum max(a, b) (1 when both are empty).
+double soft_coverage_iou(const std::vector<double>& a, const std::vector<double>& b);
 
 /// The region's pixels of `image` as an image of their own.
 Image crop(const Image& image, const PixelRect& region);
