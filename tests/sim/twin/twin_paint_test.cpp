@@ -79,7 +79,7 @@ INSTANTIATE_TEST_SUITE_P(Routines, OneStroke, ::testing::Bool());
 
 // The drag trail is the brush's (its spec's drag_trail_scale): the stiff tuft
 // hardly folds back, so led by its own measured trail its stroke lands where
-// planned, and led by the default brush's trail it lands ahead of the plan.
+// planned, and led by the flat tuft's old trail (0.83) it lands ahead of the plan.
 TEST_F(TwinTest, StiffBrushLandsWithItsOwnDragTrail) {
   Plan plan = one_stroke_plan();
   plan.brush = "round_8mm_stiff";
@@ -110,9 +110,10 @@ TEST_F(TwinTest, StiffBrushLandsWithItsOwnDragTrail) {
   };
   const BrushSpec stiff = load_brush(SFRIDA_SOURCE_DIR "/models", "round_8mm_stiff");
   const auto own = run(DragLead{});
-  const auto other = run(DragLead{.scale = BrushSpec{}.drag_trail_scale});
-  std::printf("round_8mm_stiff, its trail scale %.2f: offset %.3f mm (along %.3f), IoU %.3f; round_8mm's %.2f: %.3f mm (along %.3f), IoU %.3f\n",
-              stiff.drag_trail_scale, own[0] * 1e3, own[1] * 1e3, own[2], BrushSpec{}.drag_trail_scale, other[0] * 1e3,
+  constexpr double kOverLead = 0.83;
+  const auto other = run(DragLead{.scale = kOverLead});
+  std::printf("round_8mm_stiff, its trail scale %.2f: offset %.3f mm (along %.3f), IoU %.3f; led by %.2f: %.3f mm (along %.3f), IoU %.3f\n",
+              stiff.drag_trail_scale, own[0] * 1e3, own[1] * 1e3, own[2], kOverLead, other[0] * 1e3,
               other[1] * 1e3, other[2]);
   EXPECT_LT(own[0], 0.002);
   EXPECT_GE(own[2], 0.5);

@@ -40,7 +40,7 @@ struct BrushSpec {
   /// a rigid bristle pivoting at its root, sqrt(2 L p - p²) (L tuft_length, p
   /// press) [-], in [0, 2]; measured per brush on the twin (docs/twin.md,
   /// "Drag trail per brush"). Optional in the file: absent = kDragTrailScaleUnmeasured.
-  double drag_trail_scale{0.83};
+  double drag_trail_scale{0.15};
   bool operator==(const BrushSpec&) const = default;
 
   /// Flange face to the bristle tip: ferrule_length + tuft_length [m].
