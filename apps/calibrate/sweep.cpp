@@ -9,12 +9,12 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
-#include <sstream>
 
 #include <opencv2/imgproc.hpp>
 
 #include "sfrida/calibration/calibrate_plot.hpp"
 #include "sfrida/core/atomic_file.hpp"
+#include "sfrida/core/csv.hpp"
 #include "sfrida/core/error.hpp"
 #include "sfrida/core/json_io.hpp"
 
@@ -263,26 +263,29 @@ std::vector<SweepJobResult> run_sweep(const SweepGrid& grid, const std::filesyst
 std::string sweep_csv(const SweepGrid& grid, const std::vector<SweepJobResult>& results) {
   static const char* kModel[] = {"width_min", "width_max", "width_gamma", "edge_softness", "opacity",
                                  "depletion", "length_gain", "length_offset", "bend_gain"};
-  std::ostringstream o;
-  o << "job";
-  for (const auto& a : grid.axes) o << ',' << a.field;
-  o << ",status,exit_code,seconds,heldout_iou_before,heldout_iou_after,heldout_ssim_before,heldout_ssim_after";
-  for (const char* f : kModel) o << ',' << f;
-  o << ",error\n";
+  static const char* kHeldout[] = {"mean_iou_before", "mean_iou_after", "mean_ssim_before", "mean_ssim_after"};
+  std::vector<std::string> header{"job"};
+  for (const auto& a : grid.axes) header.push_back(a.field);
+  for (const char* h : {"status", "exit_code", "seconds", "heldout_iou_before", "heldout_iou_after",
+                        "heldout_ssim_before", "heldout_ssim_after"})
+    header.emplace_back(h);
+  for (const char* f : kModel) header.emplace_back(f);
+  header.emplace_back("error");
+  CsvWriter csv(header);
   for (const auto& r : results) {
-    o << r.job.name;
-    for (const auto& v : r.job.values) o << ',' << value_text(v);
-    o << ',' << to_word(r.status) << ',' << r.exit_code << ',' << format_number(r.seconds);
+    std::vector<std::string> cells{r.job.name};
+    for (const auto& v : r.job.values) cells.push_back(value_text(v));
+    cells.emplace_back(to_word(r.status));
+    cells.push_back(std::to_string(r.exit_code));
+    cells.push_back(format_number(r.seconds));
     const bool ok = r.status != JobStatus::failed && r.summary.is_object();
-    for (const char* f : {"mean_iou_before", "mean_iou_after", "mean_ssim_before", "mean_ssim_after"})
-      o << ',' << (ok ? format_number(r.summary.at("heldout").at(f).get<double>()) : "");
-    for (const char* f : kModel) o << ',' << (ok ? format_number(r.summary.at("model_after").at(f).get<double>()) : "");
-    std::string err = r.error;
-    for (char& c : err)
-      if (c == '"' || c == '\n' || c == ',') c = ' ';
-    o << ",\"" << err << "\"\n";
+    for (const char* f : kHeldout)
+      cells.push_back(ok ? format_number(r.summary.at("heldout").at(f).get<double>()) : "");
+    for (const char* f : kModel) cells.push_back(ok ? format_number(r.summary.at("model_after").at(f).get<double>()) : "");
+    cells.push_back(CsvWriter::quoted(r.error));
+    csv.row(cells);
   }
-  return o.str();
+  return csv.text();
 }
 
 }  // namespace sfrida::sim

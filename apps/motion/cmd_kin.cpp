@@ -1,16 +1,15 @@
 // sfrida kin fk|ik|reach: forward and inverse kinematics of the arm on CSV
 // files, and the reachability check of a plan. Thin: parsing and printing only.
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "common/commands.hpp"
 #include "sfrida/core/atomic_file.hpp"
+#include "sfrida/core/csv.hpp"
 #include "sfrida/core/error.hpp"
 #include "sfrida/stroke/plan.hpp"
 #include "sfrida/robot/brush_spec.hpp"
@@ -44,70 +43,18 @@ sim::RobotModel load_robot(const KinOptions& o) {
   return sim::load_robot_model(urdf);
 }
 
-std::string trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
-  return std::string(s);
-}
+const std::vector<std::string> kPoseHeader{"x", "y", "z", "qw", "qx", "qy", "qz"};
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cell;
-  std::istringstream ss(line);
-  while (std::getline(ss, cell, ',')) out.push_back(trim(cell));
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
-}
+// How far from 1 the norm of an input quaternion may be.
+constexpr double kUnitQuaternionTolerance = 1e-6;
 
-/// A numeric CSV file with a fixed header; every error names the file and the line.
-struct CsvTable {
-  std::vector<std::vector<double>> rows;
-  std::vector<int> line_numbers;
-};
-
-CsvTable read_csv(const std::string& file, const std::vector<std::string>& header) {
-  const std::string text = read_file(file);
-  std::istringstream in(text);
-  std::string line;
-  int number = 0;
-  std::string expected;
-  for (std::size_t i = 0; i < header.size(); ++i) expected += (i ? "," : "") + header[i];
-  if (!std::getline(in, line)) throw InputError(file, "line 1", "empty file; expected the header " + expected);
-  ++number;
-  const auto head = split(trim(line));
-  if (head != header) {
-    throw InputError(file, "line 1",
-                     "header has " + std::to_string(head.size()) + " columns '" + trim(line) + "'; expected " +
-                         std::to_string(header.size()) + ": " + expected);
-  }
-  CsvTable t;
-  while (std::getline(in, line)) {
-    ++number;
-    const std::string body = trim(line);
-    const std::string where = "line " + std::to_string(number);
-    if (body.empty()) {
-      if (in.peek() == std::char_traits<char>::eof()) break;  // a final empty line is fine
-      throw InputError(file, where, "empty row");
-    }
-    const auto cells = split(body);
-    if (cells.size() != header.size())
-      throw InputError(file, where,
-                       "has " + std::to_string(cells.size()) + " values, expected " + std::to_string(header.size()) +
-                           " (" + expected + ")");
-    std::vector<double> row(cells.size());
-    for (std::size_t c = 0; c < cells.size(); ++c) {
-      const std::string& s = cells[c];
-      double v = 0.0;
-      const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-      if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size())
-        throw InputError(file, where + ": " + header[c] + " = '" + s + "'", "not a number");
-      if (!std::isfinite(v)) throw InputError(file, where + ": " + header[c] + " = " + s, "not a finite number");
-      row[c] = v;
-    }
-    t.rows.push_back(std::move(row));
-    t.line_numbers.push_back(number);
-  }
+/// A CSV file of numbers under `header`, with at least one row; every cell
+/// is checked here, before any row is used.
+CsvTable read_numeric_csv(const std::string& file, const std::vector<std::string>& header) {
+  CsvTable t = read_csv(file, header);
   if (t.rows.empty()) throw InputError(file, "", "no data rows after the header");
+  for (const CsvRow& row : t.rows)
+    for (std::size_t c = 0; c < header.size(); ++c) (void)t.number(row, c);
   return t;
 }
 
@@ -134,20 +81,19 @@ void check_limits(const sim::RobotModel& robot, const JointVector& q, const std:
 
 void run_fk(const KinOptions& o) {
   const sim::RobotModel robot = load_robot(o);
-  const auto table = read_csv(o.in, joint_header(robot));
+  const CsvTable table = read_numeric_csv(o.in, joint_header(robot));
   sim::KinematicsData data(robot);
-  std::string out = "x,y,z,qw,qx,qy,qz\n";
-  for (std::size_t r = 0; r < table.rows.size(); ++r) {
+  CsvWriter out(kPoseHeader);
+  for (const CsvRow& row : table.rows) {
     JointVector q(robot.dof());
-    for (int i = 0; i < robot.dof(); ++i) q[i] = table.rows[r][static_cast<std::size_t>(i)];
-    check_limits(robot, q, o.in, table.line_numbers[r]);
+    for (int i = 0; i < robot.dof(); ++i) q[i] = table.number(row, static_cast<std::size_t>(i));
+    check_limits(robot, q, o.in, row.line);
     sim::forward_kinematics(robot, data, q);
     const Eigen::Vector3d p = data.X_WF.translation();
     const Eigen::Quaterniond qu = sim::canonical_quaternion(data.X_WF.linear());
-    out += num(p.x()) + "," + num(p.y()) + "," + num(p.z()) + "," + num(qu.w()) + "," + num(qu.x()) + "," +
-           num(qu.y()) + "," + num(qu.z()) + "\n";
+    out.row({num(p.x()), num(p.y()), num(p.z()), num(qu.w()), num(qu.x()), num(qu.y()), num(qu.z())});
   }
-  write_file_atomic(o.out, out);
+  write_file_atomic(o.out, out.text());
 }
 
 JointVector parse_seed(const KinOptions& o, const sim::RobotModel& robot) {
@@ -161,17 +107,15 @@ JointVector parse_seed(const KinOptions& o, const sim::RobotModel& robot) {
     for (int i = 0; i < robot.dof(); ++i) q[i] = home[static_cast<std::size_t>(i)];
     return q;
   }
-  const auto cells = split(o.seed_joints);
+  const auto cells = split_csv_line(o.seed_joints);
   if (static_cast<int>(cells.size()) != robot.dof())
     throw InputError("", "--seed-joints = " + o.seed_joints,
                      "has " + std::to_string(cells.size()) + " values, expected " + std::to_string(robot.dof()));
   for (int i = 0; i < robot.dof(); ++i) {
-    const std::string& s = cells[static_cast<std::size_t>(i)];
-    double v = 0.0;
-    const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size() || !std::isfinite(v))
+    const auto v = parse_finite_number(cells[static_cast<std::size_t>(i)]);
+    if (!v)
       throw InputError("", "--seed-joints = " + o.seed_joints, "value " + std::to_string(i + 1) + " is not a finite number");
-    q[i] = v;
+    q[i] = *v;
   }
   if (!sim::within_limits(robot, q))
     throw InputError("", "--seed-joints = " + o.seed_joints, "outside the joint limits of " + robot.name);
@@ -181,24 +125,24 @@ JointVector parse_seed(const KinOptions& o, const sim::RobotModel& robot) {
 void run_ik(const KinOptions& o) {
   sim::RobotModel robot = load_robot(o);
   robot.X_FT.setIdentity();  // the poses are flange poses, as `kin fk` writes them
-  const auto table = read_csv(o.in, {"x", "y", "z", "qw", "qx", "qy", "qz"});
+  const CsvTable table = read_numeric_csv(o.in, kPoseHeader);
   const JointVector seed = parse_seed(o, robot);
   sim::IkOptions opt;
   opt.restarts = o.restarts;
   sim::IkSolver ik(robot, opt);
   ik.set_rest(seed);
-  std::string out;
-  for (const auto& h : joint_header(robot)) out += h + ",";
-  out += "status\n";
+  std::vector<std::string> header = joint_header(robot);
+  header.push_back("status");
+  CsvWriter out(header);
   JointVector path_seed = seed;
   int failed = 0;
-  for (std::size_t r = 0; r < table.rows.size(); ++r) {
-    const auto& v = table.rows[r];
+  for (const CsvRow& row : table.rows) {
+    std::vector<double> v(kPoseHeader.size());
+    for (std::size_t c = 0; c < v.size(); ++c) v[c] = table.number(row, c);
     Eigen::Quaterniond qu(v[3], v[4], v[5], v[6]);
     const double norm = qu.norm();
-    if (std::abs(norm - 1.0) > 1e-6)
-      throw InputError(o.in, "line " + std::to_string(table.line_numbers[r]),
-                       "quaternion (qw, qx, qy, qz) has norm " + num(norm) + ", must be 1 (within 1e-6)");
+    if (std::abs(norm - 1.0) > kUnitQuaternionTolerance)
+      table.fail(row, "quaternion (qw, qx, qy, qz) has norm " + num(norm) + ", must be 1 (within 1e-6)");
     qu.normalize();
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
     X.linear() = qu.toRotationMatrix();
@@ -207,10 +151,12 @@ void run_ik(const KinOptions& o) {
     const sim::IkResult res = ik.solve(X, path_seed);
     if (res.ok()) path_seed = res.q;
     else ++failed;
-    for (int i = 0; i < robot.dof(); ++i) out += num(res.q[i]) + ",";
-    out += res.ok() ? "ok\n" : "not_converged\n";
+    std::vector<std::string> cells;
+    for (int i = 0; i < robot.dof(); ++i) cells.push_back(num(res.q[i]));
+    cells.emplace_back(res.ok() ? "ok" : "not_converged");
+    out.row(cells);
   }
-  write_file_atomic(o.out, out);
+  write_file_atomic(o.out, out.text());
   if (failed > 0) std::cerr << "sfrida: kin ik: " << failed << " of " << table.rows.size() << " poses did not converge\n";
 }
 

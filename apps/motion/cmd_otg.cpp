@@ -11,109 +11,46 @@
 #include <iostream>
 #include <map>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "common/commands.hpp"
 #include "sfrida/core/atomic_file.hpp"
+#include "sfrida/core/csv.hpp"
 #include "sfrida/core/error.hpp"
 #include "sfrida/otg/otg.hpp"
 
 namespace sfrida::app {
 namespace {
 
-constexpr const char* kHeader = "id,dofs,p0,v0,a0,pt,vt,vmax,amax,jmax";
+const std::vector<std::string> kHeader{"id", "dofs", "p0", "v0", "a0", "pt", "vt", "vmax", "amax", "jmax"};
+
+// The largest dofs a case may have.
+constexpr long long kMaxDofs = 64;
 
 struct Case {
   std::string id;
   OtgInput input;
 };
 
-std::vector<std::string> split(const std::string& s, char sep) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (const char c : s) {
-    if (c == sep) {
-      out.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  out.push_back(cur);
-  return out;
-}
-
-/// Parses one space-separated vector of exactly n numbers.
-std::vector<double> parse_vector(const std::string& text, std::size_t n, const std::string& file,
-                                 const std::string& where, const char* field) {
-  std::vector<double> out;
-  std::istringstream ss(text);
-  std::string tok;
-  while (ss >> tok) {
-    std::size_t used = 0;
-    double x = 0.0;
-    try {
-      x = std::stod(tok, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != tok.size())
-      throw InputError(file, where, std::string("field ") + field + ": '" + tok + "' is not a number");
-    out.push_back(x);
-  }
-  if (out.size() != n)
-    throw InputError(file, where,
-                     std::string("field ") + field + " has " + std::to_string(out.size()) + " numbers, dofs says " +
-                         std::to_string(n));
-  return out;
-}
-
 std::vector<Case> read_cases(const std::string& file) {
-  const std::string text = read_file(file);
+  const CsvTable table = read_csv(file, kHeader);
   std::vector<Case> cases;
-  std::istringstream in(text);
-  std::string line;
-  int line_no = 0;
-  bool header = false;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    const std::string where = "line " + std::to_string(line_no);
-    if (!header) {
-      if (line != kHeader) throw InputError(file, where, std::string("header must be '") + kHeader + "'");
-      header = true;
-      continue;
-    }
-    if (line.empty()) continue;
-    const auto f = split(line, ',');
-    if (f.size() != 10)
-      throw InputError(file, where, "expected 10 comma-separated fields, found " + std::to_string(f.size()));
-    if (f[0].empty()) throw InputError(file, where, "empty id");
-    std::size_t used = 0;
-    long dofs = 0;
-    try {
-      dofs = std::stol(f[1], &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != f[1].size() || dofs < 1 || dofs > 64)
-      throw InputError(file, where, "dofs = '" + f[1] + "': must be an integer in [1, 64]");
-    const auto n = static_cast<std::size_t>(dofs);
+  for (const CsvRow& row : table.rows) {
+    if (row.cells[0].empty()) table.fail(row, 0, "empty id");
+    const auto n = static_cast<std::size_t>(table.integer(row, 1, 1, kMaxDofs));
     Case c;
-    c.id = f[0];
-    c.input.current_position = parse_vector(f[2], n, file, where, "p0");
-    c.input.current_velocity = parse_vector(f[3], n, file, where, "v0");
-    c.input.current_acceleration = parse_vector(f[4], n, file, where, "a0");
-    c.input.target_position = parse_vector(f[5], n, file, where, "pt");
-    c.input.target_velocity = parse_vector(f[6], n, file, where, "vt");
-    c.input.max_velocity = parse_vector(f[7], n, file, where, "vmax");
-    c.input.max_acceleration = parse_vector(f[8], n, file, where, "amax");
-    c.input.max_jerk = parse_vector(f[9], n, file, where, "jmax");
+    c.id = row.cells[0];
+    c.input.current_position = table.numbers(row, 2, n);
+    c.input.current_velocity = table.numbers(row, 3, n);
+    c.input.current_acceleration = table.numbers(row, 4, n);
+    c.input.target_position = table.numbers(row, 5, n);
+    c.input.target_velocity = table.numbers(row, 6, n);
+    c.input.max_velocity = table.numbers(row, 7, n);
+    c.input.max_acceleration = table.numbers(row, 8, n);
+    c.input.max_jerk = table.numbers(row, 9, n);
     cases.push_back(std::move(c));
   }
-  if (!header) throw InputError(file, "line 1", std::string("missing header '") + kHeader + "'");
   return cases;
 }
 
@@ -144,7 +81,7 @@ void run(const std::string& cases_path, const std::string& out_path) {
   }
   const double cpu_us = thread_cpu_us() - cpu0;
   const double wall_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - wall0).count();
-  std::string out = "id,duration,status\n";
+  CsvWriter out({"id", "duration", "status"});
   std::size_t ok = 0;
   for (std::size_t i = 0; i < cases.size(); ++i) {
     char buf[64];
@@ -154,9 +91,9 @@ void run(const std::string& cases_path, const std::string& out_path) {
     } else {
       std::snprintf(buf, sizeof buf, "nan");
     }
-    out += cases[i].id + "," + buf + "," + std::string(to_word(results[i])) + "\n";
+    out.row({cases[i].id, buf, std::string(to_word(results[i]))});
   }
-  write_file_atomic(out_path, out);
+  write_file_atomic(out_path, out.text());
   const double n = cases.empty() ? 1.0 : static_cast<double>(cases.size());
   std::printf("cases %zu ok %zu\n", cases.size(), ok);
   std::printf("mean_solve_wall_us %.4f\n", wall_us / n);
