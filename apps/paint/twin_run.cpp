@@ -8,6 +8,7 @@
 #include "sfrida/core/atomic_file.hpp"
 #include "sfrida/core/error.hpp"
 #include "sfrida/core/json_io.hpp"
+#include "sfrida/core/range.hpp"
 #include "sfrida/calibration/calibrate_twin.hpp"
 #include "sfrida/motion/painting_routine.hpp"
 #include "sfrida/robot/robot_model.hpp"
@@ -18,10 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-
-void require(bool ok, const std::string& cmd, const std::string& option, const std::string& reason) {
-  if (!ok) throw InputError("sfrida " + cmd, option, reason);
-}
 
 nlohmann::json strokes_json(const sim::TwinStats& s) {
   auto a = nlohmann::json::array();
@@ -42,32 +39,34 @@ nlohmann::json strokes_json(const sim::TwinStats& s) {
 void add_execute_options(CLI::App* cmd, ExecuteCli& cli) {
   cmd->add_option("--robot", cli.robot, "xarm7 or xarm6")->capture_default_str();
   cmd->add_option("--brush", cli.brush, "brush spec file (sfrida.brush v1); default models/brushes/<plan brush>.json");
-  cmd->add_option("--video-fps", cli.video_fps, "video frame rate")->capture_default_str();
-  cmd->add_option("--video-speed", cli.video_speed, "time-lapse factor: sim seconds per video second")
+  cmd->add_option("--video-fps", cli.video_fps, "video frame rate, " + ExecuteLimits::video_fps.help())
+      ->capture_default_str();
+  cmd->add_option("--video-speed", cli.video_speed,
+                  "time-lapse factor: sim seconds per video second, " + ExecuteLimits::video_speed.help())
       ->capture_default_str();
   cmd->add_flag("--no-video", cli.no_video, "do not write video.mp4");
   cmd->add_option("--routine", cli.routine,
                   "joint trajectory: trajectory (the painting routine of sfrida trajectory) or twin (the twin's own)")
       ->capture_default_str();
   cmd->add_option("--resume", cli.resume, "continue the interrupted run whose folder is DIR (its checkpoint/)");
-  cmd->add_option("--checkpoint-every", cli.checkpoint_every, "write checkpoint/ every N strokes (0: never)")
+  cmd->add_option("--checkpoint-every", cli.checkpoint_every,
+                  "write checkpoint/ every N strokes (0: never), " + ExecuteLimits::checkpoint_every.help())
       ->capture_default_str();
   cmd->add_option("--stop-after", cli.stop_after, "stop after N strokes, as if interrupted (for tests)");
   cmd->add_flag("--quiet", cli.quiet, "no progress bar and no summary line");
 }
 
 void check_execute_options(const ExecuteCli& cli, const std::string& command) {
-  require(!cli.out.empty(), command, "--out", "must name an output folder");
-  require(cli.routine == "trajectory" || cli.routine == "twin", command, "--routine = " + cli.routine,
-          "must be trajectory or twin");
-  require(cli.robot == "xarm7" || cli.robot == "xarm6", command, "--robot = " + cli.robot, "must be xarm7 or xarm6");
-  require(std::isfinite(cli.video_fps) && cli.video_fps > 0 && cli.video_fps <= 240, command,
-          "--video-fps = " + format_number(cli.video_fps), "must be in (0, 240]");
-  require(std::isfinite(cli.video_speed) && cli.video_speed > 0 && cli.video_speed <= 1000, command,
-          "--video-speed = " + format_number(cli.video_speed), "must be in (0, 1000]");
-  require(cli.checkpoint_every >= 0 && cli.checkpoint_every <= 100000, command,
-          "--checkpoint-every = " + std::to_string(cli.checkpoint_every), "must be in [0, 100000]");
-  require(cli.stop_after >= 0, command, "--stop-after = " + std::to_string(cli.stop_after), "must be >= 0");
+  const std::string who = "sfrida " + command;
+  if (cli.out.empty()) throw InputError(who, "--out", "must name an output folder");
+  if (cli.routine != "trajectory" && cli.routine != "twin")
+    throw InputError(who, "--routine = " + cli.routine, "must be trajectory or twin");
+  if (cli.robot != "xarm7" && cli.robot != "xarm6")
+    throw InputError(who, "--robot = " + cli.robot, "must be xarm7 or xarm6");
+  require_in_range(cli.video_fps, ExecuteLimits::video_fps, who, "--video-fps");
+  require_in_range(cli.video_speed, ExecuteLimits::video_speed, who, "--video-speed");
+  require_integer_in_range(cli.checkpoint_every, ExecuteLimits::checkpoint_every, who, "--checkpoint-every");
+  if (cli.stop_after < 0) throw InputError(who, "--stop-after = " + std::to_string(cli.stop_after), "must be >= 0");
 }
 
 sim::TwinConfig twin_config_for(const ExecuteCli& cli, const Plan& plan, const std::string& plan_file) {

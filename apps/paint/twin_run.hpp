@@ -13,11 +13,20 @@
 #include <nlohmann/json.hpp>
 
 #include "common/cli_common.hpp"
+#include "sfrida/core/range.hpp"
 #include "sfrida/stroke/plan.hpp"
 #include "sfrida/twin/twin.hpp"
 #include "sfrida/render/video_writer.hpp"
 
 namespace sfrida::app {
+
+/// The ranges of the execution options (checked by check_execute_options,
+/// shown in --help).
+struct ExecuteLimits {
+  static constexpr Range video_fps{0.0, 240.0, true};
+  static constexpr Range video_speed{0.0, 1000.0, true};
+  static constexpr Range checkpoint_every{0, 100000};
+};
 
 /// Option values of the execution (shared by execute and paint).
 struct ExecuteCli {

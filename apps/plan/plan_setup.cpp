@@ -8,6 +8,7 @@
 #include "common/cli_common.hpp"
 #include "sfrida/core/atomic_file.hpp"
 #include "sfrida/core/error.hpp"
+#include "sfrida/core/range.hpp"
 #include "sfrida/objective/image_losses.hpp"
 #include "sfrida/stroke/palette.hpp"
 #include "sfrida/stroke/plan.hpp"
@@ -16,20 +17,6 @@ namespace sfrida::app {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-struct OptionChecker {
-  std::string command;
-  void require(bool ok, const std::string& option, const std::string& value, const std::string& reason) const {
-    if (!ok) throw InputError("sfrida " + command, option + " = " + value, reason);
-  }
-  void integer(long long v, long long lo, long long hi, const std::string& option) const {
-    require(v >= lo && v <= hi, option, std::to_string(v),
-            "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  }
-  void weight(double w, const std::string& option) const {
-    require(std::isfinite(w) && w >= 0.0 && w <= 1e6, option, format_number(w), "must be in [0, 1e6]");
-  }
-};
 
 // Term names keyed in report objects; a repeated name gets a "#2" suffix.
 std::vector<std::string> term_keys(const Objective& objective) {
@@ -54,21 +41,27 @@ nlohmann::json sample_json(const LossSample& s, const std::vector<std::string>& 
 std::shared_ptr<PlanCli> add_plan_options(CLI::App* cmd) {
   auto cli = std::make_shared<PlanCli>();
   cmd->add_option("--target", cli->target, "target image (PNG, JPEG, ...), resized to the planner raster");
-  cmd->add_option("--strokes", cli->strokes, "number of strokes, 1..5000")->capture_default_str();
-  cmd->add_option("--iters", cli->iterations, "optimisation iterations, 0..10000")->capture_default_str();
-  auto* k = cmd->add_option("--palette-size", cli->palette_size, "colours of the k-means palette, 1..64")
+  using L = PlanLimits;
+  cmd->add_option("--strokes", cli->strokes, "number of strokes, " + L::strokes.help())->capture_default_str();
+  cmd->add_option("--iters", cli->iterations, "optimisation iterations, " + L::iterations.help())
+      ->capture_default_str();
+  auto* k = cmd->add_option("--palette-size", cli->palette_size, "colours of the k-means palette, " +
+                                                                     L::palette_size.help())
                 ->capture_default_str();
   auto* pf = cmd->add_option("--palette", cli->palette_file, "fixed palette file (sfrida.palette v1)");
   k->excludes(pf);
   cmd->add_option("--seed", cli->seed, "random seed (same seed, same plan)")->capture_default_str();
-  cmd->add_option("--width", cli->width, "planner raster width in pixels, 16..2048")->capture_default_str();
+  cmd->add_option("--width", cli->width, "planner raster width in pixels, " + L::width_px.help())
+      ->capture_default_str();
   cmd->add_option("--brush-model", cli->brush_model_file,
                   "stroke model (sfrida.brush_model v1, e.g. DIR/brush_model.json of sfrida calibrate); "
                   "default: the built-in model = models/brush_model.json");
-  cmd->add_option("--w-target", cli->w_target, "weight of the target's L2 term, 0..1e6")->capture_default_str();
-  cmd->add_option("--w-structure", cli->w_structure, "weight of the target's multi-scale SSIM term, 0..1e6")
+  cmd->add_option("--w-target", cli->w_target, "weight of the target's L2 term, " + L::objective_weight.help())
       ->capture_default_str();
-  cmd->add_option("--lr-scale", cli->lr_scale, "factor on every learning rate (FRIDA's 0.2), (0, 100]")
+  cmd->add_option("--w-structure", cli->w_structure,
+                  "weight of the target's multi-scale SSIM term, " + L::objective_weight.help())
+      ->capture_default_str();
+  cmd->add_option("--lr-scale", cli->lr_scale, "factor on every learning rate (FRIDA's 0.2), " + L::lr_scale.help())
       ->capture_default_str();
   cmd->add_option("--threads", cli->threads, "renderer threads, 0 = all (results do not depend on it)")
       ->capture_default_str();
@@ -79,19 +72,19 @@ std::shared_ptr<PlanCli> add_plan_options(CLI::App* cmd) {
 PlanSetup prepare_plan(const PlanCli& cli, const std::string& command) {
   const auto t_start = Clock::now();
   // 1. Every option, before reading anything.
-  const OptionChecker check{command};
-  check.integer(cli.strokes, 1, 5000, "--strokes");
-  check.integer(cli.iterations, 0, 10000, "--iters");
-  check.integer(cli.palette_size, 1, kMaxPaletteColors, "--palette-size");
-  check.integer(cli.width, 16, 2048, "--width");
-  check.integer(cli.threads, 0, 256, "--threads");
-  check.weight(cli.w_target, "--w-target");
-  check.weight(cli.w_structure, "--w-structure");
-  check.require(std::isfinite(cli.lr_scale) && cli.lr_scale > 0.0 && cli.lr_scale <= 100.0, "--lr-scale",
-                format_number(cli.lr_scale), "must be in (0, 100]");
+  using L = PlanLimits;
+  const std::string who = "sfrida " + command;
+  require_integer_in_range(cli.strokes, L::strokes, who, "--strokes");
+  require_integer_in_range(cli.iterations, L::iterations, who, "--iters");
+  require_integer_in_range(cli.palette_size, L::palette_size, who, "--palette-size");
+  require_integer_in_range(cli.width, L::width_px, who, "--width");
+  require_integer_in_range(cli.threads, L::threads, who, "--threads");
+  require_in_range(cli.w_target, L::objective_weight, who, "--w-target");
+  require_in_range(cli.w_structure, L::objective_weight, who, "--w-structure");
+  require_in_range(cli.lr_scale, L::lr_scale, who, "--lr-scale");
   const bool guided = has_guidance(*cli.guidance);
   if (cli.target.empty() && !guided)
-    throw InputError("sfrida " + command, "inputs", "give --target IMAGE or at least one guidance input");
+    throw InputError(who, "inputs", "give --target IMAGE or at least one guidance input");
 
   PlanSetup s;
   s.options.strokes = static_cast<int>(cli.strokes);
@@ -118,7 +111,7 @@ PlanSetup prepare_plan(const PlanCli& cli, const std::string& command) {
   }
   add_guidance_terms(*cli.guidance, s.raster, s.objective);
   if (s.objective.empty())
-    throw InputError("sfrida " + command, "--w-target = 0", "every objective weight is 0: nothing to optimise");
+    throw InputError(who, "--w-target = 0", "every objective weight is 0: nothing to optimise");
   s.background = initial_canvas(*cli.guidance, s.raster);
   validate(s.options);
   s.read_seconds = std::chrono::duration<double>(Clock::now() - t_start).count();

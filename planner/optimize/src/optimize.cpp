@@ -45,9 +45,7 @@ constexpr double kInitialCoverage = 2.0;
 // Loss curve spacing: about 50 points whatever the run length.
 int curve_stride(int iterations) { return std::max(1, iterations / 50); }
 
-void check_range(bool ok, const std::string& field, double value, const std::string& range) {
-  if (!ok) throw InputError("plan options", field + " = " + format_number(value), "must be in " + range);
-}
+constexpr const char* kOptionsName = "plan options";
 
 std::vector<Stroke> strokes_of(const std::vector<Slot>& slots) {
   std::vector<Stroke> out;
@@ -72,11 +70,11 @@ class Optimiser {
         progress_(progress), order_rng_(options.seed ^ 0x6a09e667f3bcc909ULL),
         grad_image_(3 * static_cast<std::size_t>(raster_.width_px) * raster_.height_px) {
     if (background.width != raster_.width_px || background.height != raster_.height_px)
-      throw InputError("plan options", "background",
+      throw InputError(kOptionsName, "background",
                        "is " + std::to_string(background.width) + " x " + std::to_string(background.height) +
                            " px, the planner raster is " + std::to_string(raster_.width_px) + " x " +
                            std::to_string(raster_.height_px) + " px");
-    if (objective.empty()) throw InputError("plan options", "objective", "has no terms: give at least one input");
+    if (objective.empty()) throw InputError(kOptionsName, "objective", "has no terms: give at least one input");
   }
 
   PlanResult run(std::vector<Stroke> strokes, int iterations) {
@@ -231,23 +229,21 @@ class Optimiser {
 }  // namespace
 
 void validate(const PlanOptions& o) {
-  check_range(o.strokes >= 1 && o.strokes <= 5000, "strokes", o.strokes, "[1, 5000]");
-  check_range(o.iterations >= 0 && o.iterations <= 10000, "iterations", o.iterations, "[0, 10000]");
-  check_range(o.width_px >= 16 && o.width_px <= 2048, "width_px", o.width_px, "[16, 2048] px");
-  if (o.fixed_palette.empty())
-    check_range(o.palette_size >= 1 && o.palette_size <= kMaxPaletteColors, "palette_size", o.palette_size,
-                "[1, 64]");
-  check_range(o.fixed_palette.size() <= static_cast<std::size_t>(kMaxPaletteColors), "fixed_palette size",
-              static_cast<double>(o.fixed_palette.size()), "[0, 64]");
-  check_range(std::isfinite(o.lr_scale) && o.lr_scale > 0.0 && o.lr_scale <= 100.0, "lr_scale", o.lr_scale,
-              "(0, 100]");
+  using L = PlanLimits;
+  require_integer_in_range(o.strokes, L::strokes, kOptionsName, "strokes");
+  require_integer_in_range(o.iterations, L::iterations, kOptionsName, "iterations");
+  require_integer_in_range(o.width_px, L::width_px, kOptionsName, "width_px", " px");
+  if (o.fixed_palette.empty()) require_integer_in_range(o.palette_size, L::palette_size, kOptionsName, "palette_size");
+  require_integer_in_range(static_cast<long long>(o.fixed_palette.size()), L::fixed_palette_size, kOptionsName,
+                           "fixed_palette size");
+  require_in_range(o.lr_scale, L::lr_scale, kOptionsName, "lr_scale");
   const auto& lr = o.learning_rates;
   for (double r : {lr.position, lr.rotation, lr.color, lr.bend, lr.length, lr.z})
-    check_range(std::isfinite(r) && r >= 0.0 && r <= 1.0, "learning_rates", r, "[0, 1]");
-  check_range(o.canvas.width >= 0.01 && o.canvas.width <= 2.0, "canvas.width", o.canvas.width, "[0.01, 2] m");
-  check_range(o.canvas.height >= 0.01 && o.canvas.height <= 2.0, "canvas.height", o.canvas.height, "[0.01, 2] m");
-  check_range(o.threads >= 0 && o.threads <= 256, "threads", o.threads, "[0, 256]");
-  if (o.brush.empty()) throw InputError("plan options", "brush", "must not be empty");
+    require_in_range(r, L::learning_rate, kOptionsName, "learning_rates");
+  require_in_range(o.canvas.width, L::canvas_side, kOptionsName, "canvas.width", " m");
+  require_in_range(o.canvas.height, L::canvas_side, kOptionsName, "canvas.height", " m");
+  require_integer_in_range(o.threads, L::threads, kOptionsName, "threads");
+  if (o.brush.empty()) throw InputError(kOptionsName, "brush", "must not be empty");
 }
 
 PlanResult optimize_plan(const Objective& objective, const PlanOptions& options, const BrushModel& model,
@@ -256,7 +252,7 @@ PlanResult optimize_plan(const Objective& objective, const PlanOptions& options,
   const auto raster = CanvasRaster::with_width(options.canvas, options.width_px);
   if (options.color_source.width > 0 &&
       (options.color_source.width != raster.width_px || options.color_source.height != raster.height_px))
-    throw InputError("plan options", "color_source", "must have the planner raster's size");
+    throw InputError(kOptionsName, "color_source", "must have the planner raster's size");
   std::mt19937_64 init_rng(options.seed);
   auto strokes = detail::initial_grid(options.strokes, raster, model, options.color_source, kInitialCoverage, init_rng);
   Optimiser opt(objective, options, model, background, options.fixed_palette, progress);
@@ -270,7 +266,7 @@ PlanResult replan_remaining(const Objective& objective, const Plan& plan, std::s
   if (first >= plan.strokes.size())
     throw InputError("plan", "first = " + std::to_string(first),
                      "no strokes left to re-plan (the plan has " + std::to_string(plan.strokes.size()) + ")");
-  check_range(iterations >= 0 && iterations <= 10000, "iterations", iterations, "[0, 10000]");
+  require_integer_in_range(iterations, PlanLimits::iterations, kOptionsName, "iterations");
   PlanOptions o = options;
   o.canvas = plan.canvas;
   o.brush = plan.brush;

@@ -10,7 +10,9 @@
 #include "sfrida/stroke/brush_model.hpp"
 #include "sfrida/core/canvas.hpp"
 #include "sfrida/core/image.hpp"
+#include "sfrida/core/range.hpp"
 #include "sfrida/objective/objective.hpp"
+#include "sfrida/stroke/palette.hpp"
 #include "sfrida/stroke/plan.hpp"
 
 namespace sfrida {
@@ -29,13 +31,28 @@ struct LearningRates {
   bool operator==(const LearningRates&) const = default;
 };
 
+/// The ranges of the planner's options: validate() checks PlanOptions
+/// against them, and the CLI checks and documents its options with them.
+struct PlanLimits {
+  static constexpr Range strokes{1, 5000};
+  static constexpr Range iterations{0, 10000};
+  static constexpr Range palette_size{1, kMaxPaletteColors};
+  static constexpr Range fixed_palette_size{0, kMaxPaletteColors};
+  static constexpr Range width_px{16, 2048};
+  static constexpr Range lr_scale{0.0, 100.0, true};
+  static constexpr Range learning_rate{0.0, 1.0};
+  static constexpr Range canvas_side{0.01, 2.0};  ///< canvas width and height [m]
+  static constexpr Range threads{0, 256};
+  static constexpr Range objective_weight{0.0, 1e6};  ///< weight of a target term of the objective
+};
+
 struct PlanOptions {
-  int strokes{400};             ///< number of strokes, 1..5000
-  int iterations{400};          ///< optimisation iterations, 0..10000
-  int palette_size{12};         ///< K of the k-means palette, 1..64 (ignored with fixed_palette)
+  int strokes{400};             ///< number of strokes, PlanLimits::strokes
+  int iterations{400};          ///< optimisation iterations, PlanLimits::iterations
+  int palette_size{12};         ///< K of the k-means palette, PlanLimits::palette_size (ignored with fixed_palette)
   std::vector<Rgb> fixed_palette{};  ///< when non-empty, colours snap to these
   std::uint64_t seed{0};
-  int width_px{256};            ///< planner raster width, 16..2048
+  int width_px{256};            ///< planner raster width, PlanLimits::width_px
   double lr_scale{0.2};         ///< FRIDA multiplies every learning rate by 0.2
   LearningRates learning_rates{};
   CanvasSize canvas{};
@@ -47,7 +64,7 @@ struct PlanOptions {
   Image color_source{};
 };
 
-/// Throws InputError (file "plan options") when an option is out of range.
+/// Throws InputError (file "plan options") when an option is outside its PlanLimits range.
 void validate(const PlanOptions& options);
 
 /// One point of the loss curve.
