@@ -9,6 +9,7 @@
 #include "sfrida/core/error.hpp"
 #include "sfrida/core/json_io.hpp"
 #include "sfrida/core/range.hpp"
+#include "sfrida/core/report.hpp"
 #include "sfrida/calibration/calibrate_twin.hpp"
 #include "sfrida/motion/painting_routine.hpp"
 #include "sfrida/robot/robot_model.hpp"
@@ -182,11 +183,7 @@ nlohmann::json TwinRun::finish(const nlohmann::json& inputs) {
   const sim::TwinStats& st = twin_.stats();
   const double wall = std::chrono::duration<double>(Clock::now() - start_).count();
   const sim::TwinConfig& cfg = twin_.config();
-  nlohmann::json report = nlohmann::json::object();
-  report["format"] = "sfrida.report";
-  report["version"] = 1;
-  report["command"] = command_;
-  report["sfrida_version"] = SFRIDA_VERSION;
+  nlohmann::json report = report_header(command_);
   report["inputs"] = inputs;
   report["inputs"]["robot"] = cli_.robot;
   report["inputs"]["brush"] = cfg.brush.name;

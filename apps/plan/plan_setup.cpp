@@ -9,6 +9,7 @@
 #include "sfrida/core/atomic_file.hpp"
 #include "sfrida/core/error.hpp"
 #include "sfrida/core/range.hpp"
+#include "sfrida/core/report.hpp"
 #include "sfrida/objective/image_losses.hpp"
 #include "sfrida/stroke/palette.hpp"
 #include "sfrida/stroke/plan.hpp"
@@ -135,11 +136,7 @@ nlohmann::json image_metrics(const Image& a, const Image& target) {
 nlohmann::json plan_report(const PlanCli& cli, const PlanSetup& setup, const PlanResult& result) {
   const PlanOptions& opt = setup.options;
   const auto keys = term_keys(setup.objective);
-  nlohmann::json report = nlohmann::json::object();
-  report["format"] = "sfrida.report";
-  report["version"] = 1;
-  report["command"] = "plan";
-  report["sfrida_version"] = SFRIDA_VERSION;
+  nlohmann::json report = report_header("plan");
   report["seed"] = opt.seed;
   report["inputs"] = {{"target", cli.target},
                       {"palette", cli.palette_file},

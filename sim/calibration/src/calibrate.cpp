@@ -12,6 +12,7 @@
 #include "sfrida/capture/capture_cv.hpp"
 #include "sfrida/core/atomic_file.hpp"
 #include "sfrida/core/error.hpp"
+#include "sfrida/core/report.hpp"
 #include "sfrida/stroke/render.hpp"
 #include "sfrida/calibration/calibrate_strokes.hpp"
 
@@ -154,11 +155,7 @@ CalibrationRun run_calibration(CanvasPainter& painter, const Plan& plan, const B
 }
 
 nlohmann::json calibration_report(const CalibrationRun& run) {
-  nlohmann::json j;
-  j["format"] = "sfrida.report";
-  j["version"] = 1;
-  j["kind"] = "calibrate";
-  j["sfrida_version"] = SFRIDA_VERSION;
+  nlohmann::json j = report_header("calibrate", "kind");
   j["painter"] = run.painter;
   j["brush"] = run.plan.brush;
   j["strokes"] = run.plan.strokes.size();
