@@ -147,7 +147,7 @@ void run_sweep_command(const SweepCli& c) {
     if (started) std::fprintf(stderr, "%s: started\n", r.job.name.c_str());
     else if (r.status == JobStatus::failed)
       std::fprintf(stderr, "%s: failed (exit %d): %s\n", r.job.name.c_str(), r.exit_code, r.error.c_str());
-    else std::fprintf(stderr, "%s: %s (%.1f s)\n", r.job.name.c_str(), to_word(r.status), r.seconds);
+    else std::fprintf(stderr, "%s: %s (%.1f s)\n", r.job.name.c_str(), std::string(to_word(r.status)).c_str(), r.seconds);
   });
   int failed = 0;
   for (const auto& r : results) failed += r.status == JobStatus::failed ? 1 : 0;

@@ -98,7 +98,7 @@ Image plot_sweep(const std::vector<SweepJobResult>& results) {
 
 }  // namespace
 
-const char* to_word(JobStatus s) {
+std::string_view to_word(JobStatus s) {
   switch (s) {
     case JobStatus::done: return "done";
     case JobStatus::skipped: return "skipped";
@@ -247,7 +247,7 @@ std::vector<SweepJobResult> run_sweep(const SweepGrid& grid, const std::filesyst
   for (const auto& r : results)
     table.push_back({{"job", r.job.name},
                      {"values", r.job.values},
-                     {"status", to_word(r.status)},
+                     {"status", std::string(to_word(r.status))},
                      {"exit_code", r.exit_code},
                      {"seconds", r.seconds},
                      {"summary", r.summary},

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -46,7 +47,7 @@ std::vector<SweepJob> expand_sweep(const SweepGrid& grid);
 
 enum class JobStatus { done, skipped, failed };
 /// "done", "skipped" (finished in an earlier run), "failed".
-const char* to_word(JobStatus status);
+std::string_view to_word(JobStatus status);
 
 struct SweepJobResult {
   SweepJob job;

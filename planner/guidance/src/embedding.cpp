@@ -2,32 +2,40 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace sfrida {
 namespace {
+
+// Below this squared norm a vector counts as zero.
 constexpr double kTiny = 1e-12;
+
+// a.b, a.a and b.b: the sums of every cosine here.
+struct Products {
+  double ab{}, aa{}, bb{};
+};
+
+Products products(std::span<const double> a, std::span<const double> b, const char* who) {
+  if (a.size() != b.size()) throw std::invalid_argument(std::string(who) + ": size mismatch");
+  Products p;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    p.ab += a[i] * b[i];
+    p.aa += a[i] * a[i];
+    p.bb += b[i] * b[i];
+  }
+  return p;
 }
 
+}  // namespace
+
 double cosine_similarity(std::span<const double> a, std::span<const double> b) {
-  if (a.size() != b.size()) throw std::invalid_argument("cosine_similarity: size mismatch");
-  double ab = 0.0, aa = 0.0, bb = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    ab += a[i] * b[i];
-    aa += a[i] * a[i];
-    bb += b[i] * b[i];
-  }
+  const auto [ab, aa, bb] = products(a, b, "cosine_similarity");
   if (aa < kTiny || bb < kTiny) return 0.0;
   return ab / std::sqrt(aa * bb);
 }
 
 double cosine_loss(std::span<const double> a, std::span<const double> target, std::vector<double>* grad_a) {
-  if (a.size() != target.size()) throw std::invalid_argument("cosine_loss: size mismatch");
-  double ab = 0.0, aa = 0.0, bb = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    ab += a[i] * target[i];
-    aa += a[i] * a[i];
-    bb += target[i] * target[i];
-  }
+  const auto [ab, aa, bb] = products(a, target, "cosine_loss");
   if (grad_a) grad_a->assign(a.size(), 0.0);
   if (aa < kTiny || bb < kTiny) return 1.0;
   const double na = std::sqrt(aa), nb = std::sqrt(bb);
@@ -37,6 +45,14 @@ double cosine_loss(std::span<const double> a, std::span<const double> target, st
     for (std::size_t i = 0; i < a.size(); ++i) (*grad_a)[i] = -(target[i] / (na * nb) - c * a[i] / aa);
   }
   return 1.0 - c;
+}
+
+EmbeddingLossGrad cosine_loss_grad(std::span<const double> target, double& loss) {
+  return [target, &loss](const std::vector<double>& value) {
+    std::vector<double> g;
+    loss += cosine_loss(value, target, &g);
+    return g;
+  };
 }
 
 }  // namespace sfrida

@@ -21,14 +21,7 @@ double region_weight(Region r, int v, int h) {
 double emotion_loss(const ImageEmotionModel& model, const EmotionVector& target, const Image& painting, double scale,
                     std::span<double> grad_image) {
   double loss = 0.0;
-  model.predict_backward(
-      painting,
-      [&](const std::vector<double>& e) {
-        std::vector<double> g;
-        loss = cosine_loss(e, target, &g);
-        return g;
-      },
-      scale, grad_image);
+  model.predict_backward(painting, cosine_loss_grad(target, loss), scale, grad_image);
   return loss;
 }
 
@@ -39,14 +32,7 @@ SoundTerm::SoundTerm(std::vector<double> audio_embedding, std::shared_ptr<const 
 
 double SoundTerm::image_loss(const Image& painting, double scale, std::span<double> grad_image) const {
   double loss = 0.0;
-  encoder_->encode_backward(
-      painting,
-      [&](const std::vector<double>& f) {
-        std::vector<double> g;
-        loss = cosine_loss(f, target_, &g);
-        return g;
-      },
-      scale, grad_image);
+  encoder_->encode_backward(painting, cosine_loss_grad(target_, loss), scale, grad_image);
   return loss;
 }
 
@@ -112,15 +98,7 @@ double text_and_tone_loss(const TextMeaning& meaning, const EmotionVector* tone,
   if (colour_model && !targets.empty()) {
     std::array<double, kDescriptorCount> ddesc{};
     const ImageDescriptors desc = compute_descriptors(lab);
-    for (const EmotionVector* t : targets)
-      ColourEmotionModel::descriptor_backward(
-          desc,
-          [&](const std::vector<double>& e) {
-            std::vector<double> g;
-            loss += cosine_loss(e, *t, &g);
-            return g;
-          },
-          ddesc);
+    for (const EmotionVector* t : targets) ColourEmotionModel::descriptor_backward(desc, cosine_loss_grad(*t, loss), ddesc);
     const auto eL = detail::scratch(6, n, false), ea = detail::scratch(7, n, false), eb = detail::scratch(8, n, false);
     detail::descriptors_lab_gradient(lab, ddesc, eL, ea, eb);
     for (std::size_t i = 0; i < n; ++i) {

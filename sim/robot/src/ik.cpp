@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <random>
 
 #include <Eigen/Cholesky>
@@ -10,7 +11,6 @@
 namespace sfrida::sim {
 namespace {
 
-constexpr double kPi = 3.141592653589793;
 using SquareMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxDof, kMaxDof>;
 using TaskMatrix = Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::ColMajor, 6, kMaxDof>;
 using Vector6 = Eigen::Matrix<double, 6, 1>;
@@ -50,7 +50,7 @@ IkSolver::IkSolver(const RobotModel& robot, IkOptions options)
       J_(6, robot.dof()) {
   for (int i = 0; i < robot.dof(); ++i) {
     // Middle of the range; joints that turn all the way round rest at 0.
-    rest_[i] = (upper_[i] - lower_[i] >= 2.0 * kPi) ? std::clamp(0.0, lower_[i], upper_[i])
+    rest_[i] = (upper_[i] - lower_[i] >= 2.0 * std::numbers::pi) ? std::clamp(0.0, lower_[i], upper_[i])
                                                     : 0.5 * (lower_[i] + upper_[i]);
   }
 }
@@ -214,7 +214,7 @@ IkResult IkSolver::run(const Target& t, const JointVector& seed) {
         seeded = true;
       }
       for (int i = 0; i < n; ++i) {
-        const double lo = std::max(lower_[i], -kPi), hi = std::min(upper_[i], kPi);
+        const double lo = std::max(lower_[i], -std::numbers::pi), hi = std::min(upper_[i], std::numbers::pi);
         q[i] = lo + (hi - lo) * uniform01(rng);
       }
     }

@@ -1,6 +1,7 @@
 #include "sfrida/robot/scene_layout.hpp"
 
 #include <cmath>
+#include <numbers>
 
 #include "sfrida/core/atomic_file.hpp"
 #include "sfrida/core/error.hpp"
@@ -10,7 +11,6 @@ namespace sfrida::sim {
 namespace {
 constexpr const char* kFormat = "sfrida.scene";
 constexpr int kVersion = 1;
-constexpr double kPi = 3.141592653589793;
 
 Eigen::Vector3d vec3(JsonObjectReader& r, std::string_view key, double lo, double hi) {
   const auto v = r.numbers(key, 3, lo, hi);
@@ -84,7 +84,7 @@ SceneLayout scene_layout_from_json(const nlohmann::json& j, const std::string& f
     s.canvas.size.width = c.number("width", 0.01, 2.0, "m");
     s.canvas.size.height = c.number("height", 0.01, 2.0, "m");
     s.canvas.origin_W = vec3(c, "origin", -5.0, 5.0);
-    s.canvas.rpy = vec3(c, "rpy", -2.0 * kPi, 2.0 * kPi);
+    s.canvas.rpy = vec3(c, "rpy", -2.0 * std::numbers::pi, 2.0 * std::numbers::pi);
     c.finish();
   }
   {
@@ -137,7 +137,7 @@ SceneLayout scene_layout_from_json(const nlohmann::json& j, const std::string& f
       if (!q.is_array() || q.empty()) throw InputError(file, where, "must be a non-empty array of joint positions [rad]");
       std::vector<double> v;
       for (const auto& x : q) {
-        if (!x.is_number() || !std::isfinite(x.get<double>()) || std::abs(x.get<double>()) > 2.0 * kPi)
+        if (!x.is_number() || !std::isfinite(x.get<double>()) || std::abs(x.get<double>()) > 2.0 * std::numbers::pi)
           throw InputError(file, where + " = " + q.dump(), "must be numbers in [-2 pi, 2 pi] rad");
         v.push_back(x.get<double>());
       }

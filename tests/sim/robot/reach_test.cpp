@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <numbers>
 
 #include "sfrida/core/error.hpp"
 #include "sfrida/robot/reachability.hpp"
@@ -36,9 +37,9 @@ Plan covering_plan() {
     p.strokes.push_back(s);
   };
   add(0.0, 0.0, 0.0, 0.1, 0.0, 0.99);
-  add(w, 0.0, M_PI / 2, 0.1, 0.0, 0.99);
-  add(w, h, M_PI, 0.1, 0.0, 0.99);
-  add(0.0, h, -M_PI / 2, 0.1, 0.0, 0.99);
+  add(w, 0.0, std::numbers::pi / 2, 0.1, 0.0, 0.99);
+  add(w, h, std::numbers::pi, 0.1, 0.0, 0.99);
+  add(0.0, h, -std::numbers::pi / 2, 0.1, 0.0, 0.99);
   for (int i = 0; i <= 4; ++i)
     for (int j = 0; j <= 4; ++j) add(w * i / 4.0, h * j / 4.0, 0.7 * (i + j), 0.03, 0.01, 0.5);
   return p;

@@ -3,6 +3,7 @@
 // benchmark, so speed is measured on the distribution that is tested.
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <random>
 
 #include "sfrida/robot/robot_model.hpp"
@@ -16,7 +17,7 @@ inline JointVector random_q(const RobotModel& r, std::mt19937_64& rng) {
   JointVector q(r.dof());
   for (int i = 0; i < r.dof(); ++i) {
     const auto& j = r.joints[static_cast<std::size_t>(i)];
-    const double lo = std::max(j.lower, -M_PI), hi = std::min(j.upper, M_PI);
+    const double lo = std::max(j.lower, -std::numbers::pi), hi = std::min(j.upper, std::numbers::pi);
     q[i] = lo + (hi - lo) * u(rng);
   }
   return q;

@@ -15,4 +15,8 @@ double cosine_similarity(std::span<const double> a, std::span<const double> b);
 /// 1 - cos(a, target); when `grad_a` is given it receives d(loss)/d(a).
 double cosine_loss(std::span<const double> a, std::span<const double> target, std::vector<double>* grad_a = nullptr);
 
+/// The EmbeddingLossGrad of the cosine loss against `target` (which must
+/// outlive it): adds 1 - cos(value, target) into `loss` and returns its gradient.
+EmbeddingLossGrad cosine_loss_grad(std::span<const double> target, double& loss);
+
 }  // namespace sfrida

@@ -5,6 +5,7 @@
 /// (the robot base frame, z up) unless its name says otherwise.
 #include <filesystem>
 #include <map>
+#include <numbers>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -23,7 +24,7 @@ namespace sfrida::sim {
 struct CanvasPose {
   CanvasSize size{};                                ///< [m]
   Eigen::Vector3d origin_W{0.3, 0.127, 0.005};      ///< C's origin in W [m]
-  Eigen::Vector3d rpy{0.0, 0.0, -1.5707963267948966};  ///< C's orientation in W: roll, pitch, yaw (URDF convention) [rad]
+  Eigen::Vector3d rpy{0.0, 0.0, -std::numbers::pi / 2};  ///< C's orientation in W: roll, pitch, yaw (URDF convention) [rad]
   bool operator==(const CanvasPose&) const = default;
 
   /// Pose of C in W.
