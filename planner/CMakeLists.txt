@@ -1,11 +1,11 @@
 # The planner: strokes, the differentiable stroke model, objectives, guidance
-# and the optimiser. Never MuJoCo, never GL. One folder (and target) per stage;
+# and the optimizer. Never MuJoCo, never GL. One folder (and target) per stage;
 # docs/architecture.md#targets gives the graph.
-add_subdirectory(core)       # sfrida_core: errors, files, images, colour, the canvas
+add_subdirectory(core)       # sfrida_core: errors, files, images, color, the canvas
 add_subdirectory(stroke)     # sfrida_stroke: strokes, the stroke model and its renderer, plans, palettes
 add_subdirectory(objective)  # sfrida_objective: the objective interface and image losses
 add_subdirectory(guidance)   # sfrida_guidance: sound, speech, emotion, text, sketch and style terms
-add_subdirectory(optimize)   # sfrida_optimize: the stroke optimiser
+add_subdirectory(optimize)   # sfrida_optimize: the stroke optimizer
 
 # Everything the planner has, for programs that want all of it.
 add_library(sfrida_planner INTERFACE)

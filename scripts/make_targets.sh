@@ -30,7 +30,7 @@ render sunset \
   "if(lt(Y,$hz),if(lt($sun,0.075*W),215,255*(0.12+0.45*pow($sky_t,2))+70*$glow),if($refl,150,40+35*(Y-$hz)/(H-$hz)))" \
   "if(lt(Y,$hz),if(lt($sun,0.075*W),110,255*(0.42-0.30*$sky_t)+20*$glow),if($refl,70,95+25*(Y-$hz)/(H-$hz)))"
 
-# A few coloured shapes on a warm white ground: a red disc, a blue square,
+# A few colored shapes on a warm white ground: a red disc, a blue square,
 # a yellow triangle and a green bar.
 disc="lt(hypot(X-0.28*W,Y-0.35*H),0.15*W)"
 square="between(X,0.55*W,0.85*W)*between(Y,0.12*H,0.50*H)"

@@ -72,8 +72,8 @@ nlohmann::json encode_audio(const std::string& path, bool speech, const EncodeCl
 nlohmann::json encode_image(const std::string& path) {
   const Image image = read_image(path);
   const ImageDescriptors d = compute_descriptors(image);
-  const EmotionVector e = ColourEmotionModel::from_descriptors(d);
-  const Pad pad = ColourEmotionModel::pad_from_descriptors(d);
+  const EmotionVector e = ColorEmotionModel::from_descriptors(d);
+  const Pad pad = ColorEmotionModel::pad_from_descriptors(d);
   nlohmann::json desc = nlohmann::json::object();
   for (int k = 0; k < kDescriptorCount; ++k) desc[std::string(descriptor_name(static_cast<Descriptor>(k)))] = d.values[k];
   return {{"format", "sfrida.encoding"},

@@ -239,7 +239,7 @@ void add_execute_command(CLI::App& app) {
   add_execute_options(paint, *ecli);
   paint->add_option("--batches", bcli->batches, "execute in B batches, re-planning the rest after each, 1..100")
       ->capture_default_str();
-  paint->add_option("--replan-iters", bcli->replan_iterations, "optimisation iterations of each re-plan")
+  paint->add_option("--replan-iters", bcli->replan_iterations, "optimization iterations of each re-plan")
       ->capture_default_str();
   paint->callback([pcli, ecli, bcli] { run_paint(*pcli, *ecli, *bcli); });
 }

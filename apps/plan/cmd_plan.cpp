@@ -1,4 +1,4 @@
-// `sfrida plan`: plans a painting (FRIDA's optimiser) from a target image
+// `sfrida plan`: plans a painting (FRIDA's optimizer) from a target image
 // and/or guidance inputs; writes DIR/plan.json, DIR/planned.png, DIR/report.json.
 #include <chrono>
 #include <cmath>
@@ -44,7 +44,7 @@ void run_plan(const PlanCli& cli, const std::string& out_dir, bool quiet) {
   write_json_atomic(out / "report.json", report);
   if (!quiet)
     std::cout << "plan: " << result.plan.strokes.size() << " strokes, " << result.plan.palette.size()
-              << " colours, loss " << format_number(result.curve.front().total) << " -> "
+              << " colors, loss " << format_number(result.curve.front().total) << " -> "
               << format_number(result.curve.back().total) << "; wrote " << (out / "plan.json").string() << ", "
               << (out / "planned.png").string() << ", " << (out / "report.json").string() << "\n";
 }
@@ -59,7 +59,7 @@ struct PlanCommandCli {
 void add_plan_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "plan",
-      "Plan a painting: optimise brush strokes (FRIDA's planner: RMSprop through the differentiable\n"
+      "Plan a painting: optimize brush strokes (FRIDA's planner: RMSprop through the differentiable\n"
       "stroke model, shuffled grid start, k-means palette snapped by CIEDE2000) so the painting\n"
       "matches a target image and/or guidance inputs. Writes DIR/plan.json, DIR/planned.png and\n"
       "DIR/report.json. Example: sfrida plan --target assets/targets/sunset.png --out runs/sunset");

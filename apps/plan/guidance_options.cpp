@@ -35,9 +35,9 @@ std::shared_ptr<GuidanceCli> add_guidance_options(CLI::App* cmd) {
       ->group(g);
   cmd->add_option("--emotion-weights", cli->emotion_weights, "nine weights w1,...,w9 >= 0 in the order of --emotion")
       ->group(g);
-  cmd->add_option("--text", cli->text, "a prompt read with the built-in lexicon (colours, objects, moods)")->group(g);
+  cmd->add_option("--text", cli->text, "a prompt read with the built-in lexicon (colors, objects, moods)")->group(g);
   cmd->add_option("--sketch", cli->sketch, "line drawing whose soft edge map the painting should match")->group(g);
-  cmd->add_option("--style", cli->style, "style image: filter-bank Gram matrices and colour statistics")->group(g);
+  cmd->add_option("--style", cli->style, "style image: filter-bank Gram matrices and color statistics")->group(g);
   cmd->add_option("--init", cli->init, "start from this image (or photographed canvas) instead of a white canvas")
       ->group(g);
   cmd->add_option("--transcriber", cli->transcriber,
@@ -97,7 +97,7 @@ void add_guidance_terms(const GuidanceCli& cli, const CanvasRaster& raster, Obje
   if (!cli.emotion.empty()) emotion = parse_emotion_name(cli.emotion);
   if (!cli.emotion_weights.empty()) emotion = parse_emotion_weights(cli.emotion_weights);
 
-  const auto emotion_model = std::make_shared<ColourEmotionModel>();
+  const auto emotion_model = std::make_shared<ColorEmotionModel>();
   if (!cli.audio.empty()) {
     const auto clip = read_audio(cli.audio);
     objective.add(std::make_shared<SoundTerm>(CrossModalAudioEncoder().encode(clip),
@@ -122,8 +122,8 @@ void add_guidance_terms(const GuidanceCli& cli, const CanvasRaster& raster, Obje
                   cli.emotion.empty() ? cli.emotion_weights : cli.emotion);
   if (!cli.text.empty()) {
     TextMeaning meaning = interpret_text(cli.text);
-    if (meaning.colours.empty() && !meaning.has_emotion)
-      throw InputError("--text", "", "\"" + cli.text + "\" has no colour, object or mood word the lexicon knows");
+    if (meaning.colors.empty() && !meaning.has_emotion)
+      throw InputError("--text", "", "\"" + cli.text + "\" has no color, object or mood word the lexicon knows");
     objective.add(std::make_shared<TextTerm>(std::move(meaning), emotion_model), cli.w_text, cli.text);
   }
   if (!cli.sketch.empty())

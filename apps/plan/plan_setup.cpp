@@ -44,9 +44,9 @@ std::shared_ptr<PlanCli> add_plan_options(CLI::App* cmd) {
   cmd->add_option("--target", cli->target, "target image (PNG, JPEG, ...), resized to the planner raster");
   using L = PlanLimits;
   cmd->add_option("--strokes", cli->strokes, "number of strokes, " + L::strokes.help())->capture_default_str();
-  cmd->add_option("--iters", cli->iterations, "optimisation iterations, " + L::iterations.help())
+  cmd->add_option("--iters", cli->iterations, "optimization iterations, " + L::iterations.help())
       ->capture_default_str();
-  auto* k = cmd->add_option("--palette-size", cli->palette_size, "colours of the k-means palette, " +
+  auto* k = cmd->add_option("--palette-size", cli->palette_size, "colors of the k-means palette, " +
                                                                      L::palette_size.help())
                 ->capture_default_str();
   auto* pf = cmd->add_option("--palette", cli->palette_file, "fixed palette file (sfrida.palette v1)");
@@ -112,7 +112,7 @@ PlanSetup prepare_plan(const PlanCli& cli, const std::string& command) {
   }
   add_guidance_terms(*cli.guidance, s.raster, s.objective);
   if (s.objective.empty())
-    throw InputError(who, "--w-target = 0", "every objective weight is 0: nothing to optimise");
+    throw InputError(who, "--w-target = 0", "every objective weight is 0: nothing to optimize");
   s.background = initial_canvas(*cli.guidance, s.raster);
   validate(s.options);
   s.read_seconds = std::chrono::duration<double>(Clock::now() - t_start).count();

@@ -1,7 +1,7 @@
 #pragma once
 /// The planner as `sfrida plan` and `sfrida paint` share it: the plan options,
 /// the objective built from them (target terms + guidance terms), the
-/// optimisation with its progress bar, and plan.json / planned.png / report.json.
+/// optimization with its progress bar, and plan.json / planned.png / report.json.
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -31,7 +31,7 @@ struct PlanCli {
 /// Adds the planner options (and the guidance options) to `cmd`.
 std::shared_ptr<PlanCli> add_plan_options(CLI::App* cmd);
 
-/// Everything the optimiser needs, read and checked.
+/// Everything the optimizer needs, read and checked.
 struct PlanSetup {
   PlanOptions options;
   BrushModel model;
@@ -46,7 +46,7 @@ struct PlanSetup {
 /// writes nothing. `command` names the subcommand in messages.
 PlanSetup prepare_plan(const PlanCli& cli, const std::string& command);
 
-/// Runs the optimiser with a progress bar (unless quiet).
+/// Runs the optimizer with a progress bar (unless quiet).
 PlanResult run_planner(const PlanSetup& setup, bool quiet);
 
 /// The planner's part of report.json: inputs, options, objective, loss

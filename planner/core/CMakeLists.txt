@@ -1,5 +1,5 @@
 # What every stage shares: the error types, JSON and atomic file writing,
-# images, colour spaces and colour difference, the canvas frame.
+# images, color spaces and color difference, the canvas frame.
 sfrida_add_library(core
   SOURCES src/error.cpp src/json_io.cpp src/atomic_file.cpp src/csv.cpp src/range.cpp src/report.cpp src/image.cpp
           src/color.cpp src/color_difference.cpp src/canvas.cpp

@@ -1,4 +1,4 @@
-# The stroke optimiser: initialisation, RMSprop, colour snapping to the palette.
+# The stroke optimizer: initialisation, RMSprop, color snapping to the palette.
 sfrida_add_library(optimize
   SOURCES src/optimize.cpp src/rmsprop.cpp src/stroke_init.cpp
   PUBLIC sfrida::objective)

@@ -108,8 +108,8 @@ TEST(TrajectoryCli, WritesTheRoutineAndPrintsItsCounts) {
                              (dir / "traj.json").string(), "--rate", "50"});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("strokes 5\n"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("dips 3\n"), std::string::npos) << r.out;       // k = 0, 3 (colour change), 4
-  EXPECT_NE(r.out.find("cleanings 1\n"), std::string::npos) << r.out;  // the colour change
+  EXPECT_NE(r.out.find("dips 3\n"), std::string::npos) << r.out;       // k = 0, 3 (color change), 4
+  EXPECT_NE(r.out.find("cleanings 1\n"), std::string::npos) << r.out;  // the color change
   const TrajectoryFile f = read_trajectory(dir / "traj.json");
   EXPECT_EQ(f.strokes, 5);
   EXPECT_EQ(f.rate, 50.0);

@@ -29,7 +29,7 @@ void BM_AudioFeatures(benchmark::State& state) {
 }
 BENCHMARK(BM_AudioFeatures)->Unit(benchmark::kMillisecond);
 
-// A plan's state mid-optimisation: random strokes on the default 256-px
+// A plan's state mid-optimization: random strokes on the default 256-px
 // raster; the argument is the stroke count (100, and sfrida plan's default 400).
 struct IterationSetup {
   CanvasRaster raster = CanvasRaster::with_width(CanvasSize{}, 256);
@@ -62,7 +62,7 @@ void add_image_terms(Objective& o, const IterationSetup& s) {
 }
 
 void add_guidance_terms(Objective& o, const IterationSetup& s) {
-  const auto emotion = std::make_shared<ColourEmotionModel>();
+  const auto emotion = std::make_shared<ColorEmotionModel>();
   const auto f_a = CrossModalAudioEncoder().encode(read_audio(asset("sounds/thunder.wav")));
   o.add(std::make_shared<SoundTerm>(f_a, std::make_shared<CrossModalImageEncoder>()), 1.0);
   EmotionVector tone{};
@@ -83,7 +83,7 @@ void run_iterations(benchmark::State& state, const Objective& objective, const I
   std::vector<Stroke> strokes = s.strokes;
   int k = 0;
   for (auto _ : state) {
-    // A new painting every iteration, as in the optimiser (no cache hits
+    // A new painting every iteration, as in the optimizer (no cache hits
     // across iterations).
     strokes[0].color.r = 0.3 + 0.001 * (++k % 100);
     const Image& painted = renderer.forward(strokes, s.background);

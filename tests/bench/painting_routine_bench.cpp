@@ -25,7 +25,7 @@ sfrida::Plan random_plan(int n) {
     s.z = u(0.2, 0.9);
     s.x = u(0.07, plan.canvas.width - 0.07);
     s.y = u(0.07, plan.canvas.height - 0.07);
-    s.palette_index = (k * 4) / n;  // sorted by colour, as FRIDA orders them
+    s.palette_index = (k * 4) / n;  // sorted by color, as FRIDA orders them
     s.color = plan.palette[*s.palette_index];
     plan.strokes.push_back(s);
   }

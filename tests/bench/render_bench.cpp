@@ -13,7 +13,7 @@
 namespace sfrida {
 namespace {
 
-/// Strokes as the optimiser sees them: anywhere on the canvas, 0.5-5 cm long,
+/// Strokes as the optimizer sees them: anywhere on the canvas, 0.5-5 cm long,
 /// any direction, bend and press depth within the valid ranges.
 std::vector<Stroke> realistic_strokes(int n, std::uint64_t seed) {
   std::mt19937_64 rng(seed);

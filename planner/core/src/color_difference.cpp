@@ -14,7 +14,7 @@ double pow7(double x) {
   return x2 * x2 * x2 * x;
 }
 
-// Hue angle in degrees, [0, 360); 0 for a neutral colour (Sharma et al. eq. 4).
+// Hue angle in degrees, [0, 360); 0 for a neutral color (Sharma et al. eq. 4).
 double hue_deg(double b, double a_prime) {
   if (b == 0.0 && a_prime == 0.0) return 0.0;
   double h = std::atan2(b, a_prime) / kDeg;
@@ -34,7 +34,7 @@ double ciede2000(const Lab& p, const Lab& q, const Ciede2000Weights& w) {
   const double h1 = hue_deg(p.b, a1), h2 = hue_deg(q.b, a2);
 
   // Step 2: differences. The hue difference takes the short way round and is
-  // zero when either colour is neutral (eq. 10).
+  // zero when either color is neutral (eq. 10).
   const double dL = q.L - p.L;
   const double dC = cp2 - cp1;
   const double cc = cp1 * cp2;

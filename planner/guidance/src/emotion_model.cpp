@@ -171,23 +171,23 @@ int top_emotion(const EmotionVector& e) {
   return static_cast<int>(std::max_element(e.begin(), e.end()) - e.begin());
 }
 
-Pad ColourEmotionModel::pad_from_descriptors(const ImageDescriptors& d) {
+Pad ColorEmotionModel::pad_from_descriptors(const ImageDescriptors& d) {
   const auto p = pad_head<double>(d.values);
   return {p[0], p[1], p[2]};
 }
 
-EmotionVector ColourEmotionModel::from_descriptors(const ImageDescriptors& d) {
+EmotionVector ColorEmotionModel::from_descriptors(const ImageDescriptors& d) {
   const auto pad = pad_head<double>(d.values);
   std::array<double, 5> hue{};
   for (int h = 0; h < 5; ++h) hue[h] = d.values[static_cast<int>(Descriptor::hue_red) + h];
   return emotion_head<double>(pad, hue);
 }
 
-EmotionVector ColourEmotionModel::predict(const Image& image) const {
+EmotionVector ColorEmotionModel::predict(const Image& image) const {
   return from_descriptors(compute_descriptors(image));
 }
 
-EmotionVector ColourEmotionModel::descriptor_backward(const ImageDescriptors& desc, const EmbeddingLossGrad& loss_grad,
+EmotionVector ColorEmotionModel::descriptor_backward(const ImageDescriptors& desc, const EmbeddingLossGrad& loss_grad,
                                                       std::array<double, kDescriptorCount>& ddesc) {
   const auto vars = detail::seed<kDescriptorCount>(desc.values);
   const auto pad = pad_head(vars);
@@ -204,7 +204,7 @@ EmotionVector ColourEmotionModel::descriptor_backward(const ImageDescriptors& de
   return e;
 }
 
-EmotionVector ColourEmotionModel::predict_backward(const Image& image, const EmbeddingLossGrad& loss_grad, double scale,
+EmotionVector ColorEmotionModel::predict_backward(const Image& image, const EmbeddingLossGrad& loss_grad, double scale,
                                                    std::span<double> grad_image) const {
   // The descriptors of the shared analysis frame (docs/guidance.md, "Speed").
   const auto frame = detail::analysis_frame(image);

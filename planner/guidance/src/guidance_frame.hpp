@@ -1,7 +1,7 @@
 #pragma once
 // Private: the work the guidance terms share within one objective
 // evaluation. Every image-side guidance term (shared-space descriptors,
-// E_img, colour goals, sketch edges, style statistics) reads the painting on
+// E_img, color goals, sketch edges, style statistics) reads the painting on
 // an *analysis frame*: an area-averaged copy 128..255 px wide (integer box
 // factor max(1, width / 128); like CLIP's fixed input size). The frame is
 // built once per painting (keyed by the painting's bytes) with table-driven
@@ -31,7 +31,7 @@ struct CubicTable {
   std::array<std::array<double, 4>, N> c{};
 
   template <class F>
-  CubicTable(double lo_, double hi, F f) : lo(lo_), inv_step(N / (hi - lo_)) {
+  CubicTable(double low, double hi, F f) : lo(low), inv_step(N / (hi - low)) {
     const double step = (hi - lo) / N;
     double y0 = 0.0, d0 = 0.0;
     f(lo, y0, d0);

@@ -9,7 +9,7 @@
 namespace sfrida {
 namespace {
 
-constexpr double kColourSigma = 20.0;   // CIELAB units: "near" a goal colour
+constexpr double kColorSigma = 20.0;   // CIELAB units: "near" a goal color
 constexpr double kRegionSoftness = 0.08; // of the height: soft top/bottom split
 
 double region_weight(Region r, int v, int h) {
@@ -45,18 +45,18 @@ double EmotionTerm::image_loss(const Image& painting, double scale, std::span<do
 
 namespace {
 
-// The colour-goal loss on the frame's Lab maps; adds its gradient into dL, da, db.
-double colour_goals_on(const std::vector<ColourGoal>& goals, const LabImage& lab, std::span<double> dL,
+// The color-goal loss on the frame's Lab maps; adds its gradient into dL, da, db.
+double color_goals_on(const std::vector<ColorGoal>& goals, const LabImage& lab, std::span<double> dL,
                        std::span<double> da, std::span<double> db) {
   if (goals.empty()) return 0.0;
   const int w = lab.width, h = lab.height;
   const double per_goal = 1.0 / static_cast<double>(goals.size());
   double loss = 0.0;
-  const double inv_2s2 = 1.0 / (2.0 * kColourSigma * kColourSigma);
+  const double inv_2s2 = 1.0 / (2.0 * kColorSigma * kColorSigma);
   thread_local std::vector<double> row_w;
   row_w.resize(static_cast<std::size_t>(h));
   for (const auto& goal : goals) {
-    const Lab c = rgb_to_lab(goal.colour);
+    const Lab c = rgb_to_lab(goal.color);
     // The region weight depends on the row only.
     double wsum = 0.0;
     for (int v = 0; v < h; ++v) wsum += w * (row_w[static_cast<std::size_t>(v)] = region_weight(goal.region, v, h));
@@ -81,24 +81,24 @@ double colour_goals_on(const std::vector<ColourGoal>& goals, const LabImage& lab
   return loss;
 }
 
-// Text meaning (colour goals, mood) and an optional tone, in one backward
+// Text meaning (color goals, mood) and an optional tone, in one backward
 // pass over the pixels when the emotion model is the built-in one.
 double text_and_tone_loss(const TextMeaning& meaning, const EmotionVector* tone, const ImageEmotionModel& model,
                           const Image& painting, double scale, std::span<double> grad_image) {
-  // Shares of colour and the emotion descriptors are global statistics: read on the analysis frame.
+  // Shares of color and the emotion descriptors are global statistics: read on the analysis frame.
   const auto frame = detail::analysis_frame(painting);
   const LabImage& lab = frame->lab;
   const std::size_t n = lab.pixels();
   const auto dL = detail::scratch(0, n), da = detail::scratch(1, n), db = detail::scratch(2, n);
-  double loss = colour_goals_on(meaning.colours, lab, dL, da, db);
+  double loss = color_goals_on(meaning.colors, lab, dL, da, db);
   std::vector<const EmotionVector*> targets;
   if (meaning.has_emotion) targets.push_back(&meaning.emotion);
   if (tone) targets.push_back(tone);
-  const auto* colour_model = dynamic_cast<const ColourEmotionModel*>(&model);
-  if (colour_model && !targets.empty()) {
+  const auto* color_model = dynamic_cast<const ColorEmotionModel*>(&model);
+  if (color_model && !targets.empty()) {
     std::array<double, kDescriptorCount> ddesc{};
     const ImageDescriptors desc = compute_descriptors(lab);
-    for (const EmotionVector* t : targets) ColourEmotionModel::descriptor_backward(desc, cosine_loss_grad(*t, loss), ddesc);
+    for (const EmotionVector* t : targets) ColorEmotionModel::descriptor_backward(desc, cosine_loss_grad(*t, loss), ddesc);
     const auto eL = detail::scratch(6, n, false), ea = detail::scratch(7, n, false), eb = detail::scratch(8, n, false);
     detail::descriptors_lab_gradient(lab, ddesc, eL, ea, eb);
     for (std::size_t i = 0; i < n; ++i) {
@@ -116,13 +116,13 @@ double text_and_tone_loss(const TextMeaning& meaning, const EmotionVector* tone,
 
 }  // namespace
 
-double colour_goal_loss(const std::vector<ColourGoal>& goals, const Image& painting, double scale,
+double color_goal_loss(const std::vector<ColorGoal>& goals, const Image& painting, double scale,
                         std::span<double> grad_image) {
   if (goals.empty()) return 0.0;
   const auto frame = detail::analysis_frame(painting);
   const std::size_t n = frame->lab.pixels();
   const auto dL = detail::scratch(0, n), da = detail::scratch(1, n), db = detail::scratch(2, n);
-  const double loss = colour_goals_on(goals, frame->lab, dL, da, db);
+  const double loss = color_goals_on(goals, frame->lab, dL, da, db);
   if (scale != 0.0) detail::frame_backward(*frame, dL, da, db, scale, grad_image);
   return loss;
 }

@@ -14,7 +14,7 @@ constexpr double kChromaEps = 1e-4;  // keeps C* differentiable at grey
 constexpr double kGradEps = 1e-2;    // L*^2 units; smooths |grad| at flat regions
 constexpr double kHueKappa = 2.5;    // von Mises concentration of the hue memberships
 constexpr double kChromaHalf = 20.0; // chroma at which a hue counts half
-// Hue angles in the a*b* plane [deg] of the prototype colours (sRGB red,
+// Hue angles in the a*b* plane [deg] of the prototype colors (sRGB red,
 // orange-yellow, green, blue, purple measured in CIELAB).
 constexpr std::array<double, 5> kHueDeg = {35.0, 90.0, 145.0, 275.0, 330.0};
 constexpr int kFirstHue = static_cast<int>(Descriptor::hue_red);

@@ -14,7 +14,7 @@ constexpr std::array<std::string_view, kSharedAxes> kAxes = {"lightness", "satur
 
 // The image head, templated so that doubles and forward-mode duals share it.
 // Each axis is tanh of a z-score: (descriptor - typical) / spread; the
-// typical values are those of a mid-grey, mildly coloured, moderately busy
+// typical values are those of a mid-grey, mildly colored, moderately busy
 // painting (docs/guidance.md, "Normalisation").
 template <class T>
 std::array<T, kSharedAxes> image_head(const std::array<T, kDescriptorCount>& d) {

@@ -142,7 +142,7 @@ void downsample2_backward(const std::vector<double>& g2, int w, int h, std::vect
 
 Pass& forward(const Image& image) {
   thread_local Pass p;
-  // Texture and colour statistics are global: read on the analysis frame.
+  // Texture and color statistics are global: read on the analysis frame.
   p.frame = detail::analysis_frame(image);
   const LabImage& lab = p.frame->lab;
   int w = lab.width, h = lab.height;
@@ -178,8 +178,8 @@ Pass& forward(const Image& image) {
       ss += v * v;
     }
     const double m = s / n;
-    p.stats.colour[c] = m;
-    p.stats.colour[3 + c] = std::sqrt(std::max(0.0, ss / n - m * m) + 1e-8);
+    p.stats.color[c] = m;
+    p.stats.color[3 + c] = std::sqrt(std::max(0.0, ss / n - m * m) + 1e-8);
   }
   return p;
 }
@@ -211,9 +211,9 @@ double texture_distance(const StyleStatistics& a, const StyleStatistics& b) {
   return diff / norm;
 }
 
-double colour_distance(const StyleStatistics& a, const StyleStatistics& b) {
+double color_distance(const StyleStatistics& a, const StyleStatistics& b) {
   double d = 0.0;
-  for (int k = 0; k < 6; ++k) d += (a.colour[k] - b.colour[k]) * (a.colour[k] - b.colour[k]);
+  for (int k = 0; k < 6; ++k) d += (a.color[k] - b.color[k]) * (a.color[k] - b.color[k]);
   return d;
 }
 
@@ -221,7 +221,7 @@ StyleTerm::StyleTerm(const Image& style) : target_(style_statistics(style)) {}
 
 double StyleTerm::image_loss(const Image& painting, double scale, std::span<double> grad_image) const {
   Pass& p = forward(painting);
-  const double loss = texture_distance(p.stats, target_) + colour_distance(p.stats, target_);
+  const double loss = texture_distance(p.stats, target_) + color_distance(p.stats, target_);
   if (scale == 0.0) {
     p.frame.reset();  // so the next painting's frame can reuse the storage
     return loss;
@@ -254,16 +254,16 @@ double StyleTerm::image_loss(const Image& painting, double scale, std::span<doub
     responses_backward(sc, from_coarser);
     if (s > 0) downsample2_backward(sc.dy, p.scales[s - 1].w, p.scales[s - 1].h, from_coarser);
   }
-  // Colour statistics.
+  // Color statistics.
   const LabImage& lab = p.frame->lab;
   const std::size_t n = lab.pixels();
   std::array<const std::vector<double>*, 3> ch = {&lab.L, &lab.a, &lab.b};
   std::array<std::span<double>, 3> dlab = {detail::scratch(0, n, false), detail::scratch(1, n, false),
                                            detail::scratch(2, n, false)};
   for (int c = 0; c < 3; ++c) {
-    const double m = p.stats.colour[c], sd = p.stats.colour[3 + c];
-    const double gm = 2.0 * (m - target_.colour[c]);
-    const double gs = 2.0 * (sd - target_.colour[3 + c]);
+    const double m = p.stats.color[c], sd = p.stats.color[3 + c];
+    const double gm = 2.0 * (m - target_.color[c]);
+    const double gs = 2.0 * (sd - target_.color[3 + c]);
     for (std::size_t i = 0; i < n; ++i) {
       const double v = (*ch[c])[i] / 100.0;
       dlab[c][i] = (gm / n + gs * (v - m) / (n * sd)) / 100.0;

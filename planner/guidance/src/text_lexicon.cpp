@@ -9,26 +9,26 @@ using K = LexiconEntry::Kind;
 constexpr int kAmusement = 0, kAwe = 1, kContentment = 2, kExcitement = 3, kAnger = 4, kDisgust = 5, kFear = 6,
               kSadness = 7;
 
-// Colours as sRGB; objects' colours are their usual colour in paintings.
+// Colors as sRGB; objects' colors are their usual color in paintings.
 constexpr LexiconEntry kLexicon[] = {
-    // colour words (basic colour terms, Berlin & Kay)
-    {"red", K::colour, {0.85, 0.12, 0.10}},
-    {"orange", K::colour, {0.95, 0.55, 0.10}},
-    {"yellow", K::colour, {0.97, 0.85, 0.15}},
-    {"golden", K::colour, {0.85, 0.65, 0.15}},
-    {"gold", K::colour, {0.85, 0.65, 0.15}},
-    {"green", K::colour, {0.15, 0.60, 0.20}},
-    {"blue", K::colour, {0.12, 0.30, 0.80}},
-    {"purple", K::colour, {0.50, 0.20, 0.60}},
-    {"violet", K::colour, {0.55, 0.30, 0.75}},
-    {"pink", K::colour, {0.95, 0.55, 0.70}},
-    {"brown", K::colour, {0.45, 0.28, 0.12}},
-    {"black", K::colour, {0.05, 0.05, 0.05}},
-    {"white", K::colour, {0.97, 0.97, 0.97}},
-    {"gray", K::colour, {0.50, 0.50, 0.50}},
-    {"grey", K::colour, {0.50, 0.50, 0.50}},
-    {"dark", K::colour, {0.10, 0.10, 0.18}},
-    // objects: typical colour and place
+    // color words (basic color terms, Berlin & Kay)
+    {"red", K::color, {0.85, 0.12, 0.10}},
+    {"orange", K::color, {0.95, 0.55, 0.10}},
+    {"yellow", K::color, {0.97, 0.85, 0.15}},
+    {"golden", K::color, {0.85, 0.65, 0.15}},
+    {"gold", K::color, {0.85, 0.65, 0.15}},
+    {"green", K::color, {0.15, 0.60, 0.20}},
+    {"blue", K::color, {0.12, 0.30, 0.80}},
+    {"purple", K::color, {0.50, 0.20, 0.60}},
+    {"violet", K::color, {0.55, 0.30, 0.75}},
+    {"pink", K::color, {0.95, 0.55, 0.70}},
+    {"brown", K::color, {0.45, 0.28, 0.12}},
+    {"black", K::color, {0.05, 0.05, 0.05}},
+    {"white", K::color, {0.97, 0.97, 0.97}},
+    {"gray", K::color, {0.50, 0.50, 0.50}},
+    {"grey", K::color, {0.50, 0.50, 0.50}},
+    {"dark", K::color, {0.10, 0.10, 0.18}},
+    // objects: typical color and place
     {"sky", K::object, {0.45, 0.65, 0.92}, Region::top},
     {"sun", K::object, {0.98, 0.80, 0.20}, Region::top},
     {"moon", K::object, {0.90, 0.90, 0.80}, Region::top},
@@ -80,7 +80,7 @@ constexpr LexiconEntry kLexicon[] = {
     {"sad", K::mood, {}, Region::anywhere, kSadness},
     {"lonely", K::mood, {}, Region::anywhere, kSadness},
     {"gloomy", K::mood, {}, Region::anywhere, kSadness},
-    // words of painting prompts that carry no colour or mood
+    // words of painting prompts that carry no color or mood
     {"paint", K::filler}, {"draw", K::filler}, {"a", K::filler},     {"an", K::filler},    {"the", K::filler},
     {"under", K::filler}, {"over", K::filler}, {"above", K::filler}, {"below", K::filler}, {"on", K::filler},
     {"in", K::filler},    {"of", K::filler},   {"with", K::filler},  {"and", K::filler},   {"at", K::filler},
@@ -116,11 +116,11 @@ std::vector<std::string> tokenize_words(std::string_view text) {
 
 TextMeaning interpret_text(std::string_view text) {
   TextMeaning m;
-  const LexiconEntry* pending_colour = nullptr;
+  const LexiconEntry* pending_color = nullptr;
   std::string pending_word;
   const auto flush = [&] {
-    if (pending_colour) m.colours.push_back({pending_colour->colour, Region::anywhere, pending_word});
-    pending_colour = nullptr;
+    if (pending_color) m.colors.push_back({pending_color->color, Region::anywhere, pending_word});
+    pending_color = nullptr;
   };
   for (const std::string& w : tokenize_words(text)) {
     const LexiconEntry* e = lookup_word(w);
@@ -133,17 +133,17 @@ TextMeaning interpret_text(std::string_view text) {
       m.has_emotion = true;
     }
     switch (e->kind) {
-      case K::colour:
+      case K::color:
         flush();
-        pending_colour = e;
+        pending_color = e;
         pending_word = w;
         break;
       case K::object:
-        if (pending_colour) {
-          m.colours.push_back({pending_colour->colour, e->region, pending_word + " " + w});
-          pending_colour = nullptr;
+        if (pending_color) {
+          m.colors.push_back({pending_color->color, e->region, pending_word + " " + w});
+          pending_color = nullptr;
         } else {
-          m.colours.push_back({e->colour, e->region, w});
+          m.colors.push_back({e->color, e->region, w});
         }
         break;
       case K::mood:

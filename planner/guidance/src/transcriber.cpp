@@ -46,12 +46,12 @@ std::filesystem::path PocketSphinxTranscriber::default_model_dir() {
 
 std::string PocketSphinxTranscriber::lexicon_grammar() {
   // A painting prompt: [verb] noun-phrase [preposition noun-phrase], a noun
-  // phrase being [determiner] (colour | mood)* object. Words come from the
+  // phrase being [determiner] (color | mood)* object. Words come from the
   // lexicon, so whatever it can hear the text term can read.
   std::set<std::string> verbs = {"paint", "draw"}, dets = {"a", "an", "the"}, mods, objects, preps, other;
   for (const auto& e : lexicon()) {
     const std::string w(e.word);
-    if (e.kind == LexiconEntry::Kind::colour || e.kind == LexiconEntry::Kind::mood) mods.insert(w);
+    if (e.kind == LexiconEntry::Kind::color || e.kind == LexiconEntry::Kind::mood) mods.insert(w);
     else if (e.kind == LexiconEntry::Kind::object) objects.insert(w);
     else if (!verbs.count(w) && !dets.count(w) && w != "please" && w != "me") preps.insert(w);
   }

@@ -16,7 +16,7 @@
 namespace sfrida {
 namespace {
 
-// The optimised parameters of one stroke, in FRIDA's normalised units.
+// The optimized parameters of one stroke, in FRIDA's normalised units.
 enum Param : std::size_t { kX, kY, kAngle, kLength, kBend, kZ, kR, kG, kB, kParams };
 
 // One stroke and its RMSprop state; they move together when the order changes.
@@ -29,8 +29,8 @@ struct Slot {
 struct Schedule {
   int iterations{};
   int shuffle_until{};   // reshuffle the order every 3 iterations before this (30 %)
-  int palette_from{};    // cluster and snap colours every 10 iterations from here (50 %)
-  int freeze_at{};       // last clustering, sort by colour, colours fixed (90 %)
+  int palette_from{};    // cluster and snap colors every 10 iterations from here (50 %)
+  int freeze_at{};       // last clustering, sort by color, colors fixed (90 %)
   static constexpr int shuffle_every = 3;
   static constexpr int palette_every = 10;
 
@@ -60,9 +60,9 @@ std::vector<ObjectiveRecord> records_of(const Objective& objective) {
   return out;
 }
 
-class Optimiser {
+class Optimizer {
  public:
-  Optimiser(const Objective& objective, const PlanOptions& options, const BrushModel& model, const Image& background,
+  Optimizer(const Objective& objective, const PlanOptions& options, const BrushModel& model, const Image& background,
             std::vector<Rgb> fixed_palette, const PlanProgress& progress)
       : objective_(objective), options_(options), model_(model), background_(background),
         raster_(CanvasRaster::with_width(options.canvas, options.width_px)),
@@ -134,13 +134,13 @@ class Optimiser {
       freeze();
     } else if (!frozen_ && it >= sched.palette_from && (it - sched.palette_from) % Schedule::palette_every == 0) {
       refresh_palette();
-      // Colours stay free between snaps: they are optimised and re-snapped.
+      // Colors stay free between snaps: they are optimized and re-snapped.
       for (auto& s : slots_) s.stroke.palette_index.reset();
     }
   }
 
-  // K-means of the strokes' colours (weighted by painted area), or the fixed
-  // palette, and every colour snapped to it by CIEDE2000.
+  // K-means of the strokes' colors (weighted by painted area), or the fixed
+  // palette, and every color snapped to it by CIEDE2000.
   void refresh_palette() {
     if (!fixed_palette_.empty()) {
       palette_ = fixed_palette_;
@@ -160,8 +160,8 @@ class Optimiser {
     for (std::size_t i = 0; i < slots_.size(); ++i) slots_[i].stroke = strokes[i];
   }
 
-  // The last clustering: colours snap for good, and the order is sorted by
-  // palette colour (stable, so the layering within a colour stays), so the
+  // The last clustering: colors snap for good, and the order is sorted by
+  // palette color (stable, so the layering within a color stays), so the
   // twin changes paint as rarely as possible. The remaining iterations adjust
   // the geometry to that order.
   void freeze() {
@@ -185,7 +185,7 @@ class Optimiser {
       const StrokeGradient& h = grad_strokes_[i];
       // Parameters and gradients in FRIDA's units: the start point in [-1, 1]
       // across the canvas (u = 2 x / W - 1, so d/du = W/2 d/dx), angle in
-      // rad, length and bend in metres, z and colour as they are.
+      // rad, length and bend in metres, z and color as they are.
       std::array<double, kParams> p{2.0 * st.x / W - 1.0, 2.0 * st.y / H - 1.0, st.angle,   st.length, st.bend,
                                     st.z,                 st.color.r,           st.color.g, st.color.b};
       const std::array<double, kParams> d{(g.x + h.x) * 0.5 * W,
@@ -255,7 +255,7 @@ PlanResult optimize_plan(const Objective& objective, const PlanOptions& options,
     throw InputError(kOptionsName, "color_source", "must have the planner raster's size");
   std::mt19937_64 init_rng(options.seed);
   auto strokes = detail::initial_grid(options.strokes, raster, model, options.color_source, kInitialCoverage, init_rng);
-  Optimiser opt(objective, options, model, background, options.fixed_palette, progress);
+  Optimizer opt(objective, options, model, background, options.fixed_palette, progress);
   return opt.run(std::move(strokes), options.iterations);
 }
 
@@ -273,7 +273,7 @@ PlanResult replan_remaining(const Objective& objective, const Plan& plan, std::s
   // The wells are mixed already: a plan with a palette keeps it.
   std::vector<Rgb> palette = plan.palette.empty() ? options.fixed_palette : plan.palette;
   std::vector<Stroke> rest(plan.strokes.begin() + static_cast<std::ptrdiff_t>(first), plan.strokes.end());
-  Optimiser opt(objective, o, model, photographed, std::move(palette), progress);
+  Optimizer opt(objective, o, model, photographed, std::move(palette), progress);
   PlanResult r = opt.run(std::move(rest), iterations);
   std::vector<Stroke> all(plan.strokes.begin(), plan.strokes.begin() + static_cast<std::ptrdiff_t>(first));
   all.insert(all.end(), r.plan.strokes.begin(), r.plan.strokes.end());

@@ -42,8 +42,8 @@ std::vector<Stroke> initial_grid(int n, const CanvasRaster& raster, const BrushM
     clamp_to_valid(s);
     s.color = grey;
     if (has_source) {
-      // The mean colour under the stroke's centreline: a long stroke starting
-      // on a boundary should not carry the colour of one side only.
+      // The mean color under the stroke's centreline: a long stroke starting
+      // on a boundary should not carry the color of one side only.
       Rgb sum{};
       const auto pts = sample_centerline(s, 9);
       for (const auto& p : pts) {

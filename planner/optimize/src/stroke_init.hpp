@@ -1,6 +1,6 @@
 #pragma once
-// The optimiser's start: strokes on a shuffled sqrt(N) x sqrt(N) grid, and
-// the deterministic random draws it and the optimiser use. Private to the planner.
+// The optimizer's start: strokes on a shuffled sqrt(N) x sqrt(N) grid, and
+// the deterministic random draws it and the optimizer use. Private to the planner.
 #include <algorithm>
 #include <cstdint>
 #include <random>
@@ -37,7 +37,7 @@ void shuffle_in_place(std::vector<T>& v, std::mt19937_64& rng) {
 /// press depths in [0.5, 0.9], lengths such that the strokes' footprints add
 /// up to `coverage` times the canvas area (+-25 %, clamped to the valid
 /// range), bends within +-30 % of the largest allowed.
-/// Colours: the pixel of `color_source` under the start point when it is not
+/// Colors: the pixel of `color_source` under the start point when it is not
 /// empty, else mid-grey +- 0.1 per channel. All draws come from `rng`.
 std::vector<Stroke> initial_grid(int n, const CanvasRaster& raster, const BrushModel& model,
                                  const Image& color_source, double coverage, std::mt19937_64& rng);

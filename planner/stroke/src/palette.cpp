@@ -54,7 +54,7 @@ std::vector<Rgb> kmeans_palette(std::span<const Rgb> colors, const KMeansOptions
   if (options.k < 1 || options.k > kMaxPaletteColors)
     throw InputError("palette", "k = " + std::to_string(options.k), "must be in [1, 64]");
   if (!weights.empty() && weights.size() != colors.size())
-    throw InputError("palette", "weights", "must hold one weight per colour");
+    throw InputError("palette", "weights", "must hold one weight per color");
   const std::size_t n = colors.size();
   std::vector<Lab> pts(n);
   std::vector<double> wt(n, 1.0);
@@ -63,8 +63,8 @@ std::vector<Rgb> kmeans_palette(std::span<const Rgb> colors, const KMeansOptions
     if (!weights.empty()) wt[i] = std::max(weights[i], 0.0);
   }
 
-  // Distinct colours (with a positive weight): with no more than k of them
-  // the palette is just these colours, returned exactly.
+  // Distinct colors (with a positive weight): with no more than k of them
+  // the palette is just these colors, returned exactly.
   std::vector<std::pair<Lab, Rgb>> distinct;
   for (std::size_t i = 0; i < n; ++i)
     if (wt[i] > 0.0) distinct.emplace_back(pts[i], clamp01(colors[i]));
@@ -191,7 +191,7 @@ std::vector<Rgb> palette_from_json(const nlohmann::json& j, const std::string& f
   const auto& arr = r.raw("colors");
   if (!arr.is_array()) r.fail("colors", "must be an array of [r, g, b]");
   if (arr.empty()) r.fail("colors", "must not be empty");
-  if (arr.size() > static_cast<std::size_t>(kMaxPaletteColors)) r.fail("colors", "at most 64 colours");
+  if (arr.size() > static_cast<std::size_t>(kMaxPaletteColors)) r.fail("colors", "at most 64 colors");
   std::vector<Rgb> out;
   for (std::size_t i = 0; i < arr.size(); ++i) {
     const auto& e = arr[i];

@@ -89,7 +89,7 @@ Plan plan_from_json(const nlohmann::json& j, const std::string& file) {
   if (r.has("palette")) {
     const auto& p = r.raw("palette");
     if (!p.is_array()) r.fail("palette", "must be an array of [r, g, b]");
-    if (p.size() > kMaxPalette) r.fail("palette", "at most 64 colours");
+    if (p.size() > kMaxPalette) r.fail("palette", "at most 64 colors");
     for (std::size_t i = 0; i < p.size(); ++i) {
       const std::string where = "palette[" + std::to_string(i) + "]";
       nlohmann::json wrapper = {{"c", p[i]}};

@@ -17,11 +17,11 @@
 namespace sfrida {
 namespace {
 
-using render_detail::Footprint;
-using render_detail::kPoints;
-using render_detail::kSegments;
-using render_detail::ModelConstants;
-using render_detail::V2;
+using detail::Footprint;
+using detail::kPoints;
+using detail::kSegments;
+using detail::ModelConstants;
+using detail::V2;
 
 /// Image rows per band. Bands are the unit of parallel work and of summation
 /// order; their layout depends only on the image height, never on the thread
@@ -35,7 +35,7 @@ struct PixelRecord {
   double frac;    ///< t N - j
   double alpha;
   double dadx;       ///< d(alpha)/dX [1/px]
-  double pre[3];     ///< colour under the stroke before it was painted
+  double pre[3];     ///< color under the stroke before it was painted
   std::int32_t pix;  ///< v * W + u
   std::int16_t k;    ///< segment of the maximum in X
   std::int16_t j;    ///< arc segment; negative (-(j + 1)) where t is clamped to [0, 1]
@@ -48,7 +48,7 @@ struct Accum {
   static constexpr int kGr = kGp + 2 * kPoints;     // dL/dr[i]
   static constexpr int kGs = kGr + kPoints;         // dL/dS[j] (cumulative arc length)
   static constexpr int kGl = kGs + kSegments;       // dL/dlen[j], the fractional part
-  static constexpr int kGcol = kGl + kSegments;     // dL/dcolour
+  static constexpr int kGcol = kGl + kSegments;     // dL/dcolor
   static constexpr int kT = kGcol + 3;              // sums for dt/dP: A (x, y), B, C
   static constexpr int kSize = kT + 4;
   std::array<double, kSize> v{};
@@ -64,7 +64,7 @@ struct Band {
   std::vector<PixelRecord> records;
   std::vector<Span> spans;
   std::vector<Accum> accum;
-  std::vector<double> G;  ///< d(loss)/d(colour) for the band's rows while running backward
+  std::vector<double> G;  ///< d(loss)/d(color) for the band's rows while running backward
 };
 
 /// Row buffers of one worker: the best X so far at each column and where it came from.
@@ -229,7 +229,7 @@ void raster_band(std::span<const Footprint> geo, const ModelConstants& mc, int w
 }
 
 /// Reverse-mode pass over one band: walks its strokes backwards, un-doing the
-/// compositing's effect on d(loss)/d(colour) and accumulating each stroke's
+/// compositing's effect on d(loss)/d(color) and accumulating each stroke's
 /// gradients on its intermediate variables.
 void backward_band(std::span<const Footprint> geo, const ModelConstants& mc, int width, Band& band,
                    std::span<const double> dloss) {
@@ -315,17 +315,17 @@ StrokeGradient to_parameters(const Footprint& g, const Accum& acc) {
     gP[i].x -= gl * ux;
     gP[i].y -= gl * uy;
   }
-  std::array<double, render_detail::kGeomParams> gp{};
-  for (int q = 0; q < render_detail::kGeomParams; ++q)
+  std::array<double, detail::kGeomParams> gp{};
+  for (int q = 0; q < detail::kGeomParams; ++q)
     for (int i = 0; i < kPoints; ++i) gp[q] += gP[i].x * g.dP[q][i].x + gP[i].y * g.dP[q][i].y;
   double gz = 0.0;
   for (int i = 0; i < kPoints; ++i) gz += acc.v[Accum::kGr + i] * g.dr_dz[i];
   StrokeGradient out;
-  out.x = gp[render_detail::kPx];
-  out.y = gp[render_detail::kPy];
-  out.angle = gp[render_detail::kPangle];
-  out.length = gp[render_detail::kPlength];
-  out.bend = gp[render_detail::kPbend];
+  out.x = gp[detail::kPx];
+  out.y = gp[detail::kPy];
+  out.angle = gp[detail::kPangle];
+  out.length = gp[detail::kPlength];
+  out.bend = gp[detail::kPbend];
   out.z = gz;
   out.color = {acc.v[Accum::kGcol], acc.v[Accum::kGcol + 1], acc.v[Accum::kGcol + 2]};
   return out;
@@ -356,7 +356,7 @@ StrokeRenderer::StrokeRenderer(const CanvasRaster& raster, const BrushModel& mod
     : raster_(raster), model_(model), options_(options), tape_(std::make_shared<Tape>()) {
   if (raster_.width_px < 1 || raster_.height_px < 1)
     throw std::invalid_argument("StrokeRenderer: the raster must have at least one pixel");
-  tape_->mc = render_detail::model_constants(raster_, model_);
+  tape_->mc = detail::model_constants(raster_, model_);
   tape_->threads = resolve_threads(options_.threads);
   const int nb = band_count(raster_.height_px);
   tape_->bands.resize(static_cast<std::size_t>(nb));
@@ -373,7 +373,7 @@ const Image& StrokeRenderer::forward(std::span<const Stroke> strokes, const Imag
   tp.valid = false;
   tp.geo.resize(strokes.size());
   for (std::size_t i = 0; i < strokes.size(); ++i)
-    render_detail::build_footprint(strokes[i], raster_, model_, tp.mc, tp.geo[i]);
+    detail::build_footprint(strokes[i], raster_, model_, tp.mc, tp.geo[i]);
   tp.image.width = background.width;
   tp.image.height = background.height;
   tp.image.rgb = background.rgb;  // same size each iteration: no reallocation
@@ -415,9 +415,9 @@ std::vector<StrokeGradient> StrokeRenderer::backward(std::span<const double> dlo
 
 Image StrokeRenderer::render(std::span<const Stroke> strokes, const Image& background) const {
   check_background(raster_, background);
-  const ModelConstants mc = render_detail::model_constants(raster_, model_);
+  const ModelConstants mc = detail::model_constants(raster_, model_);
   std::vector<Footprint> geo(strokes.size());
-  for (std::size_t i = 0; i < strokes.size(); ++i) render_detail::build_footprint(strokes[i], raster_, model_, mc, geo[i]);
+  for (std::size_t i = 0; i < strokes.size(); ++i) detail::build_footprint(strokes[i], raster_, model_, mc, geo[i]);
   Image image = background;
   const int W = raster_.width_px;
   const int nb = band_count(raster_.height_px);

@@ -48,10 +48,10 @@ Axes make_axes(double x0, double x1, double y0, double y1, const std::string& ti
   return a;
 }
 
-void legend(Axes& a, int row, const cv::Scalar& colour, const std::string& text, bool filled_dot) {
+void legend(Axes& a, int row, const cv::Scalar& color, const std::string& text, bool filled_dot) {
   const cv::Point p{a.img.cols - a.right - 300, a.top + 18 + 18 * row};
-  if (filled_dot) cv::circle(a.img, p, 4, colour, cv::FILLED, cv::LINE_AA);
-  else cv::line(a.img, p - cv::Point(8, 0), p + cv::Point(8, 0), colour, 2, cv::LINE_AA);
+  if (filled_dot) cv::circle(a.img, p, 4, color, cv::FILLED, cv::LINE_AA);
+  else cv::line(a.img, p - cv::Point(8, 0), p + cv::Point(8, 0), color, 2, cv::LINE_AA);
   cv::putText(a.img, text, p + cv::Point(14, 5), cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(40, 40, 40), 1,
               cv::LINE_AA);
 }

@@ -31,7 +31,7 @@ std::vector<double> paint_alpha(const Image& before, const Image& after, const P
         num += (before.at(u, v, c) - after.at(u, v, c)) * d;
         den += d * d;
       }
-      // A canvas already the paint's colour shows no new paint.
+      // A canvas already the paint's color shows no new paint.
       alpha.push_back(den > 1e-6 ? std::clamp(num / den, 0.0, 1.0) : 0.0);
     }
   return alpha;

@@ -112,10 +112,10 @@ void draw_canvas_markers(cv::Mat& image, const CanvasRaster& raster, const Marke
     throw InputError("canvas texture", "", "image is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
                                                ", raster is " + std::to_string(raster.width_px) + "x" +
                                                std::to_string(raster.height_px));
-  const int colour_channels = std::min(image.channels(), 3);
+  const int color_channels = std::min(image.channels(), 3);
   for_each_marker_pixel(raster, layout, [&](int u, int v, double inside, double black) {
     unsigned char* px = image.ptr<unsigned char>(v) + static_cast<std::size_t>(u) * image.channels();
-    for (int c = 0; c < colour_channels; ++c)
+    for (int c = 0; c < color_channels; ++c)
       px[c] = static_cast<unsigned char>(std::lround(std::clamp(px[c] * (1.0 - inside) + 255.0 * (inside - black), 0.0, 255.0)));
   });
 }

@@ -1,4 +1,4 @@
-// Guidance through the real optimiser (small plans: 120 strokes x 80
+// Guidance through the real optimizer (small plans: 120 strokes x 80
 // iterations at 128 px, full learning rates): contrasting sounds, the encoding moving toward the
 // sound, the paper's six-sound survey by machine, sketch and style guidance.
 #include <gtest/gtest.h>
@@ -150,8 +150,8 @@ TEST(GuidancePlanning, SketchGuidedEdgesFallOnTheLines) {
   Objective guided;
   guided.add(std::make_shared<SketchTerm>(sketch), 20.0, "sketch");
   const PlanResult g = optimize_plan(guided, small_plan(), BrushModel{}, white());
-  Objective unguided;  // same optimiser and strokes, an emotion instead of the sketch
-  unguided.add(std::make_shared<EmotionTerm>(parse_emotion_name("contentment"), std::make_shared<ColourEmotionModel>()),
+  Objective unguided;  // same optimizer and strokes, an emotion instead of the sketch
+  unguided.add(std::make_shared<EmotionTerm>(parse_emotion_name("contentment"), std::make_shared<ColorEmotionModel>()),
                1.0, "contentment");
   const PlanResult u = optimize_plan(unguided, small_plan(), BrushModel{}, white());
   const double f_guided = edge_f1(g.planned, sketch), f_unguided = edge_f1(u.planned, sketch);
@@ -182,8 +182,8 @@ TEST(GuidancePlanning, StyleGuidedTextureMovesTowardTheStyle) {
   const PlanResult r = optimize_plan(objective, small_plan(), BrushModel{}, white());
   const auto s0 = style_statistics(r.initial), s1 = style_statistics(r.planned);
   const double t0 = texture_distance(s0, term->target()), t1 = texture_distance(s1, term->target());
-  const double c0 = colour_distance(s0, term->target()), c1 = colour_distance(s1, term->target());
-  std::printf("style distances: texture %.3f -> %.3f, colour %.4f -> %.4f\n", t0, t1, c0, c1);
+  const double c0 = color_distance(s0, term->target()), c1 = color_distance(s1, term->target());
+  std::printf("style distances: texture %.3f -> %.3f, color %.4f -> %.4f\n", t0, t1, c0, c1);
   EXPECT_LT(t1, 0.8 * t0);
   EXPECT_LT(c1, c0);
 }

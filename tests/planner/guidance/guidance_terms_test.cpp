@@ -1,5 +1,5 @@
 // The guidance terms: finite-difference checks of every differentiable term,
-// E_img on images of known colour statistics, the lexicon and emotion inputs.
+// E_img on images of known color statistics, the lexicon and emotion inputs.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -95,14 +95,14 @@ TEST(GuidanceGradient, SoundTerm) {
 }
 
 TEST(GuidanceGradient, EmotionTerm) {
-  const auto model = std::make_shared<ColourEmotionModel>();
+  const auto model = std::make_shared<ColorEmotionModel>();
   check_gradient("emotion awe", of(EmotionTerm(parse_emotion_name("awe"), model)), random_image(32, 26, 3));
   check_gradient("emotion mix", of(EmotionTerm(parse_emotion_weights("0,0,0,0,.5,0,.5,0,0"), model)),
                  random_image(32, 26, 4));
 }
 
 TEST(GuidanceGradient, TextAndSpeechTerms) {
-  const auto model = std::make_shared<ColourEmotionModel>();
+  const auto model = std::make_shared<ColorEmotionModel>();
   check_gradient("text", of(TextTerm(interpret_text("paint a happy blue sea under a red sky"), model)),
                  random_image(32, 26, 5));
   EmotionVector tone{};
@@ -125,7 +125,7 @@ TEST(GuidanceGradient, StyleTerm) {
 // cover the box average's adjoint as well as the terms.
 TEST(GuidanceGradient, TermsOnTheAnalysisFrame) {
   const int w = 263, h = 17;  // frame 132 x 9, last column and row partial
-  const auto model = std::make_shared<ColourEmotionModel>();
+  const auto model = std::make_shared<ColorEmotionModel>();
   check_gradient("audio 2x", of(SoundTerm({-0.8, -0.5, 0.7, 0.9, -0.6, 0.2, -0.9}, std::make_shared<CrossModalImageEncoder>())),
                  random_image(w, h, 12));
   check_gradient("emotion 2x", of(EmotionTerm(parse_emotion_name("fear"), model)), random_image(w, h, 13));
@@ -140,8 +140,8 @@ TEST(GuidanceGradient, TermsOnTheAnalysisFrame) {
 
 Image flat(const Rgb& c) { return Image(48, 40, c); }
 
-TEST(ImageEmotion, OrdersImagesOfKnownColourStatistics) {
-  const ColourEmotionModel model;
+TEST(ImageEmotion, OrdersImagesOfKnownColorStatistics) {
+  const ColorEmotionModel model;
   const auto warm = model.predict(flat({0.98, 0.62, 0.12}));   // bright, saturated, warm (orange)
   const auto dark = model.predict(flat({0.16, 0.16, 0.18}));   // dark, desaturated
   const auto blue = model.predict(flat({0.20, 0.30, 0.65}));   // mid-dark blue
@@ -166,9 +166,9 @@ TEST(ImageEmotion, OrdersImagesOfKnownColourStatistics) {
 
 TEST(ImageEmotion, PadFollowsValdezMehrabian) {
   // Brighter -> more pleasant and less dominant; more saturated -> more arousing.
-  const auto bright = ColourEmotionModel::pad_from_descriptors(compute_descriptors(flat({0.8, 0.8, 0.8})));
-  const auto darker = ColourEmotionModel::pad_from_descriptors(compute_descriptors(flat({0.3, 0.3, 0.3})));
-  const auto vivid = ColourEmotionModel::pad_from_descriptors(compute_descriptors(flat({0.9, 0.2, 0.2})));
+  const auto bright = ColorEmotionModel::pad_from_descriptors(compute_descriptors(flat({0.8, 0.8, 0.8})));
+  const auto darker = ColorEmotionModel::pad_from_descriptors(compute_descriptors(flat({0.3, 0.3, 0.3})));
+  const auto vivid = ColorEmotionModel::pad_from_descriptors(compute_descriptors(flat({0.9, 0.2, 0.2})));
   EXPECT_GT(bright.pleasure, darker.pleasure);
   EXPECT_LT(bright.dominance, darker.dominance);
   EXPECT_GT(vivid.arousal, bright.arousal);
@@ -202,23 +202,23 @@ TEST(EmotionInput, PaperTable1IsData) {
   for (const auto& row : speech_emotion_labels()) EXPECT_NE(row.emotion, 1) << "no dataset has awe";
 }
 
-TEST(Lexicon, PromptBecomesRegionalColourGoals) {
+TEST(Lexicon, PromptBecomesRegionalColorGoals) {
   const TextMeaning m = interpret_text("Paint a blue sea under a red sky!");
-  ASSERT_EQ(m.colours.size(), 2u);
-  EXPECT_EQ(m.colours[0].words, "blue sea");
-  EXPECT_EQ(m.colours[0].region, Region::bottom);
-  EXPECT_EQ(m.colours[1].words, "red sky");
-  EXPECT_EQ(m.colours[1].region, Region::top);
+  ASSERT_EQ(m.colors.size(), 2u);
+  EXPECT_EQ(m.colors[0].words, "blue sea");
+  EXPECT_EQ(m.colors[0].region, Region::bottom);
+  EXPECT_EQ(m.colors[1].words, "red sky");
+  EXPECT_EQ(m.colors[1].region, Region::top);
   EXPECT_FALSE(m.has_emotion);
   const TextMeaning s = interpret_text("a sad gray city");
   EXPECT_TRUE(s.has_emotion);
   EXPECT_EQ(top_emotion(s.emotion), 7);
   const TextMeaning u = interpret_text("xylophone trees");
   EXPECT_EQ(u.unknown_words, std::vector<std::string>{"xylophone"});
-  EXPECT_EQ(u.colours.size(), 1u);  // "trees" -> tree
+  EXPECT_EQ(u.colors.size(), 1u);  // "trees" -> tree
 }
 
-TEST(Lexicon, ColourGoalLossPrefersTheRightLayout) {
+TEST(Lexicon, ColorGoalLossPrefersTheRightLayout) {
   // Blue bottom and red top satisfies "a blue sea under a red sky"; swapped does not.
   Image right(40, 32), wrong(40, 32);
   for (int v = 0; v < 32; ++v)
@@ -228,10 +228,10 @@ TEST(Lexicon, ColourGoalLossPrefersTheRightLayout) {
         right.at(u, v, c) = v < 16 ? red[c] : blue[c];
         wrong.at(u, v, c) = v < 16 ? blue[c] : red[c];
       }
-  const auto goals = interpret_text("a blue sea under a red sky").colours;
+  const auto goals = interpret_text("a blue sea under a red sky").colors;
   std::vector<double> g(right.size());
-  const double lr = colour_goal_loss(goals, right, 0.0, g), lw = colour_goal_loss(goals, wrong, 0.0, g);
-  std::printf("colour goal loss: right layout %.3f, swapped %.3f\n", lr, lw);
+  const double lr = color_goal_loss(goals, right, 0.0, g), lw = color_goal_loss(goals, wrong, 0.0, g);
+  std::printf("color goal loss: right layout %.3f, swapped %.3f\n", lr, lw);
   EXPECT_LT(lr, 0.3);
   EXPECT_GT(lw, 0.7);
 }

@@ -1,4 +1,4 @@
-// The optimiser: it lowers the loss, keeps every stroke valid, is
+// The optimizer: it lowers the loss, keeps every stroke valid, is
 // deterministic for a seed whatever the thread count, and follows the
 // schedule's palette and ordering rules.
 #include <gtest/gtest.h>
@@ -99,7 +99,7 @@ TEST(Optimize, StrokesStayInTheirValidRanges) {
     EXPECT_EQ(st.color, r.plan.palette.at(static_cast<std::size_t>(*st.palette_index)));
   }
   // And the strict plan reader accepts the result.
-  EXPECT_NO_THROW(plan_from_json(to_json(r.plan), "optimised"));
+  EXPECT_NO_THROW(plan_from_json(to_json(r.plan), "optimized"));
 }
 
 TEST(Optimize, IdenticalPlansForOneAndTwoThreads) {
@@ -126,7 +126,7 @@ TEST(Optimize, SeedDecidesThePlan) {
   EXPECT_EQ(c.plan.seed, 4u);
 }
 
-TEST(Optimize, PaletteHasAtMostKColoursAndTheOrderIsSortedByColour) {
+TEST(Optimize, PaletteHasAtMostKColorsAndTheOrderIsSortedByColor) {
   auto s = small_setup(30, 20);
   const auto r = optimize_plan(s.objective, s.options, BrushModel{}, s.background);
   EXPECT_LE(r.plan.palette.size(), 4u);

@@ -79,7 +79,7 @@ TEST(Ciede2000, IsSymmetric) {
   }
 }
 
-TEST(Ciede2000, ZeroForEqualColoursAndPositiveOtherwise) {
+TEST(Ciede2000, ZeroForEqualColorsAndPositiveOtherwise) {
   EXPECT_EQ(ciede2000(Lab{40.0, 30.0, -20.0}, Lab{40.0, 30.0, -20.0}), 0.0);
   EXPECT_EQ(ciede2000(Lab{0.0, 0.0, 0.0}, Lab{0.0, 0.0, 0.0}), 0.0);
   EXPECT_GT(ciede2000(Rgb{1.0, 0.0, 0.0}, Rgb{0.9, 0.0, 0.0}), 1.0);
@@ -102,8 +102,8 @@ bool bytes_equal(const std::vector<Rgb>& a, const std::vector<Rgb>& b) {
 }
 
 TEST(KMeans, SameInputGivesTheSamePaletteByteForByte) {
-  const auto colours = three_blobs(200, 3);
-  std::vector<Rgb> noisy = colours;
+  const auto colors = three_blobs(200, 3);
+  std::vector<Rgb> noisy = colors;
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (int i = 0; i < 300; ++i) noisy.push_back({u(rng), u(rng), u(rng)});
@@ -116,11 +116,11 @@ TEST(KMeans, SameInputGivesTheSamePaletteByteForByte) {
 }
 
 TEST(KMeans, RecoversWellSeparatedClusters) {
-  const auto colours = three_blobs(100, 9);
+  const auto colors = three_blobs(100, 9);
   for (std::uint64_t seed : {0u, 1u, 2u, 3u}) {
-    const auto pal = kmeans_palette(colours, KMeansOptions{.k = 3, .seed = seed});
+    const auto pal = kmeans_palette(colors, KMeansOptions{.k = 3, .seed = seed});
     ASSERT_EQ(pal.size(), 3u);
-    // Each true centre has a palette colour within a small ΔE00 of it.
+    // Each true centre has a palette color within a small ΔE00 of it.
     for (const Rgb& c : {Rgb{0.85, 0.15, 0.1}, Rgb{0.1, 0.6, 0.2}, Rgb{0.15, 0.2, 0.8}}) {
       double best = 1e9;
       for (const auto& p : pal) best = std::min(best, ciede2000(c, p));
@@ -132,7 +132,7 @@ TEST(KMeans, RecoversWellSeparatedClusters) {
   }
 }
 
-TEST(KMeans, FewerDistinctColoursThanKGivesThoseColours) {
+TEST(KMeans, FewerDistinctColorsThanKGivesThoseColors) {
   const std::vector<Rgb> c{{1, 0, 0}, {0, 0, 1}, {1, 0, 0}, {0, 0, 1}};
   const auto pal = kmeans_palette(c, KMeansOptions{.k = 12});
   ASSERT_EQ(pal.size(), 2u);

@@ -1,5 +1,5 @@
 // The forward stroke model: where a stroke paints, how wide, how opaque, its
-// colour, compositing order, culling, and thread-count determinism.
+// color, compositing order, culling, and thread-count determinism.
 #include "sfrida/stroke/render.hpp"
 
 #include <gtest/gtest.h>
@@ -124,7 +124,7 @@ TEST(Render, OpacityAndDepletion) {
   EXPECT_LT(alpha_at(a, centerline_point(s, 0.6)), alpha_at(a, centerline_point(s, 0.4)));
 }
 
-TEST(Render, PaintsTheStrokeColour) {
+TEST(Render, PaintsTheStrokeColor) {
   const Rgb c{0.8, 0.3, 0.1};
   const Stroke s{.x = 0.1, .y = 0.1, .angle = 1.0, .length = 0.05, .z = 0.8, .color = c};
   const StrokeRenderer r(kRaster, flat_brush());
@@ -153,7 +153,7 @@ TEST(Render, CompositesInPlanOrder) {
     for (int u = 0; u < kRaster.width_px; ++u) {
       const std::size_t p = static_cast<std::size_t>(v) * kRaster.width_px + u;
       for (int c = 0; c < 3; ++c) {
-        // C <- C (1 - a) + a colour, first a then b, and the other way round.
+        // C <- C (1 - a) + a color, first a then b, and the other way round.
         const double first_a = (bg.at(u, v, c) * (1 - aa[p]) + aa[p] * a.color[c]) * (1 - ab[p]) + ab[p] * b.color[c];
         const double first_b = (bg.at(u, v, c) * (1 - ab[p]) + ab[p] * b.color[c]) * (1 - aa[p]) + aa[p] * a.color[c];
         EXPECT_NEAR(i_ab.at(u, v, c), first_a, 1e-12);
@@ -162,7 +162,7 @@ TEST(Render, CompositesInPlanOrder) {
       overlap += aa[p] > 0.5 && ab[p] > 0.5;
     }
   ASSERT_GT(overlap, 10);
-  // Where both cover, the later stroke's colour dominates.
+  // Where both cover, the later stroke's color dominates.
   const Eigen::Vector2d x = kRaster.to_pixel(Eigen::Vector2d(0.11, 0.1));
   const int u = static_cast<int>(x.x()), v = static_cast<int>(x.y());
   EXPECT_GT(i_ab.at(u, v, 2), i_ab.at(u, v, 0));

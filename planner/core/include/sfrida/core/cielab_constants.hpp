@@ -1,7 +1,7 @@
 #pragma once
 /// The constants of sRGB -> CIE XYZ -> CIELAB shared by the image-wide
 /// conversions (lab_image.cpp, the guidance frame); color.cpp writes the same
-/// matrix out for single colours.
+/// matrix out for single colors.
 
 namespace sfrida::cielab {
 

@@ -1,10 +1,10 @@
 #pragma once
-/// Colours: sRGB triples in [0, 1] (as in every file), CIE XYZ (D65) and CIELAB.
+/// Colors: sRGB triples in [0, 1] (as in every file), CIE XYZ (D65) and CIELAB.
 #include <array>
 
 namespace sfrida {
 
-/// An sRGB colour, each channel in [0, 1].
+/// An sRGB color, each channel in [0, 1].
 struct Rgb {
   double r{}, g{}, b{};
   bool operator==(const Rgb&) const = default;

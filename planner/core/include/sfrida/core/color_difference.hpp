@@ -1,5 +1,5 @@
 #pragma once
-/// Colour difference: CIEDE2000 (CIE 142-2001; Sharma, Wu & Dalal 2005).
+/// Color difference: CIEDE2000 (CIE 142-2001; Sharma, Wu & Dalal 2005).
 #include "sfrida/core/color.hpp"
 
 namespace sfrida {
@@ -9,11 +9,11 @@ struct Ciede2000Weights {
   double kL{1.0}, kC{1.0}, kH{1.0};
 };
 
-/// CIEDE2000 colour difference ΔE00 between two CIELAB colours (unitless,
+/// CIEDE2000 color difference ΔE00 between two CIELAB colors (unitless,
 /// >= 0, symmetric in its arguments).
 double ciede2000(const Lab& lab1, const Lab& lab2, const Ciede2000Weights& weights = {});
 
-/// CIEDE2000 between two sRGB colours (each converted to CIELAB, D65).
+/// CIEDE2000 between two sRGB colors (each converted to CIELAB, D65).
 double ciede2000(const Rgb& rgb1, const Rgb& rgb2);
 
 }  // namespace sfrida

@@ -1,6 +1,6 @@
 #pragma once
 /// Emotions: the nine ArtEmis categories, the image-to-emotion model E_img
-/// (colour-emotion relations, differentiable), the pleasure-arousal-dominance
+/// (color-emotion relations, differentiable), the pleasure-arousal-dominance
 /// (PAD) to emotion mapping shared with the speech model, the direct emotion
 /// inputs, and the paper's Table 1 of speech-emotion dataset labels.
 #include <array>
@@ -56,7 +56,7 @@ class ImageEmotionModel {
 /// The analytic E_img: Valdez & Mehrabian (1994) PAD from standardised
 /// brightness and saturation, arousal from composition (contrast, edge
 /// density, oblique strokes), hue associations as extra logits.
-class ColourEmotionModel final : public ImageEmotionModel {
+class ColorEmotionModel final : public ImageEmotionModel {
  public:
   EmotionVector predict(const Image& image) const override;
   EmotionVector predict_backward(const Image& image, const EmbeddingLossGrad& loss_grad, double scale,

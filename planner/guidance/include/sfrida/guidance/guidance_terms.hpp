@@ -1,7 +1,7 @@
 #pragma once
 /// The S-FRIDA objective terms: natural sound (L_NS), speech (L_S = text +
 /// tone emotion), emotion, text. Sketch and style are in sketch_term.hpp and
-/// style_term.hpp. Each is an ObjectiveTerm, so the optimiser sums them as
+/// style_term.hpp. Each is an ObjectiveTerm, so the optimizer sums them as
 /// w_a L_{NS|S} + sum w_i l_i.
 #include <memory>
 #include <string>
@@ -39,13 +39,13 @@ class EmotionTerm final : public ObjectiveTerm {
   std::shared_ptr<const ImageEmotionModel> model_;
 };
 
-/// Colour-goal loss of a text: mean over goals of (1 - p_k), p_k the share of
-/// the goal's region whose colour lies near the goal colour (Gaussian in
+/// Color-goal loss of a text: mean over goals of (1 - p_k), p_k the share of
+/// the goal's region whose color lies near the goal color (Gaussian in
 /// CIELAB, sigma 20); adds `scale` * gradient. 0 when there are no goals.
-double colour_goal_loss(const std::vector<ColourGoal>& goals, const Image& painting, double scale,
+double color_goal_loss(const std::vector<ColorGoal>& goals, const Image& painting, double scale,
                         std::span<double> grad_image);
 
-/// Text guidance ("text"): colour goals, plus the emotion loss of its mood words.
+/// Text guidance ("text"): color goals, plus the emotion loss of its mood words.
 class TextTerm final : public ObjectiveTerm {
  public:
   TextTerm(TextMeaning meaning, std::shared_ptr<const ImageEmotionModel> model);

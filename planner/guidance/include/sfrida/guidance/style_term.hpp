@@ -2,7 +2,7 @@
 /// Style guidance (FRIDA's style modality) without a network, in the manner
 /// of Gatys et al.: Gram matrices of a fixed multi-scale oriented filter bank
 /// (steerable Gaussian first and second derivatives, half-wave rectified, at
-/// three dyadic scales) plus colour statistics (mean and std of L*, a*, b*).
+/// three dyadic scales) plus color statistics (mean and std of L*, a*, b*).
 #include <array>
 #include <span>
 #include <string>
@@ -16,21 +16,21 @@ namespace sfrida {
 inline constexpr int kStyleScales = 3;
 inline constexpr int kStyleChannels = 10;  ///< 5 oriented filters x (positive, negative part)
 
-/// Texture and colour statistics of an image, on its analysis frame (the
+/// Texture and color statistics of an image, on its analysis frame (the
 /// image area-averaged to 128..255 px wide; docs/guidance.md).
 struct StyleStatistics {
   std::array<std::array<double, kStyleChannels * kStyleChannels>, kStyleScales> gram{};
-  std::array<double, 6> colour{};  ///< mean L*, a*, b* then their std, all / 100
+  std::array<double, 6> color{};  ///< mean L*, a*, b* then their std, all / 100
 };
 
 StyleStatistics style_statistics(const Image& image);
 
 /// Texture distance: sum over scales of |G_a - G_b|_F^2 / sum over scales of |G_b|_F^2.
 double texture_distance(const StyleStatistics& a, const StyleStatistics& b);
-/// Colour distance: squared difference of the six colour statistics.
-double colour_distance(const StyleStatistics& a, const StyleStatistics& b);
+/// Color distance: squared difference of the six color statistics.
+double color_distance(const StyleStatistics& a, const StyleStatistics& b);
 
-/// Loss: texture_distance + colour_distance to the style image ("style").
+/// Loss: texture_distance + color_distance to the style image ("style").
 class StyleTerm final : public ObjectiveTerm {
  public:
   /// `style` at any size; statistics are per-pixel means, so only the

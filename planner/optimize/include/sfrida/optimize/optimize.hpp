@@ -1,6 +1,6 @@
 #pragma once
-/// The stroke optimiser: FRIDA's planner (RMSprop on the strokes through the
-/// differentiable renderer; shuffled grid start, reshuffles, sort by colour,
+/// The stroke optimizer: FRIDA's planner (RMSprop on the strokes through the
+/// differentiable renderer; shuffled grid start, reshuffles, sort by color,
 /// k-means palette and CIEDE2000 snapping from half-way).
 #include <cstdint>
 #include <functional>
@@ -48,9 +48,9 @@ struct PlanLimits {
 
 struct PlanOptions {
   int strokes{400};             ///< number of strokes, PlanLimits::strokes
-  int iterations{400};          ///< optimisation iterations, PlanLimits::iterations
+  int iterations{400};          ///< optimization iterations, PlanLimits::iterations
   int palette_size{12};         ///< K of the k-means palette, PlanLimits::palette_size (ignored with fixed_palette)
-  std::vector<Rgb> fixed_palette{};  ///< when non-empty, colours snap to these
+  std::vector<Rgb> fixed_palette{};  ///< when non-empty, colors snap to these
   std::uint64_t seed{0};
   int width_px{256};            ///< planner raster width, PlanLimits::width_px
   double lr_scale{0.2};         ///< FRIDA multiplies every learning rate by 0.2
@@ -58,8 +58,8 @@ struct PlanOptions {
   CanvasSize canvas{};
   std::string brush{"round_8mm"};
   int threads{0};               ///< renderer threads, 0 = all
-  /// When not empty (raster size), each stroke's initial colour is this
-  /// image's colour under its start point (e.g. the target image); otherwise
+  /// When not empty (raster size), each stroke's initial color is this
+  /// image's color under its start point (e.g. the target image); otherwise
   /// a deterministic draw around mid-grey.
   Image color_source{};
 };
@@ -84,12 +84,12 @@ struct PlanResult {
 /// Called after each iteration with (done, total, current loss).
 using PlanProgress = std::function<void(int, int, double)>;
 
-/// Optimises strokes so the painting over `background` minimises `objective`.
+/// Optimizes strokes so the painting over `background` minimises `objective`.
 /// Deterministic for a given seed whatever the thread count.
 PlanResult optimize_plan(const Objective& objective, const PlanOptions& options, const BrushModel& model,
                          const Image& background, const PlanProgress& progress = {});
 
-/// Re-optimises the strokes from `first` on, over a background that already
+/// Re-optimizes the strokes from `first` on, over a background that already
 /// shows the earlier strokes (FRIDA's re-plan after a photographed batch).
 PlanResult replan_remaining(const Objective& objective, const Plan& plan, std::size_t first, int iterations,
                             const PlanOptions& options, const BrushModel& model, const Image& photographed,

@@ -1,6 +1,6 @@
 #pragma once
-/// Paint palettes: deterministic k-means in CIELAB, snapping colours to the
-/// nearest palette colour by CIEDE2000, and palette files (`sfrida.palette` v1).
+/// Paint palettes: deterministic k-means in CIELAB, snapping colors to the
+/// nearest palette color by CIEDE2000, and palette files (`sfrida.palette` v1).
 #include <cstdint>
 #include <filesystem>
 #include <span>
@@ -26,23 +26,23 @@ struct KMeansOptions {
 
 /// K-means of `colors` in CIELAB (Euclidean distance there), seeded by
 /// k-means++ from a local std::mt19937_64. Deterministic: the same input and
-/// options give the same palette bit for bit. Returns min(k, distinct colours)
-/// sRGB colours sorted from light to dark (CIELAB L, then a, then b,
-/// descending). `weights`, when not empty, has one weight >= 0 per colour.
+/// options give the same palette bit for bit. Returns min(k, distinct colors)
+/// sRGB colors sorted from light to dark (CIELAB L, then a, then b,
+/// descending). `weights`, when not empty, has one weight >= 0 per color.
 /// An empty input gives an empty palette.
 std::vector<Rgb> kmeans_palette(std::span<const Rgb> colors, const KMeansOptions& options,
                                 std::span<const double> weights = {});
 
-/// Index of the palette colour nearest to `color` by CIEDE2000 (the lowest
+/// Index of the palette color nearest to `color` by CIEDE2000 (the lowest
 /// index on a tie). Precondition: `palette` is not empty.
 int nearest_palette_index(const Rgb& color, std::span<const Rgb> palette);
 
-/// Sets every stroke's colour to its nearest palette colour (CIEDE2000) and
-/// its palette_index to that colour's index.
+/// Sets every stroke's color to its nearest palette color (CIEDE2000) and
+/// its palette_index to that color's index.
 void snap_to_palette(std::span<Stroke> strokes, std::span<const Rgb> palette);
 
 /// `{"format": "sfrida.palette", "version": 1, "colors": [[r, g, b], ...]}`
-/// (sRGB in [0, 1]; 1..64 colours), with an optional "name" string.
+/// (sRGB in [0, 1]; 1..64 colors), with an optional "name" string.
 nlohmann::json palette_to_json(std::span<const Rgb> colors, const std::string& name = {});
 /// Strict reader: throws InputError naming `file`, the JSON path and the value.
 std::vector<Rgb> palette_from_json(const nlohmann::json& j, const std::string& file);

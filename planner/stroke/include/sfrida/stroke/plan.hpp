@@ -23,7 +23,7 @@ struct ObjectiveRecord {
 struct Plan {
   CanvasSize canvas{};
   std::string brush{"round_8mm"};    ///< brush spec name
-  std::vector<Rgb> palette{};        ///< paint colours (wells), may be empty
+  std::vector<Rgb> palette{};        ///< paint colors (wells), may be empty
   std::vector<Stroke> strokes{};     ///< in execution order
   std::uint64_t seed{};
   std::vector<ObjectiveRecord> objectives{};

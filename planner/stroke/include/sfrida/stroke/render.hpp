@@ -26,7 +26,7 @@ struct RenderOptions {
 };
 
 /// Keeps what the forward pass needs for the backward pass (warm state);
-/// one renderer per optimisation.
+/// one renderer per optimization.
 class StrokeRenderer {
  public:
   StrokeRenderer(const CanvasRaster& raster, const BrushModel& model, RenderOptions options = {});
@@ -49,7 +49,7 @@ class StrokeRenderer {
   CanvasRaster raster_;
   BrushModel model_;
   RenderOptions options_;
-  // The forward pass's record (footprints, alphas, pre-stroke colours) lives
+  // The forward pass's record (footprints, alphas, pre-stroke colors) lives
   // in the implementation.
   struct Tape;
   std::shared_ptr<Tape> tape_;

@@ -39,7 +39,7 @@ struct Stroke {
 /// Largest |bend| allowed for a stroke of this length.
 double max_bend_for_length(double length);
 
-/// Clamps every parameter into its valid range (the optimiser's projection).
+/// Clamps every parameter into its valid range (the optimizer's projection).
 void clamp_to_valid(Stroke& stroke);
 
 /// The four Bézier control points in the stroke's own frame (before rotation

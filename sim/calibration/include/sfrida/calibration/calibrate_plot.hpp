@@ -22,6 +22,6 @@ Axes make_axes(double x0, double x1, double y0, double y1, const std::string& ti
                const std::string& ylabel, int xticks, int yticks);
 
 /// A legend entry in the top-right corner (a dot or a line sample).
-void legend(Axes& a, int row, const cv::Scalar& colour, const std::string& text, bool filled_dot);
+void legend(Axes& a, int row, const cv::Scalar& color, const std::string& text, bool filled_dot);
 
 }  // namespace sfrida::sim::detail

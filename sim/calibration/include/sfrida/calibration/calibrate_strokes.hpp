@@ -1,6 +1,6 @@
 #pragma once
 /// The calibration stroke set: a grid over length x bend x press depth, in one
-/// colour, laid out on the canvas so that no two strokes' cut-out regions
+/// color, laid out on the canvas so that no two strokes' cut-out regions
 /// overlap and none comes near a corner marker.
 #include <vector>
 
@@ -18,7 +18,7 @@ struct CalibrationGrid {
   std::vector<double> lengths{0.015, 0.025, 0.035, 0.045};  ///< planned lengths [m]
   std::vector<double> bends{-0.006, 0.0, 0.006};            ///< planned bends [m]
   std::vector<double> depths{0.2, 0.45, 0.7, 0.95};         ///< press depths z
-  Rgb color{0.12, 0.2, 0.55};                               ///< the one paint colour
+  Rgb color{0.12, 0.2, 0.55};                               ///< the one paint color
   double region_margin{0.0055};  ///< cut-out region around a stroke's centreline box [m]
   CanvasSize canvas{};
   MarkerLayout markers{};

@@ -1,6 +1,6 @@
 #pragma once
 /// Stroke cut-outs: the difference between the registered photos before and
-/// after a batch of non-overlapping strokes gives each stroke's mask, colour
+/// after a batch of non-overlapping strokes gives each stroke's mask, color
 /// and opacity.
 #include <cstddef>
 #include <vector>
@@ -37,7 +37,7 @@ struct StrokeCutout {
   std::size_t stroke{};          ///< index in the plan
   PixelRect region{};            ///< where it was cut out
   std::vector<double> alpha{};   ///< coverage, row-major over region, [0, 1]
-  Rgb color{};                   ///< mean painted colour where alpha >= kMaskAlpha
+  Rgb color{};                   ///< mean painted color where alpha >= kMaskAlpha
   double opacity{};              ///< mean alpha where alpha >= kMaskAlpha (0 when nothing was painted)
   double area{};                 ///< painted area (alpha >= kMaskAlpha) [m^2]
   double painted_length{};       ///< mask extent along the stroke's chord [m]
@@ -45,7 +45,7 @@ struct StrokeCutout {
 };
 
 /// Cuts stroke `index` of `strokes` out of the registered photos (raster size)
-/// inside its region (stroke_region() with `margin`), relative to its planned colour.
+/// inside its region (stroke_region() with `margin`), relative to its planned color.
 StrokeCutout cut_out_stroke(const Image& before, const Image& after, const Stroke& stroke, std::size_t index,
                             const CanvasRaster& raster, double margin);
 
