@@ -105,7 +105,9 @@ void run_calibrate(const CalibrateCli& c) {
     cam.width = static_cast<int>(c.photo_width);
     cam.height = static_cast<int>(c.photo_width * 4 / 5);
     cam.focal_px = 0.9 * c.photo_width;
-    painter = std::make_unique<ModelPainter>(plan.canvas, truth, cam, 1016, 0.01, c.seed);
+    constexpr int kTextureWidthPx = 1016;  // the model painter's canvas texture
+    constexpr double kPhotoNoise = 0.01;   // of the simulated photograph
+    painter = std::make_unique<ModelPainter>(plan.canvas, truth, cam, kTextureWidthPx, kPhotoNoise, c.seed);
   } else {
     bad("--painter", c.painter, "must be twin or model");
   }

@@ -21,6 +21,11 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
+// Paint wells of the scene that the plan's palette fills.
+constexpr std::size_t kPaintWells = 12;
+// Sample period of the painting routine's trajectory for the twin [s].
+constexpr double kTwinSamplePeriod = 0.004;
+
 nlohmann::json strokes_json(const sim::TwinStats& s) {
   auto a = nlohmann::json::array();
   for (const auto& r : s.strokes)
@@ -72,7 +77,7 @@ void check_execute_options(const ExecuteCli& cli, const std::string& command) {
 
 sim::TwinConfig twin_config_for(const ExecuteCli& cli, const Plan& plan, const std::string& plan_file) {
   sim::TwinConfig config =
-      sim::make_twin_config(sim::find_models_dir(), cli.robot, cli.brush, plan.brush, sim::plan_well_colors(plan, 12));
+      sim::make_twin_config(sim::find_models_dir(), cli.robot, cli.brush, plan.brush, sim::plan_well_colors(plan, kPaintWells));
   if (!(plan.canvas == config.layout.canvas.size))
     throw InputError(plan_file, "canvas", "the plan's canvas size differs from the scene's (" +
                                               format_number(config.layout.canvas.size.width) + " x " +
@@ -90,7 +95,7 @@ sim::TwinTrajectory routine_trajectory(const ExecuteCli& cli, const Plan& plan, 
     for (int j = 0; j < config.robot.dof(); ++j) home[j] = config.home[static_cast<std::size_t>(j)];
     const sim::PaintingRoutine routine =
         sim::build_painting_routine(plan, config.robot, config.layout, config.brush, home);
-    traj = sim::sample_for_twin(routine.trajectory, 0.004);
+    traj = sim::sample_for_twin(routine.trajectory, kTwinSamplePeriod);
   }
   for (auto& seg : traj.segments)
     if (seg.stroke >= 0) seg.stroke += first_stroke;
@@ -102,7 +107,7 @@ TwinRun::TwinRun(const ExecuteCli& cli, std::string command, sim::TwinConfig con
       command_(std::move(command)),
       out_(cli.out),
       twin_(std::move(config)),
-      bar_(command_, total_strokes, progress_wanted(cli.quiet)),
+      progress_(command_, total_strokes, progress_wanted(cli.quiet)),
       total_strokes_(total_strokes),
       start_(Clock::now()) {}
 
@@ -146,7 +151,7 @@ bool TwinRun::run(const sim::TwinTrajectory& traj, std::size_t first, double t0,
          (seg.well >= 0 ? " well " + std::to_string(seg.well) : "") + " done");
     if (seg.kind != sim::SegmentKind::stroke) return;
     const long done = seg.stroke + 1;
-    bar_.update(done, "stroke " + std::to_string(done) + " of " + std::to_string(total_strokes_));
+    progress_.update(done, "stroke " + std::to_string(done) + " of " + std::to_string(total_strokes_));
     if (checkpoints && cli_.checkpoint_every > 0 && done % cli_.checkpoint_every == 0) {
       twin_.save_checkpoint(out_ / "checkpoint" / "state.bin",
                             nlohmann::json{{"next_segment", si + 1}, {"strokes_done", done}}.dump());
@@ -162,7 +167,7 @@ bool TwinRun::run(const sim::TwinTrajectory& traj, std::size_t first, double t0,
       throw RuntimeFailure(r.message);
     }
     if (stop && si + 1 < traj.segments.size()) {
-      bar_.finish();
+      progress_.finish();
       video_.reset();  // abandons the partial video
       return false;
     }
@@ -171,7 +176,7 @@ bool TwinRun::run(const sim::TwinTrajectory& traj, std::size_t first, double t0,
 }
 
 nlohmann::json TwinRun::finish(const nlohmann::json& inputs) {
-  bar_.finish();
+  progress_.finish();
   long frames = 0;
   if (video_) {
     frames = video_->frames();

@@ -84,7 +84,7 @@ class TwinRun {
   sim::Twin twin_;
   std::unique_ptr<sim::VideoWriter> video_;
   std::vector<std::string> log_;
-  ProgressBar bar_;
+  ProgressBar progress_;
   long total_strokes_;
   std::chrono::steady_clock::time_point start_;
 };

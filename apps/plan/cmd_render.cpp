@@ -10,6 +10,8 @@
 #include "sfrida/core/atomic_file.hpp"
 #include "sfrida/stroke/brush_model.hpp"
 #include "sfrida/core/error.hpp"
+#include "sfrida/core/range.hpp"
+#include "sfrida/optimize/optimize.hpp"
 #include "sfrida/stroke/plan.hpp"
 #include "sfrida/stroke/render.hpp"
 
@@ -24,8 +26,7 @@ struct RenderCli {
 };
 
 void run_render(const RenderCli& cli) {
-  if (cli.width < 16 || cli.width > 2048)
-    throw InputError("sfrida render", "--width = " + std::to_string(cli.width), "must be in [16, 2048]");
+  require_integer_in_range(cli.width, PlanLimits::width_px, "sfrida render", "--width");
   const fs::path out = cli.out;
   std::string ext = out.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
@@ -56,7 +57,7 @@ void add_render_command(CLI::App& app) {
       "Example: sfrida render --plan runs/sunset/plan.json --out sunset.png --width 512");
   cmd->add_option("--plan", cli->plan, "plan file (sfrida.plan v1)")->required();
   cmd->add_option("--out", cli->out, "output image (.png), written atomically")->required();
-  cmd->add_option("--width", cli->width, "image width in pixels, 16..2048")->capture_default_str();
+  cmd->add_option("--width", cli->width, "image width in pixels, " + PlanLimits::width_px.help())->capture_default_str();
   cmd->add_option("--brush-model", cli->brush_model_file,
                   "stroke model (sfrida.brush_model v1); default: the built-in model = models/brush_model.json");
   cmd->callback([cli] { run_render(*cli); });

@@ -102,53 +102,53 @@ int count_onsets(const std::vector<double>& flux, double frame_rate) {
 // d(tau) = sum x_j^2 + sum x_{j+tau}^2 - 2 sum x_j x_{j+tau}, j < w.
 class YinFft {
  public:
-  explicit YinFft(int n) : n_(n), m_(1) {
-    while (m_ < 2 * n_) m_ *= 2;
+  explicit YinFft(int n) : frame_size_(n), fft_size_(1) {
+    while (fft_size_ < 2 * frame_size_) fft_size_ *= 2;
     std::lock_guard lock(fftw_mutex());
-    buf_ = fftw_alloc_real(static_cast<std::size_t>(m_));
-    fa_ = fftw_alloc_complex(static_cast<std::size_t>(m_ / 2 + 1));
-    fb_ = fftw_alloc_complex(static_cast<std::size_t>(m_ / 2 + 1));
-    fwd_a_ = fftw_plan_dft_r2c_1d(m_, buf_, fa_, FFTW_ESTIMATE);
-    fwd_b_ = fftw_plan_dft_r2c_1d(m_, buf_, fb_, FFTW_ESTIMATE);
-    inv_ = fftw_plan_dft_c2r_1d(m_, fa_, buf_, FFTW_ESTIMATE);
+    buffer_ = fftw_alloc_real(static_cast<std::size_t>(fft_size_));
+    spectrum_a_ = fftw_alloc_complex(static_cast<std::size_t>(fft_size_ / 2 + 1));
+    spectrum_b_ = fftw_alloc_complex(static_cast<std::size_t>(fft_size_ / 2 + 1));
+    forward_a_ = fftw_plan_dft_r2c_1d(fft_size_, buffer_, spectrum_a_, FFTW_ESTIMATE);
+    forward_b_ = fftw_plan_dft_r2c_1d(fft_size_, buffer_, spectrum_b_, FFTW_ESTIMATE);
+    inverse_ = fftw_plan_dft_c2r_1d(fft_size_, spectrum_a_, buffer_, FFTW_ESTIMATE);
   }
   ~YinFft() {
     std::lock_guard lock(fftw_mutex());
-    fftw_destroy_plan(fwd_a_);
-    fftw_destroy_plan(fwd_b_);
-    fftw_destroy_plan(inv_);
-    fftw_free(buf_);
-    fftw_free(fa_);
-    fftw_free(fb_);
+    fftw_destroy_plan(forward_a_);
+    fftw_destroy_plan(forward_b_);
+    fftw_destroy_plan(inverse_);
+    fftw_free(buffer_);
+    fftw_free(spectrum_a_);
+    fftw_free(spectrum_b_);
   }
   YinFft(const YinFft&) = delete;
   YinFft& operator=(const YinFft&) = delete;
 
   double pitch(const float* x, int sample_rate, double fmin, double fmax) {
     const int tau_min = std::max(2, static_cast<int>(sample_rate / fmax));
-    const int tau_max = std::min(n_ / 2, static_cast<int>(sample_rate / fmin));
+    const int tau_max = std::min(frame_size_ / 2, static_cast<int>(sample_rate / fmin));
     if (tau_max <= tau_min + 2) return 0.0;
-    const int w = n_ - tau_max;
-    std::fill(buf_, buf_ + m_, 0.0);
-    for (int j = 0; j < w; ++j) buf_[j] = x[j];
-    fftw_execute(fwd_a_);
-    for (int j = 0; j < n_; ++j) buf_[j] = x[j];
-    fftw_execute(fwd_b_);
-    for (int k = 0; k <= m_ / 2; ++k) {
+    const int w = frame_size_ - tau_max;
+    std::fill(buffer_, buffer_ + fft_size_, 0.0);
+    for (int j = 0; j < w; ++j) buffer_[j] = x[j];
+    fftw_execute(forward_a_);
+    for (int j = 0; j < frame_size_; ++j) buffer_[j] = x[j];
+    fftw_execute(forward_b_);
+    for (int k = 0; k <= fft_size_ / 2; ++k) {
       // conj(A) * B
-      const double re = fa_[k][0] * fb_[k][0] + fa_[k][1] * fb_[k][1];
-      const double im = fa_[k][0] * fb_[k][1] - fa_[k][1] * fb_[k][0];
-      fa_[k][0] = re;
-      fa_[k][1] = im;
+      const double re = spectrum_a_[k][0] * spectrum_b_[k][0] + spectrum_a_[k][1] * spectrum_b_[k][1];
+      const double im = spectrum_a_[k][0] * spectrum_b_[k][1] - spectrum_a_[k][1] * spectrum_b_[k][0];
+      spectrum_a_[k][0] = re;
+      spectrum_a_[k][1] = im;
     }
-    fftw_execute(inv_);
-    std::vector<double> prefix(static_cast<std::size_t>(n_) + 1, 0.0);
-    for (int j = 0; j < n_; ++j) prefix[j + 1] = prefix[j] + static_cast<double>(x[j]) * x[j];
+    fftw_execute(inverse_);
+    std::vector<double> prefix(static_cast<std::size_t>(frame_size_) + 1, 0.0);
+    for (int j = 0; j < frame_size_; ++j) prefix[j + 1] = prefix[j] + static_cast<double>(x[j]) * x[j];
     const double e0 = prefix[w];
     std::vector<double> cmnd(static_cast<std::size_t>(tau_max) + 1, 1.0);
     double running = 0.0;
     for (int tau = 1; tau <= tau_max; ++tau) {
-      const double cross = buf_[tau] / m_;
+      const double cross = buffer_[tau] / fft_size_;
       const double d = std::max(0.0, e0 + (prefix[tau + w] - prefix[tau]) - 2.0 * cross);
       running += d;
       cmnd[tau] = running > 0.0 ? d * tau / running : 1.0;
@@ -168,10 +168,10 @@ class YinFft {
   }
 
  private:
-  int n_, m_;
-  double* buf_{};
-  fftw_complex *fa_{}, *fb_{};
-  fftw_plan fwd_a_{}, fwd_b_{}, inv_{};
+  int frame_size_, fft_size_;
+  double* buffer_{};
+  fftw_complex *spectrum_a_{}, *spectrum_b_{};
+  fftw_plan forward_a_{}, forward_b_{}, inverse_{};
 };
 
 }  // namespace

@@ -35,8 +35,8 @@ void TwinPainter::paint(std::span<const Stroke> strokes) {
   batch.strokes.assign(strokes.begin(), strokes.end());
   const TwinConfig& cfg = twin_->config();
   const TwinTrajectory traj = build_routine(batch, cfg.robot, cfg.brush, cfg.layout, cfg.home, options_.routine);
-  const TwinRunResult r = twin_->run(traj, 0, traj.segments.size(), t_);
-  t_ += traj.duration() + traj.dt;
+  const TwinRunResult r = twin_->run(traj, 0, traj.segments.size(), next_time_);
+  next_time_ += traj.duration() + traj.dt;
   if (r.status != TwinStatus::ok)
     throw RuntimeFailure("twin: " + std::string(to_word(r.status)) + ": " + r.message);
 }

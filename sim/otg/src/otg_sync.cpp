@@ -13,9 +13,9 @@
 namespace sfrida {
 namespace {
 
-using otg_detail::Candidate;
-using otg_detail::Dof;
-using otg_detail::Step1;
+using detail::Candidate;
+using detail::Dof;
+using detail::Step1;
 
 struct CheckResult {
   OtgResult result{OtgResult::ok};
@@ -190,7 +190,7 @@ OtgResult Otg::calculate(const OtgInput& in, OtgTrajectory& out) {
   double t_lim = 0.0;
   std::size_t lim_dof = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    if (!otg_detail::solve_step1(dof_of(in, i), step1[i])) return OtgResult::infeasible;
+    if (!detail::solve_step1(dof_of(in, i), step1[i])) return OtgResult::infeasible;
     const double ti = step1[i].c[step1[i].best].duration;
     out.min_duration_[i] = ti;
     if (i == 0 || ti > t_lim) {
@@ -210,7 +210,7 @@ OtgResult Otg::calculate(const OtgInput& in, OtgTrajectory& out) {
           chosen[i] = s.c[k];
           done = true;
         }
-      if (!done && !otg_detail::solve_step2(dof_of(in, i), s, T, chosen[i])) return false;
+      if (!done && !detail::solve_step2(dof_of(in, i), s, T, chosen[i])) return false;
     }
     return true;
   };
@@ -244,7 +244,7 @@ OtgResult Otg::calculate(const OtgInput& in, OtgTrajectory& out) {
   }
   (void)lim_dof;
   if (!found) return OtgResult::infeasible;
-  for (std::size_t i = 0; i < n; ++i) otg_detail::build_profile(dof_of(in, i), chosen[i], out.profiles_[i]);
+  for (std::size_t i = 0; i < n; ++i) detail::build_profile(dof_of(in, i), chosen[i], out.profiles_[i]);
   out.duration_ = T;
   return OtgResult::ok;
 }

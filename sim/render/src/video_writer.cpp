@@ -13,7 +13,7 @@
 namespace sfrida::sim {
 
 VideoWriter::VideoWriter(const std::filesystem::path& path, int width, int height, double fps)
-    : path_(path), tmp_(path.string() + ".tmp-" + std::to_string(::getpid()) + ".mp4"), width_(width), height_(height) {
+    : path_(path), temp_path_(path.string() + ".tmp-" + std::to_string(::getpid()) + ".mp4"), width_(width), height_(height) {
   if (width % 2 != 0 || height % 2 != 0 || width <= 0 || height <= 0)
     throw RuntimeFailure("video: frame size must be even, got " + std::to_string(width) + "x" + std::to_string(height));
   const std::string size = std::to_string(width) + "x" + std::to_string(height);
@@ -23,7 +23,7 @@ VideoWriter::VideoWriter(const std::filesystem::path& path, int width, int heigh
                                    "-c:v", "libx264", "-preset", "veryfast", "-crf", "20",
                                    "-pix_fmt", "yuv420p", "-threads", "1", "-bitexact",
                                    "-flags", "+bitexact", "-fflags", "+bitexact", "-map_metadata", "-1",
-                                   "-movflags", "+faststart", tmp_.string()};
+                                   "-movflags", "+faststart", temp_path_.string()};
   int fds[2];
   if (::pipe(fds) != 0) throw RuntimeFailure("video: pipe() failed");
   pid_ = ::fork();
@@ -39,15 +39,15 @@ VideoWriter::VideoWriter(const std::filesystem::path& path, int width, int heigh
     ::_exit(127);
   }
   ::close(fds[0]);
-  fd_ = fds[1];
+  pipe_fd_ = fds[1];
   // A dead ffmpeg must give EPIPE, not kill us.
   std::signal(SIGPIPE, SIG_IGN);
 }
 
 VideoWriter::~VideoWriter() {
-  if (fd_ >= 0) {
-    ::close(fd_);
-    fd_ = -1;
+  if (pipe_fd_ >= 0) {
+    ::close(pipe_fd_);
+    pipe_fd_ = -1;
   }
   if (pid_ > 0) {
     ::kill(pid_, SIGTERM);
@@ -55,17 +55,17 @@ VideoWriter::~VideoWriter() {
     ::waitpid(pid_, &status, 0);
     pid_ = -1;
     std::error_code ec;
-    std::filesystem::remove(tmp_, ec);
+    std::filesystem::remove(temp_path_, ec);
   }
 }
 
 void VideoWriter::write(const RgbFrame& frame) {
-  if (fd_ < 0) throw RuntimeFailure("video: writer is closed");
+  if (pipe_fd_ < 0) throw RuntimeFailure("video: writer is closed");
   if (frame.width != width_ || frame.height != height_) throw RuntimeFailure("video: frame size changed");
   const unsigned char* p = frame.rgb.data();
   std::size_t left = frame.rgb.size();
   while (left > 0) {
-    const ssize_t n = ::write(fd_, p, left);
+    const ssize_t n = ::write(pipe_fd_, p, left);
     if (n < 0) {
       if (errno == EINTR) continue;
       throw RuntimeFailure("video: ffmpeg stopped reading frames");
@@ -77,19 +77,19 @@ void VideoWriter::write(const RgbFrame& frame) {
 }
 
 void VideoWriter::close() {
-  if (fd_ < 0) return;
-  ::close(fd_);
-  fd_ = -1;
+  if (pipe_fd_ < 0) return;
+  ::close(pipe_fd_);
+  pipe_fd_ = -1;
   int status = 0;
   ::waitpid(pid_, &status, 0);
   pid_ = -1;
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     std::error_code ec;
-    std::filesystem::remove(tmp_, ec);
+    std::filesystem::remove(temp_path_, ec);
     throw RuntimeFailure(WIFEXITED(status) && WEXITSTATUS(status) == 127 ? "video: the ffmpeg program was not found"
                                                                            : "video: ffmpeg failed");
   }
-  std::filesystem::rename(tmp_, path_);
+  std::filesystem::rename(temp_path_, path_);
 }
 
 }  // namespace sfrida::sim

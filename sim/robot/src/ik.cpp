@@ -46,7 +46,7 @@ IkSolver::IkSolver(const RobotModel& robot, IkOptions options)
       lower_(robot.lower_limits()),
       upper_(robot.upper_limits()),
       rest_(robot.dof()),
-      kin_(robot),
+      kinematics_(robot),
       J_(6, robot.dof()) {
   for (int i = 0; i < robot.dof(); ++i) {
     // Middle of the range; joints that turn all the way round rest at 0.
@@ -75,14 +75,14 @@ IkResult IkSolver::solve_axis(const Eigen::Vector3d& p_W, const Eigen::Vector3d&
 
 double IkSolver::error(const Target& t, Vector6& e) const {
   // Weighted task error: [p_target - p; w * rotation vector]. Returns |e|.
-  e.head<3>() = t.p - kin_.X_WT.translation();
+  e.head<3>() = t.p - kinematics_.X_WT.translation();
   double angle = 0.0;
   if (t.mode == IkMode::full_pose) {
-    const Eigen::AngleAxisd aa(t.R * kin_.X_WT.linear().transpose());
+    const Eigen::AngleAxisd aa(t.R * kinematics_.X_WT.linear().transpose());
     angle = std::abs(aa.angle());
     e.tail<3>() = aa.axis() * aa.angle();
   } else {
-    e.tail<3>() = axis_error(kin_.X_WT.linear().col(2), t.axis, angle);
+    e.tail<3>() = axis_error(kinematics_.X_WT.linear().col(2), t.axis, angle);
   }
   e.tail<3>() *= options_.rotation_weight;
   return e.norm();
@@ -99,7 +99,7 @@ bool IkSolver::attempt(const Target& t, JointVector& q, int& iterations) {
   Vector6 e_new;
   Eigen::LDLT<SquareMatrix> ldlt(n);
 
-  forward_kinematics(robot, kin_, q);
+  forward_kinematics(robot, kinematics_, q);
   double err = error(t, e);
   double boost = 1.0;      // grows on a rejected step (classic LM), shrinks on an accepted one
   bool use_null = true;    // dropped for one try after a rejected step
@@ -109,13 +109,13 @@ bool IkSolver::attempt(const Target& t, JointVector& q, int& iterations) {
     if (pos_err <= options_.position_tolerance && rot_err <= options_.rotation_tolerance) return true;
     ++iterations;
 
-    jacobian(robot, kin_, J_);
+    jacobian(robot, kinematics_, J_);
     A.topRows<3>() = J_.topRows<3>();
     if (t.mode == IkMode::full_pose) {
       A.bottomRows<3>() = w * J_.bottomRows<3>();
     } else {
       // Only the tilt of the brush axis is a task; its spin is free.
-      const Eigen::Vector3d z = kin_.X_WT.linear().col(2);
+      const Eigen::Vector3d z = kinematics_.X_WT.linear().col(2);
       const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - z * z.transpose();
       A.bottomRows<3>() = w * (P * J_.bottomRows<3>());
     }
@@ -161,7 +161,7 @@ bool IkSolver::attempt(const Target& t, JointVector& q, int& iterations) {
     if (largest > options_.max_step) step *= options_.max_step / largest;
 
     q_new = (q + step).cwiseMax(lower_).cwiseMin(upper_);
-    forward_kinematics(robot, kin_, q_new);
+    forward_kinematics(robot, kinematics_, q_new);
     const double err_new = error(t, e_new);
     if (err_new < err) {
       q = q_new;
@@ -169,7 +169,7 @@ bool IkSolver::attempt(const Target& t, JointVector& q, int& iterations) {
       err = err_new;
       boost = std::max(boost * 0.1, 1.0);
     } else {
-      forward_kinematics(robot, kin_, q);
+      forward_kinematics(robot, kinematics_, q);
       boost *= 10.0;
       use_null = false;
       if (boost > 1e8) return false;  // no descent direction left
@@ -232,7 +232,7 @@ IkResult IkSolver::run(const Target& t, const JointVector& seed) {
   }
   if (result.status != IkStatus::converged) result.status = IkStatus::not_converged;
   result.q = best;
-  forward_kinematics(robot, kin_, best);
+  forward_kinematics(robot, kinematics_, best);
   error(t, e);
   result.position_error = e.head<3>().norm();
   result.rotation_error = e.tail<3>().norm() / options_.rotation_weight;

@@ -46,7 +46,7 @@ class TwinPainter : public CanvasPainter {
   Plan plan_;  // palette and canvas for the routine
   TwinPainterOptions options_;
   std::unique_ptr<Twin> twin_;
-  double t_{};  // sim time of the next batch
+  double next_time_{};  // sim time of the next batch
 };
 
 }  // namespace sfrida::sim

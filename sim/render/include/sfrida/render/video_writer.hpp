@@ -26,9 +26,9 @@ class VideoWriter {
   long frames() const { return frames_; }
 
  private:
-  std::filesystem::path path_, tmp_;
+  std::filesystem::path path_, temp_path_;
   int width_, height_;
-  int fd_{-1};
+  int pipe_fd_{-1};
   pid_t pid_{-1};
   long frames_{0};
 };

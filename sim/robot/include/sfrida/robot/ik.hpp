@@ -74,7 +74,7 @@ class IkSolver {
   IkResult solve_axis(const Eigen::Vector3d& p_W, const Eigen::Vector3d& axis_W, const JointVector& seed);
 
   /// Data of the last evaluated configuration (FK of result.q after a solve).
-  const KinematicsData& data() const { return kin_; }
+  const KinematicsData& data() const { return kinematics_; }
 
  private:
   struct Target {
@@ -90,7 +90,7 @@ class IkSolver {
   const RobotModel* robot_;
   IkOptions options_;
   JointVector lower_, upper_, rest_;
-  KinematicsData kin_;
+  KinematicsData kinematics_;
   Jacobian J_;
 };
 
