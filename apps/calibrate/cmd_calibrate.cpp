@@ -105,7 +105,9 @@ void run_calibrate(const CalibrateCli& c) {
     cam.width = static_cast<int>(c.photo_width);
     cam.height = static_cast<int>(c.photo_width * 4 / 5);
     cam.focal_px = 0.9 * c.photo_width;
-    painter = std::make_unique<ModelPainter>(plan.canvas, truth, cam, 1016, 0.01, c.seed);
+    constexpr int kTextureWidthPx = 1016;  // the model painter's canvas texture
+    constexpr double kPhotoNoise = 0.01;   // of the simulated photograph
+    painter = std::make_unique<ModelPainter>(plan.canvas, truth, cam, kTextureWidthPx, kPhotoNoise, c.seed);
   } else {
     bad("--painter", c.painter, "must be twin or model");
   }
@@ -157,7 +159,7 @@ void run_sweep_command(const SweepCli& c) {
     if (started) std::fprintf(stderr, "%s: started\n", r.job.name.c_str());
     else if (r.status == JobStatus::failed)
       std::fprintf(stderr, "%s: failed (exit %d): %s\n", r.job.name.c_str(), r.exit_code, r.error.c_str());
-    else std::fprintf(stderr, "%s: %s (%.1f s)\n", r.job.name.c_str(), to_word(r.status), r.seconds);
+    else std::fprintf(stderr, "%s: %s (%.1f s)\n", r.job.name.c_str(), std::string(to_word(r.status)).c_str(), r.seconds);
   });
   int failed = 0;
   for (const auto& r : results) failed += r.status == JobStatus::failed ? 1 : 0;

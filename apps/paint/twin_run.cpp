@@ -8,6 +8,8 @@
 #include "sfrida/core/atomic_file.hpp"
 #include "sfrida/core/error.hpp"
 #include "sfrida/core/json_io.hpp"
+#include "sfrida/core/range.hpp"
+#include "sfrida/core/report.hpp"
 #include "sfrida/calibration/calibrate_twin.hpp"
 #include "sfrida/motion/painting_routine.hpp"
 #include "sfrida/robot/robot_model.hpp"
@@ -18,9 +20,8 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-void require(bool ok, const std::string& cmd, const std::string& option, const std::string& reason) {
-  if (!ok) throw InputError("sfrida " + cmd, option, reason);
-}
+// Paint wells of the scene that the plan's palette fills.
+constexpr std::size_t kPaintWells = 12;
 
 nlohmann::json strokes_json(const sim::TwinStats& s) {
   auto a = nlohmann::json::array();
@@ -41,37 +42,39 @@ nlohmann::json strokes_json(const sim::TwinStats& s) {
 void add_execute_options(CLI::App* cmd, ExecuteCli& cli) {
   cmd->add_option("--robot", cli.robot, "xarm7 or xarm6")->capture_default_str();
   cmd->add_option("--brush", cli.brush, "brush spec file (sfrida.brush v1); default models/brushes/<plan brush>.json");
-  cmd->add_option("--video-fps", cli.video_fps, "video frame rate")->capture_default_str();
-  cmd->add_option("--video-speed", cli.video_speed, "time-lapse factor: sim seconds per video second")
+  cmd->add_option("--video-fps", cli.video_fps, "video frame rate, " + ExecuteLimits::video_fps.help())
+      ->capture_default_str();
+  cmd->add_option("--video-speed", cli.video_speed,
+                  "time-lapse factor: sim seconds per video second, " + ExecuteLimits::video_speed.help())
       ->capture_default_str();
   cmd->add_flag("--no-video", cli.no_video, "do not write video.mp4");
   cmd->add_option("--routine", cli.routine,
                   "joint trajectory: trajectory (the painting routine of sfrida trajectory) or twin (the twin's own)")
       ->capture_default_str();
   cmd->add_option("--resume", cli.resume, "continue the interrupted run whose folder is DIR (its checkpoint/)");
-  cmd->add_option("--checkpoint-every", cli.checkpoint_every, "write checkpoint/ every N strokes (0: never)")
+  cmd->add_option("--checkpoint-every", cli.checkpoint_every,
+                  "write checkpoint/ every N strokes (0: never), " + ExecuteLimits::checkpoint_every.help())
       ->capture_default_str();
   cmd->add_option("--stop-after", cli.stop_after, "stop after N strokes, as if interrupted (for tests)");
   cmd->add_flag("--quiet", cli.quiet, "no progress bar and no summary line");
 }
 
 void check_execute_options(const ExecuteCli& cli, const std::string& command) {
-  require(!cli.out.empty(), command, "--out", "must name an output folder");
-  require(cli.routine == "trajectory" || cli.routine == "twin", command, "--routine = " + cli.routine,
-          "must be trajectory or twin");
-  require(cli.robot == "xarm7" || cli.robot == "xarm6", command, "--robot = " + cli.robot, "must be xarm7 or xarm6");
-  require(std::isfinite(cli.video_fps) && cli.video_fps > 0 && cli.video_fps <= 240, command,
-          "--video-fps = " + format_number(cli.video_fps), "must be in (0, 240]");
-  require(std::isfinite(cli.video_speed) && cli.video_speed > 0 && cli.video_speed <= 1000, command,
-          "--video-speed = " + format_number(cli.video_speed), "must be in (0, 1000]");
-  require(cli.checkpoint_every >= 0 && cli.checkpoint_every <= 100000, command,
-          "--checkpoint-every = " + std::to_string(cli.checkpoint_every), "must be in [0, 100000]");
-  require(cli.stop_after >= 0, command, "--stop-after = " + std::to_string(cli.stop_after), "must be >= 0");
+  const std::string who = "sfrida " + command;
+  if (cli.out.empty()) throw InputError(who, "--out", "must name an output folder");
+  if (cli.routine != "trajectory" && cli.routine != "twin")
+    throw InputError(who, "--routine = " + cli.routine, "must be trajectory or twin");
+  if (cli.robot != "xarm7" && cli.robot != "xarm6")
+    throw InputError(who, "--robot = " + cli.robot, "must be xarm7 or xarm6");
+  require_in_range(cli.video_fps, ExecuteLimits::video_fps, who, "--video-fps");
+  require_in_range(cli.video_speed, ExecuteLimits::video_speed, who, "--video-speed");
+  require_integer_in_range(cli.checkpoint_every, ExecuteLimits::checkpoint_every, who, "--checkpoint-every");
+  if (cli.stop_after < 0) throw InputError(who, "--stop-after = " + std::to_string(cli.stop_after), "must be >= 0");
 }
 
 sim::TwinConfig twin_config_for(const ExecuteCli& cli, const Plan& plan, const std::string& plan_file) {
   sim::TwinConfig config =
-      sim::make_twin_config(sim::find_models_dir(), cli.robot, cli.brush, plan.brush, sim::plan_well_colors(plan, 12));
+      sim::make_twin_config(sim::find_models_dir(), cli.robot, cli.brush, plan.brush, sim::plan_well_colors(plan, kPaintWells));
   if (!(plan.canvas == config.layout.canvas.size))
     throw InputError(plan_file, "canvas", "the plan's canvas size differs from the scene's (" +
                                               format_number(config.layout.canvas.size.width) + " x " +
@@ -98,7 +101,7 @@ TwinRun::TwinRun(const ExecuteCli& cli, std::string command, sim::TwinConfig con
       command_(std::move(command)),
       out_(cli.out),
       twin_(std::move(config)),
-      bar_(command_, total_strokes, progress_wanted(cli.quiet)),
+      progress_(command_, total_strokes, progress_wanted(cli.quiet)),
       total_strokes_(total_strokes),
       start_(Clock::now()) {}
 
@@ -142,7 +145,7 @@ bool TwinRun::run(const sim::TwinTrajectory& traj, std::size_t first, double t0,
          (seg.well >= 0 ? " well " + std::to_string(seg.well) : "") + " done");
     if (seg.kind != sim::SegmentKind::stroke) return;
     const long done = seg.stroke + 1;
-    bar_.update(done, "stroke " + std::to_string(done) + " of " + std::to_string(total_strokes_));
+    progress_.update(done, "stroke " + std::to_string(done) + " of " + std::to_string(total_strokes_));
     if (checkpoints && cli_.checkpoint_every > 0 && done % cli_.checkpoint_every == 0) {
       twin_.save_checkpoint(out_ / "checkpoint" / "state.bin",
                             nlohmann::json{{"next_segment", si + 1}, {"strokes_done", done}}.dump());
@@ -158,7 +161,7 @@ bool TwinRun::run(const sim::TwinTrajectory& traj, std::size_t first, double t0,
       throw RuntimeFailure(r.message);
     }
     if (stop && si + 1 < traj.segments.size()) {
-      bar_.finish();
+      progress_.finish();
       video_.reset();  // abandons the partial video
       return false;
     }
@@ -167,7 +170,7 @@ bool TwinRun::run(const sim::TwinTrajectory& traj, std::size_t first, double t0,
 }
 
 nlohmann::json TwinRun::finish(const nlohmann::json& inputs) {
-  bar_.finish();
+  progress_.finish();
   long frames = 0;
   if (video_) {
     frames = video_->frames();
@@ -179,11 +182,7 @@ nlohmann::json TwinRun::finish(const nlohmann::json& inputs) {
   const sim::TwinStats& st = twin_.stats();
   const double wall = std::chrono::duration<double>(Clock::now() - start_).count();
   const sim::TwinConfig& cfg = twin_.config();
-  nlohmann::json report = nlohmann::json::object();
-  report["format"] = "sfrida.report";
-  report["version"] = 1;
-  report["command"] = command_;
-  report["sfrida_version"] = SFRIDA_VERSION;
+  nlohmann::json report = report_header(command_);
   report["inputs"] = inputs;
   report["inputs"]["robot"] = cli_.robot;
   report["inputs"]["brush"] = cfg.brush.name;

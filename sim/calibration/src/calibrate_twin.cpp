@@ -39,8 +39,8 @@ void TwinPainter::paint(std::span<const Stroke> strokes) {
   const TwinTrajectory traj = sample_for_twin(
       build_painting_routine(batch, cfg.robot, cfg.layout, cfg.brush, home, options_.routine).trajectory,
       kTwinSamplePeriod);
-  const TwinRunResult r = twin_->run(traj, 0, traj.segments.size(), t_);
-  t_ += traj.duration() + traj.dt;
+  const TwinRunResult r = twin_->run(traj, 0, traj.segments.size(), next_time_);
+  next_time_ += traj.duration() + traj.dt;
   if (r.status != TwinStatus::ok)
     throw RuntimeFailure("twin: " + std::string(to_word(r.status)) + ": " + r.message);
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -12,7 +13,6 @@
 namespace sfrida::sim {
 namespace {
 
-constexpr double kPi = 3.141592653589793;
 using SquareMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxDof, kMaxDof>;
 using TaskMatrix = Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::ColMajor, 6, kMaxDof>;
 using Vector6 = Eigen::Matrix<double, 6, 1>;
@@ -48,11 +48,11 @@ IkSolver::IkSolver(const RobotModel& robot, IkOptions options)
       lower_(robot.lower_limits()),
       upper_(robot.upper_limits()),
       rest_(robot.dof()),
-      kin_(robot),
+      kinematics_(robot),
       J_(6, robot.dof()) {
   for (int i = 0; i < robot.dof(); ++i) {
     // Middle of the range; joints that turn all the way round rest at 0.
-    rest_[i] = (upper_[i] - lower_[i] >= 2.0 * kPi) ? std::clamp(0.0, lower_[i], upper_[i])
+    rest_[i] = (upper_[i] - lower_[i] >= 2.0 * std::numbers::pi) ? std::clamp(0.0, lower_[i], upper_[i])
                                                     : 0.5 * (lower_[i] + upper_[i]);
   }
 }
@@ -79,14 +79,14 @@ IkResult IkSolver::solve_axis(const Eigen::Vector3d& p_W, const Eigen::Vector3d&
 
 double IkSolver::error(const Target& t, Vector6& e) const {
   // Weighted task error: [p_target - p; w * rotation vector]. Returns |e|.
-  e.head<3>() = t.p - kin_.X_WT.translation();
+  e.head<3>() = t.p - kinematics_.X_WT.translation();
   double angle = 0.0;
   if (t.mode == IkMode::full_pose) {
-    const Eigen::AngleAxisd aa(t.R * kin_.X_WT.linear().transpose());
+    const Eigen::AngleAxisd aa(t.R * kinematics_.X_WT.linear().transpose());
     angle = std::abs(aa.angle());
     e.tail<3>() = aa.axis() * aa.angle();
   } else {
-    e.tail<3>() = axis_error(kin_.X_WT.linear().col(2), t.axis, angle);
+    e.tail<3>() = axis_error(kinematics_.X_WT.linear().col(2), t.axis, angle);
   }
   e.tail<3>() *= options_.rotation_weight;
   return e.norm();
@@ -103,7 +103,7 @@ bool IkSolver::attempt(const Target& t, JointVector& q, int& iterations) {
   Vector6 e_new;
   Eigen::LDLT<SquareMatrix> ldlt(n);
 
-  forward_kinematics(robot, kin_, q);
+  forward_kinematics(robot, kinematics_, q);
   double err = error(t, e);
   double boost = 1.0;      // grows on a rejected step (classic LM), shrinks on an accepted one
   bool use_null = true;    // dropped for one try after a rejected step
@@ -113,13 +113,13 @@ bool IkSolver::attempt(const Target& t, JointVector& q, int& iterations) {
     if (pos_err <= options_.position_tolerance && rot_err <= options_.rotation_tolerance) return true;
     ++iterations;
 
-    jacobian(robot, kin_, J_);
+    jacobian(robot, kinematics_, J_);
     A.topRows<3>() = J_.topRows<3>();
     if (t.mode == IkMode::full_pose) {
       A.bottomRows<3>() = w * J_.bottomRows<3>();
     } else {
       // Only the tilt of the brush axis is a task; its spin is free.
-      const Eigen::Vector3d z = kin_.X_WT.linear().col(2);
+      const Eigen::Vector3d z = kinematics_.X_WT.linear().col(2);
       const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - z * z.transpose();
       A.bottomRows<3>() = w * (P * J_.bottomRows<3>());
     }
@@ -165,7 +165,7 @@ bool IkSolver::attempt(const Target& t, JointVector& q, int& iterations) {
     if (largest > options_.max_step) step *= options_.max_step / largest;
 
     q_new = (q + step).cwiseMax(lower_).cwiseMin(upper_);
-    forward_kinematics(robot, kin_, q_new);
+    forward_kinematics(robot, kinematics_, q_new);
     const double err_new = error(t, e_new);
     if (err_new < err) {
       q = q_new;
@@ -173,7 +173,7 @@ bool IkSolver::attempt(const Target& t, JointVector& q, int& iterations) {
       err = err_new;
       boost = std::max(boost * 0.1, 1.0);
     } else {
-      forward_kinematics(robot, kin_, q);
+      forward_kinematics(robot, kinematics_, q);
       boost *= 10.0;
       use_null = false;
       if (boost > 1e8) return false;  // no descent direction left
@@ -218,7 +218,7 @@ IkResult IkSolver::run(const Target& t, const JointVector& seed) {
         seeded = true;
       }
       for (int i = 0; i < n; ++i) {
-        const double lo = std::max(lower_[i], -kPi), hi = std::min(upper_[i], kPi);
+        const double lo = std::max(lower_[i], -std::numbers::pi), hi = std::min(upper_[i], std::numbers::pi);
         q[i] = lo + (hi - lo) * uniform01(rng);
       }
     }
@@ -236,7 +236,7 @@ IkResult IkSolver::run(const Target& t, const JointVector& seed) {
   }
   if (result.status != IkStatus::converged) result.status = IkStatus::not_converged;
   result.q = best;
-  forward_kinematics(robot, kin_, best);
+  forward_kinematics(robot, kinematics_, best);
   error(t, e);
   result.position_error = e.head<3>().norm();
   result.rotation_error = e.tail<3>().norm() / options_.rotation_weight;

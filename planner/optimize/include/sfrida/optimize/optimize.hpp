@@ -1,6 +1,6 @@
 #pragma once
-/// The stroke optimiser: FRIDA's planner (RMSprop on the strokes through the
-/// differentiable renderer; shuffled grid start, reshuffles, sort by colour,
+/// The stroke optimizer: FRIDA's planner (RMSprop on the strokes through the
+/// differentiable renderer; shuffled grid start, reshuffles, sort by color,
 /// k-means palette and CIEDE2000 snapping from half-way).
 #include <cstdint>
 #include <functional>
@@ -10,7 +10,9 @@
 #include "sfrida/stroke/brush_model.hpp"
 #include "sfrida/core/canvas.hpp"
 #include "sfrida/core/image.hpp"
+#include "sfrida/core/range.hpp"
 #include "sfrida/objective/objective.hpp"
+#include "sfrida/stroke/palette.hpp"
 #include "sfrida/stroke/plan.hpp"
 
 namespace sfrida {
@@ -29,25 +31,40 @@ struct LearningRates {
   bool operator==(const LearningRates&) const = default;
 };
 
+/// The ranges of the planner's options: validate() checks PlanOptions
+/// against them, and the CLI checks and documents its options with them.
+struct PlanLimits {
+  static constexpr Range strokes{1, 5000};
+  static constexpr Range iterations{0, 10000};
+  static constexpr Range palette_size{1, kMaxPaletteColors};
+  static constexpr Range fixed_palette_size{0, kMaxPaletteColors};
+  static constexpr Range width_px{16, 2048};
+  static constexpr Range lr_scale{0.0, 100.0, true};
+  static constexpr Range learning_rate{0.0, 1.0};
+  static constexpr Range canvas_side{0.01, 2.0};  ///< canvas width and height [m]
+  static constexpr Range threads{0, 256};
+  static constexpr Range objective_weight{0.0, 1e6};  ///< weight of a target term of the objective
+};
+
 struct PlanOptions {
-  int strokes{400};             ///< number of strokes, 1..5000
-  int iterations{400};          ///< optimisation iterations, 0..10000
-  int palette_size{12};         ///< K of the k-means palette, 1..64 (ignored with fixed_palette)
-  std::vector<Rgb> fixed_palette{};  ///< when non-empty, colours snap to these
+  int strokes{400};             ///< number of strokes, PlanLimits::strokes
+  int iterations{400};          ///< optimization iterations, PlanLimits::iterations
+  int palette_size{12};         ///< K of the k-means palette, PlanLimits::palette_size (ignored with fixed_palette)
+  std::vector<Rgb> fixed_palette{};  ///< when non-empty, colors snap to these
   std::uint64_t seed{0};
-  int width_px{256};            ///< planner raster width, 16..2048
+  int width_px{256};            ///< planner raster width, PlanLimits::width_px
   double lr_scale{0.2};         ///< FRIDA multiplies every learning rate by 0.2
   LearningRates learning_rates{};
   CanvasSize canvas{};
   std::string brush{"round_8mm"};
   int threads{0};               ///< renderer threads, 0 = all
-  /// When not empty (raster size), each stroke's initial colour is this
-  /// image's colour under its start point (e.g. the target image); otherwise
+  /// When not empty (raster size), each stroke's initial color is this
+  /// image's color under its start point (e.g. the target image); otherwise
   /// a deterministic draw around mid-grey.
   Image color_source{};
 };
 
-/// Throws InputError (file "plan options") when an option is out of range.
+/// Throws InputError (file "plan options") when an option is outside its PlanLimits range.
 void validate(const PlanOptions& options);
 
 /// One point of the loss curve.
@@ -67,12 +84,12 @@ struct PlanResult {
 /// Called after each iteration with (done, total, current loss).
 using PlanProgress = std::function<void(int, int, double)>;
 
-/// Optimises strokes so the painting over `background` minimises `objective`.
+/// Optimizes strokes so the painting over `background` minimises `objective`.
 /// Deterministic for a given seed whatever the thread count.
 PlanResult optimize_plan(const Objective& objective, const PlanOptions& options, const BrushModel& model,
                          const Image& background, const PlanProgress& progress = {});
 
-/// Re-optimises the strokes from `first` on, over a background that already
+/// Re-optimizes the strokes from `first` on, over a background that already
 /// shows the earlier strokes (FRIDA's re-plan after a photographed batch).
 PlanResult replan_remaining(const Objective& objective, const Plan& plan, std::size_t first, int iterations,
                             const PlanOptions& options, const BrushModel& model, const Image& photographed,
