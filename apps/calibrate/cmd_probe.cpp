@@ -42,7 +42,7 @@ double mean(const std::vector<double>& v) {
 
 void run_probe(const ProbeCli& c) {
   if (c.out.empty()) throw InputError("sfrida probe", "--out", "is required");
-  if (c.repeats < 2 || c.repeats > 50) throw InputError("sfrida probe", "--repeats = " + std::to_string(c.repeats), "must be in [2, 50]");
+  if (c.repeats < 2 || c.repeats > 9) throw InputError("sfrida probe", "--repeats = " + std::to_string(c.repeats), "must be in [2, 9]");
   namespace fs = std::filesystem;
   const fs::path brush = fs::exists(c.brush) ? fs::path(c.brush) : sim::find_models_dir() / "brushes" / (c.brush + ".json");
   const sim::BrushSpec spec = sim::read_brush_spec(brush);  // a bad file fails before any work
@@ -97,11 +97,11 @@ void add_probe_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "probe",
       "The twin's stroke shape for one brush: the 27-stroke grid (lengths 20/35/50 mm x bends -10/0/+10 mm x\n"
-      "press 0.2/0.5/0.8), its unbent strokes at half speed, and one stroke repeated, each alone on a fresh\n"
-      "twin. Writes DIR/probe.json (per stroke: width, centre-line continuity, dots, offset; summary) and grid.png.");
+      "press 0.2/0.5/0.8), its unbent strokes at half speed, and one stroke repeated at places 20 mm apart, each\n"
+      "alone on a fresh twin. Writes DIR/probe.json (per stroke: width, centre-line continuity, dots, offset; summary) and grid.png.");
   cmd->add_option("--brush", cli->brush, "brush spec: a file or a name in models/brushes/")->capture_default_str();
   cmd->add_option("--out", cli->out, "output folder")->required();
-  cmd->add_option("--repeats", cli->repeats, "paintings of the repeated stroke (2-50)")->capture_default_str();
+  cmd->add_option("--repeats", cli->repeats, "paintings of the repeated stroke, 20 mm apart (2-9)")->capture_default_str();
   cmd->add_flag("--quiet", cli->quiet, "no progress or summary");
   cmd->callback([cli] { run_probe(*cli); });
 }

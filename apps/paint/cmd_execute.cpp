@@ -4,6 +4,7 @@
 // same code, in this process), then the execution, optionally in batches
 // with re-planning on the photographed canvas, then planned vs painted.
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -17,6 +18,7 @@
 #include "sfrida/core/color_difference.hpp"
 #include "sfrida/core/error.hpp"
 #include "sfrida/objective/image_losses.hpp"
+#include "sfrida/stroke/brush_model.hpp"
 #include "sfrida/stroke/plan.hpp"
 #include "sfrida/stroke/render.hpp"
 #include "sfrida/calibration/batch_painting.hpp"
@@ -147,6 +149,24 @@ nlohmann::json canvas_metrics(const Image& reference, const Image& canvas_at_ras
           {"mean_delta_e2000", de}};
 }
 
+// Which stroke model the plan was made with, and whether it was calibrated
+// for the brush that executes it (docs/twin.md#planning-with-the-calibrated-model).
+nlohmann::json stroke_model_record(const BrushModel& model, const std::string& executing_brush,
+                                   const std::string& file) {
+  const bool calibrated = model.calibration.has_value() && model.brush == executing_brush;
+  std::string note = "planned with a stroke model calibrated for " + executing_brush;
+  if (!model.calibration)
+    note = "the stroke model is not calibrated (" + std::string(file.empty() ? "the built-in default" : file) +
+           "): run `sfrida calibrate --brush <" + executing_brush + " spec> --out DIR` and pass --brush-model DIR/brush_model.json";
+  else if (model.brush != executing_brush)
+    note = "the stroke model was calibrated for " + model.brush + ", not for the executing brush " + executing_brush;
+  return {{"file", file.empty() ? "(built-in default = models/brush_model.json)" : file},
+          {"model_brush", model.brush},
+          {"executing_brush", executing_brush},
+          {"calibrated_for_brush", calibrated},
+          {"note", note}};
+}
+
 void run_paint(const PlanCli& pcli, const ExecuteCli& cli, const BatchCli& bcli) {
   // 1. Every option and input, before any output.
   check_execute_options(cli, "paint");
@@ -165,6 +185,9 @@ void run_paint(const PlanCli& pcli, const ExecuteCli& cli, const BatchCli& bcli)
   unplanned.canvas = setup.options.canvas;
   unplanned.brush = setup.options.brush;
   sim::TwinConfig config = twin_config_for(cli, unplanned, "sfrida paint");
+  const nlohmann::json stroke_model = stroke_model_record(setup.model, config.brush.name, pcli.brush_model_file);
+  if (!cli.quiet && !stroke_model["calibrated_for_brush"].get<bool>())
+    std::fprintf(stderr, "paint: %s\n", stroke_model["note"].get<std::string>().c_str());
   // 2. The plan.
   const fs::path out = cli.out;
   ensure_output_dir(out);
@@ -183,6 +206,7 @@ void run_paint(const PlanCli& pcli, const ExecuteCli& cli, const BatchCli& bcli)
     report["outputs"]["executed_plan"] = "executed_plan.json";
   }
   report["plan_report"] = plan_report(pcli, setup, planned);
+  report["stroke_model"] = stroke_model;
   // 4. What was painted against what was planned (and the target), at the planner's raster.
   const Image painted = resize_area(read_image(out / "canvas.png"), planned.planned.width, planned.planned.height);
   nlohmann::json metrics = {{"planned_vs_canvas", canvas_metrics(planned.planned, painted)}};

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include <opencv2/imgproc.hpp>
 
+#include "sfrida/calibration/cutout.hpp"
 #include "sfrida/core/error.hpp"
 
 namespace sfrida::sim {
@@ -94,12 +96,7 @@ CoverageMap coverage_map(const PaintBuffer& paint) {
 
 double soft_iou(const CoverageMap& a, const CoverageMap& b) {
   if (a.coverage.size() != b.coverage.size()) throw std::invalid_argument("soft_iou: maps of different sizes");
-  double lo = 0.0, hi = 0.0;
-  for (std::size_t i = 0; i < a.coverage.size(); ++i) {
-    lo += std::min(a.coverage[i], b.coverage[i]);
-    hi += std::max(a.coverage[i], b.coverage[i]);
-  }
-  return hi > 0.0 ? lo / hi : 1.0;
+  return soft_coverage_iou(a.coverage, b.coverage);
 }
 
 StrokeShape measure_stroke_shape(const CoverageMap& map, const Stroke& planned) {
@@ -165,7 +162,7 @@ std::vector<Stroke> probe_grid(const CanvasSize& canvas, const Rgb& color) {
 }
 
 ProbeReport probe_brush(const ProbeOptions& options) {
-  if (options.repeats < 2) throw std::invalid_argument("probe_brush: repeats must be >= 2");
+  if (options.repeats < 2 || options.repeats > 9) throw std::invalid_argument("probe_brush: repeats must be in [2, 9]");
   const Rgb color{0.12, 0.12, 0.45};
   Plan palette;
   palette.palette = {color};
@@ -197,15 +194,38 @@ ProbeReport probe_brush(const ProbeOptions& options) {
           report.grid_image.rgb[3 * (static_cast<std::size_t>(row * ch + v) * (3 * cw) + col * cw + u) + k] =
               cells[i].rgb[3 * (static_cast<std::size_t>(v) * cw + u) + k];
   }
-  // Repeats of the middle stroke (35 mm, unbent, press 0.5).
+  // Repeats of the middle stroke (35 mm, unbent, press 0.5) at places 20 mm
+  // apart along x: the same stroke relative to the canvas from the same load,
+  // with the arm in another pose. At one place the twin repeats exactly (it is
+  // deterministic), so this spread is the ceiling for a model of the stroke
+  // that does not depend on where it lies.
   const Stroke& repeated = grid[13];
+  const double spacing = 0.020;  // 80 texels at 0.25 mm: the maps compare texel for texel
   std::vector<CoverageMap> maps;
+  std::vector<int> shifts;
   for (int r = 0; r < options.repeats; ++r) {
     say("probe: repeat " + std::to_string(r + 1) + "/" + std::to_string(options.repeats));
-    maps.push_back(paint_alone(options, palette, repeated, 1.0).map);
+    Stroke moved = repeated;
+    const int k = r - options.repeats / 2;
+    moved.x += k * spacing;
+    CoverageMap map = paint_alone(options, palette, moved, 1.0).map;
+    shifts.push_back(static_cast<int>(std::lround(k * spacing * map.raster.scale())));
+    maps.push_back(std::move(map));
   }
   for (std::size_t a = 0; a < maps.size(); ++a)
-    for (std::size_t b = a + 1; b < maps.size(); ++b) report.repeat_soft_iou.push_back(soft_iou(maps[a], maps[b]));
+    for (std::size_t b = a + 1; b < maps.size(); ++b) {
+      // Compare b moved back onto a: texel (u, v) of a against (u + shift_b - shift_a, v) of b.
+      const int d = shifts[b] - shifts[a];
+      double lo = 0.0, hi = 0.0;
+      const int w = maps[a].raster.width_px, h = maps[a].raster.height_px;
+      for (int v = 0; v < h; ++v)
+        for (int u = std::max(0, -d); u < std::min(w, w - d); ++u) {
+          const double ca = maps[a].at(u, v), cb = maps[b].at(u + d, v);
+          lo += std::min(ca, cb);
+          hi += std::max(ca, cb);
+        }
+      report.repeat_soft_iou.push_back(hi > 0.0 ? lo / hi : 1.0);
+    }
   return report;
 }
 

@@ -55,10 +55,13 @@ TEST_P(CalibrationTwinBrush, FittedModelBeatsTheDefaultOnHeldOutStrokes) {
   opt.fit.max_iterations = 20;
   const CalibrationRun run = run_calibration(painter, plan, initial, opt);
   const auto& f = run.fit;
-  std::printf("%s: held-out mean IoU default %.3f -> fitted %.3f; SSIM %.3f -> %.3f; width(0.2) %.2f mm, width(0.8) %.2f mm\n",
-              GetParam(), f.mean_iou_before, f.mean_iou_after, f.mean_ssim_before, f.mean_ssim_after,
-              f.model.width_at(0.2) * 1e3, f.model.width_at(0.8) * 1e3);
+  std::printf("%s: held-out mean IoU default %.3f -> fitted %.3f; soft IoU %.3f -> %.3f; SSIM %.3f -> %.3f; "
+              "width(0.2) %.2f mm, width(0.8) %.2f mm\n",
+              GetParam(), f.mean_iou_before, f.mean_iou_after, f.mean_soft_iou_before, f.mean_soft_iou_after,
+              f.mean_ssim_before, f.mean_ssim_after, f.model.width_at(0.2) * 1e3, f.model.width_at(0.8) * 1e3);
   EXPECT_GT(f.mean_iou_after, f.mean_iou_before);
+  // The planner's model can represent the twin's strokes (docs/calibration.md#measured-on-the-twin).
+  EXPECT_GE(f.mean_soft_iou_after, 0.7);
   EXPECT_LT(f.loss_after, f.loss_before);
   int painted = 0;
   for (const auto& c : run.data.cutouts) painted += c.area > 0.0 ? 1 : 0;

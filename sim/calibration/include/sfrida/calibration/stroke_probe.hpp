@@ -46,7 +46,7 @@ StrokeShape measure_stroke_shape(const CoverageMap& map, const Stroke& planned);
 struct ProbeOptions {
   std::filesystem::path brush_file;
   TwinPainterOptions painter{};
-  int repeats{5};  ///< paintings of the repeated stroke (>= 2)
+  int repeats{5};  ///< paintings of the repeated stroke, 20 mm apart along x (2-9)
   /// Progress lines ("probe: stroke 3/27"); empty: silent.
   std::function<void(const std::string&)> progress{};
 };
@@ -57,7 +57,7 @@ struct ProbeStroke {
 struct ProbeReport {
   std::vector<ProbeStroke> grid;        ///< lengths 20/35/50 mm x bends -10/0/+10 mm x press 0.2/0.5/0.8
   std::vector<ProbeStroke> half_speed;  ///< the grid's unbent strokes at half the stroke speed
-  std::vector<double> repeat_soft_iou;  ///< soft IoU of each pair of repeats
+  std::vector<double> repeat_soft_iou;  ///< soft IoU of each pair of repeats, aligned by their planned shift
   Image grid_image;                     ///< the grid's strokes side by side (canvas.png crops)
 };
 /// The 27 strokes of the grid, centred on the canvas, in one colour.
