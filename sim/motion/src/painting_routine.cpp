@@ -31,13 +31,13 @@ int well_of_stroke(const Plan& plan, const Stroke& stroke, int wells) {
   if (stroke.palette_index) {
     index = *stroke.palette_index;
   } else {
-    // The plan's palette, or without one the colours the twin fills its wells with.
-    const std::vector<Rgb> colours =
+    // The plan's palette, or without one the colors the twin fills its wells with.
+    const std::vector<Rgb> colors =
         plan.palette.empty() ? plan_well_colors(plan, static_cast<std::size_t>(wells)) : plan.palette;
     const Lab c = rgb_to_lab(stroke.color);
     double best = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < colours.size(); ++i) {
-      const Lab p = rgb_to_lab(colours[i]);
+    for (std::size_t i = 0; i < colors.size(); ++i) {
+      const Lab p = rgb_to_lab(colors[i]);
       const double d = (c.L - p.L) * (c.L - p.L) + (c.a - p.a) * (c.a - p.a) + (c.b - p.b) * (c.b - p.b);
       if (d < best) {
         best = d;
@@ -155,7 +155,7 @@ class Builder {
  public:
   Builder(const Plan& plan, const RobotModel& robot, const SceneLayout& scene, const BrushSpec& brush,
           const JointVector& home, const PaintingRoutineOptions& o)
-      : plan_(plan), robot_(robot), scene_(scene), brush_(brush), o_(o), ik_(robot), kin_(robot),
+      : plan_(plan), robot_(robot), scene_(scene), brush_(brush), options_(o), ik_(robot), kin_(robot),
         otg_(static_cast<std::size_t>(robot.dof())), out_{JointTrajectory(robot.dof()), 0, 0, 0, {}} {
     const int n = robot.dof();
     const JointVector vmax = robot.velocity_limits();
@@ -179,10 +179,10 @@ class Builder {
     for (const Vec3& w : scene.palette.wells) top = std::max(top, w.z());
     top = std::max({top, scene.water.position.z() + kCupRim, scene.rag.position.z()});
     z_safe_ = top + o.safe_height;
-    q_ = home;
+    q_now_ = home;
     home_ = home;
-    p_ = tcp(home);
-    if (min_jerk()) mj_p_.push_back(p_);
+    tcp_now_ = tcp(home);
+    if (min_jerk()) min_jerk_tcp_.push_back(tcp_now_);
   }
 
   PaintingRoutine run() {
@@ -192,9 +192,9 @@ class Builder {
     for (std::size_t k = 0; k < plan_.strokes.size(); ++k) {
       const Stroke& s = plan_.strokes[k];
       const int well = well_of_stroke(plan_, s, wells);
-      const bool colour_change = prev_well >= 0 && well != prev_well;
-      const bool clean = colour_change || (since_clean >= o_.clean_every);
-      const bool dip = k == 0 || clean || (k % static_cast<std::size_t>(o_.dip_every) == 0);
+      const bool color_change = prev_well >= 0 && well != prev_well;
+      const bool clean = color_change || (since_clean >= options_.clean_every);
+      const bool dip = k == 0 || clean || (k % static_cast<std::size_t>(options_.dip_every) == 0);
       if (clean) {
         water();
         rag();
@@ -237,7 +237,7 @@ class Builder {
     std::vector<Eigen::VectorXd> qs;
     s.reserve(pts.size());
     qs.reserve(pts.size());
-    JointVector q = q_;
+    JointVector q = q_now_;
     for (std::size_t i = 0; i < pts.size(); ++i) {
       const double ds = s.empty() ? 0.0 : (pts[i] - pts[i - 1]).norm();
       if (!s.empty() && ds < 1e-9) continue;
@@ -247,14 +247,14 @@ class Builder {
     }
     if (s.size() < 2) return;
     out_.trajectory.append_path(TimedPath(std::move(s), qs, contact ? contact_ : free_), label, contact);
-    q_ = q;
-    p_ = pts.back();
+    q_now_ = q;
+    tcp_now_ = pts.back();
   }
 
   /// A rest-to-rest OTG move in joint space.
   OtgResult move(const JointVector& target, OtgTrajectory& tr) {
     for (int j = 0; j < robot_.dof(); ++j) {
-      otg_in_.current_position[j] = q_[j];
+      otg_in_.current_position[j] = q_now_[j];
       otg_in_.target_position[j] = target[j];
     }
     return otg_.calculate(otg_in_, tr);
@@ -283,8 +283,8 @@ class Builder {
     const OtgResult r = move(target, tr);
     if (r != OtgResult::ok) throw InputError("plan", what, "travel move failed: " + std::string(to_word(r)));
     out_.trajectory.append_move(tr, {SegmentKind::travel, -1});
-    q_ = target;
-    p_ = tcp(q_);
+    q_now_ = target;
+    tcp_now_ = tcp(q_now_);
   }
 
   /// Travel to a tip point: straight over the canvas when `direct` and the
@@ -292,52 +292,52 @@ class Builder {
   void travel_to(const Vec3& target, bool direct, const std::string& what) {
     const SegmentLabel travel{SegmentKind::travel, -1};
     if (direct) {
-      const JointVector qt = solve(target, q_, what);
+      const JointVector qt = solve(target, q_now_, what);
       OtgTrajectory tr;
       if (move(qt, tr) == OtgResult::ok) {
         double zc, zw;
         lowest(tr, zc, zw);
-        if (zc >= 0.5 * o_.stroke_clearance) {
+        if (zc >= 0.5 * options_.stroke_clearance) {
           out_.trajectory.append_move(tr, travel);
-          q_ = qt;
-          p_ = target;
+          q_now_ = qt;
+          tcp_now_ = target;
           return;
         }
       }
     }
-    if (p_.z() < z_safe_)
-      cartesian(straight_path(p_, Vec3(p_.x(), p_.y(), z_safe_), o_.free_spacing), travel, false, what);
+    if (tcp_now_.z() < z_safe_)
+      cartesian(straight_path(tcp_now_, Vec3(tcp_now_.x(), tcp_now_.y(), z_safe_), options_.free_spacing), travel, false, what);
     const Vec3 above(target.x(), target.y(), std::max(z_safe_, target.z()));
-    const JointVector q_above = solve(above, q_, what);
+    const JointVector q_above = solve(above, q_now_, what);
     OtgTrajectory tr;
     if (move(q_above, tr) != OtgResult::ok) throw InputError("plan", what, "travel move failed");
     double zc, zw;
     lowest(tr, zc, zw);
-    if (zw < z_safe_ - 0.5 * o_.safe_height) {
+    if (zw < z_safe_ - 0.5 * options_.safe_height) {
       // The joint-space move sags: go through a higher point half-way.
-      const Vec3 mid(0.5 * (p_.x() + above.x()), 0.5 * (p_.y() + above.y()), z_safe_ + o_.safe_height);
-      append_move(solve(mid, q_, what), what);
-      append_move(solve(above, q_, what), what);
+      const Vec3 mid(0.5 * (tcp_now_.x() + above.x()), 0.5 * (tcp_now_.y() + above.y()), z_safe_ + options_.safe_height);
+      append_move(solve(mid, q_now_, what), what);
+      append_move(solve(above, q_now_, what), what);
     } else {
       out_.trajectory.append_move(tr, travel);
-      q_ = q_above;
-      p_ = above;
+      q_now_ = q_above;
+      tcp_now_ = above;
     }
-    if (target.z() < p_.z()) cartesian(straight_path(p_, target, o_.free_spacing), travel, false, what);
+    if (target.z() < tcp_now_.z()) cartesian(straight_path(tcp_now_, target, options_.free_spacing), travel, false, what);
   }
 
   void stroke(int k, const Stroke& s, bool direct) {
     const std::string what = "strokes[" + std::to_string(k) + "]";
-    StrokeBrushPath path = stroke_brush_path(s, brush_.press_range, o_.path);
-    if (o_.drag.enabled) {
+    StrokeBrushPath path = stroke_brush_path(s, brush_.press_range, options_.path);
+    if (options_.drag.enabled) {
       // The paint piece led against the drag, then straight up from where the tip ends.
       Vec3 last = Vec3::Zero();
       for (BrushPathPiece& piece : path.pieces) {
         if (piece.kind == BrushPieceKind::paint) {
-          piece.points_C = drag_led_paint_points(s, brush_, o_.drag, o_.path.spacing);
+          piece.points_C = drag_led_paint_points(s, brush_, options_.drag, options_.path.spacing);
           last = piece.points_C.back();
         } else if (piece.kind == BrushPieceKind::lift) {
-          piece.points_C = straight_path(last, Vec3(last.x(), last.y(), o_.path.lift_height), o_.path.spacing);
+          piece.points_C = straight_path(last, Vec3(last.x(), last.y(), options_.path.lift_height), options_.path.spacing);
         }
       }
     }
@@ -378,34 +378,34 @@ class Builder {
     }
     travel_to(above, false, what);
     for (std::size_t i = 0; i + 1 < pts.size(); ++i)
-      cartesian(straight_path(pts[i], pts[i + 1], o_.free_spacing), label, false, what);
+      cartesian(straight_path(pts[i], pts[i + 1], options_.free_spacing), label, false, what);
   }
 
   void dip_well(int i) {
     const Vec3 w = scene_.palette.wells[static_cast<std::size_t>(i)];
-    tool_action(w + Vec3(0, 0, o_.tool_approach), {w - Vec3(0, 0, o_.dip_depth)}, {SegmentKind::dip, i},
+    tool_action(w + Vec3(0, 0, options_.tool_approach), {w - Vec3(0, 0, options_.dip_depth)}, {SegmentKind::dip, i},
                 "palette.wells[" + std::to_string(i) + "]");
   }
 
   void water() {
-    const Vec3 c = scene_.water.position, d = c - Vec3(0, 0, o_.water_depth);
+    const Vec3 c = scene_.water.position, d = c - Vec3(0, 0, options_.water_depth);
     const double r = 0.25 * scene_.water.diameter;
-    tool_action(c + Vec3(0, 0, o_.tool_approach), {d, d + Vec3(r, 0, 0), d - Vec3(r, 0, 0), d}, {SegmentKind::water, -1}, "water");
+    tool_action(c + Vec3(0, 0, options_.tool_approach), {d, d + Vec3(r, 0, 0), d - Vec3(r, 0, 0), d}, {SegmentKind::water, -1}, "water");
   }
 
   void rag() {
-    const Vec3 c = scene_.rag.position, d = c - Vec3(0, 0, o_.rag_press);
-    tool_action(c + Vec3(0, 0, o_.tool_approach), {d, d + Vec3(o_.rag_wipe, 0, 0)}, {SegmentKind::rag, -1}, "rag");
+    const Vec3 c = scene_.rag.position, d = c - Vec3(0, 0, options_.rag_press);
+    tool_action(c + Vec3(0, 0, options_.tool_approach), {d, d + Vec3(options_.rag_wipe, 0, 0)}, {SegmentKind::rag, -1}, "rag");
   }
 
   void go_home() {
     if (min_jerk()) {
       mj_begin({SegmentKind::travel, -1}, false, "home");
-      mj_move(tcp(home_), o_.min_jerk.travel_speed, o_.min_jerk.min_move_time);
+      mj_move(tcp(home_), options_.min_jerk.travel_speed, options_.min_jerk.min_move_time);
       return;
     }
-    if (p_.z() < z_safe_)
-      cartesian(straight_path(p_, Vec3(p_.x(), p_.y(), z_safe_), o_.free_spacing), {SegmentKind::travel, -1}, false,
+    if (tcp_now_.z() < z_safe_)
+      cartesian(straight_path(tcp_now_, Vec3(tcp_now_.x(), tcp_now_.y(), z_safe_), options_.free_spacing), {SegmentKind::travel, -1}, false,
                 "home");
     append_move(home_, "home");
   }
@@ -413,25 +413,25 @@ class Builder {
   // --- Motion::cartesian_min_jerk: straight TCP moves sampled every
   // min_jerk.sample_period, IK at every sample once the routine is laid out.
 
-  bool min_jerk() const { return o_.motion == Motion::cartesian_min_jerk; }
+  bool min_jerk() const { return options_.motion == Motion::cartesian_min_jerk; }
 
   /// Samples from here on belong to `label`; a segment starts at the current (last) sample.
   void mj_begin(SegmentLabel label, bool contact, const std::string& what) {
-    if (!mj_segs_.empty() && mj_segs_.back().label == label && mj_segs_.back().contact == contact) return;
-    mj_segs_.push_back({label, contact, mj_p_.size() - 1, what});
+    if (!min_jerk_segments_.empty() && min_jerk_segments_.back().label == label && min_jerk_segments_.back().contact == contact) return;
+    min_jerk_segments_.push_back({label, contact, min_jerk_tcp_.size() - 1, what});
   }
 
   /// Straight to `target` with minimum-jerk timing, peaking at `speed` [m/s].
   void mj_move(const Vec3& target, double speed, double min_time) {
-    const Vec3 a = mj_p_.back();
+    const Vec3 a = min_jerk_tcp_.back();
     const double T = std::max(min_time, kMinJerkPeak * (target - a).norm() / speed);
-    const int n = std::max(1, static_cast<int>(std::ceil(T / o_.min_jerk.sample_period)));
-    for (int i = 1; i <= n; ++i) mj_p_.push_back(a + (target - a) * min_jerk_scaling(static_cast<double>(i) / n));
+    const int n = std::max(1, static_cast<int>(std::ceil(T / options_.min_jerk.sample_period)));
+    for (int i = 1; i <= n; ++i) min_jerk_tcp_.push_back(a + (target - a) * min_jerk_scaling(static_cast<double>(i) / n));
   }
 
   void mj_hold(double T) {
-    const int n = static_cast<int>(std::ceil(T / o_.min_jerk.sample_period));
-    for (int i = 0; i < n; ++i) mj_p_.push_back(mj_p_.back());
+    const int n = static_cast<int>(std::ceil(T / options_.min_jerk.sample_period));
+    for (int i = 0; i < n; ++i) min_jerk_tcp_.push_back(min_jerk_tcp_.back());
   }
 
   /// Along a polyline (starting at the current point) with minimum-jerk timing over its length at mean `speed`.
@@ -440,20 +440,20 @@ class Builder {
     for (std::size_t i = 1; i < pts.size(); ++i) along[i] = along[i - 1] + (pts[i] - pts[i - 1]).norm();
     if (pts.size() < 2) return;
     const double L = std::max(along.back(), 1e-4);
-    const int n = std::max(2, static_cast<int>(std::ceil(L / speed / o_.min_jerk.sample_period)));
+    const int n = std::max(2, static_cast<int>(std::ceil(L / speed / options_.min_jerk.sample_period)));
     std::size_t seg = 1;
     for (int i = 1; i <= n; ++i) {
       const double u = min_jerk_scaling(static_cast<double>(i) / n) * along.back();
       while (seg + 1 < pts.size() && along[seg] < u) ++seg;
       const double len = along[seg] - along[seg - 1];
       const double a = len > 0.0 ? std::clamp((u - along[seg - 1]) / len, 0.0, 1.0) : 1.0;
-      mj_p_.push_back(pts[seg - 1] + a * (pts[seg] - pts[seg - 1]));
+      min_jerk_tcp_.push_back(pts[seg - 1] + a * (pts[seg] - pts[seg - 1]));
     }
   }
 
   template <class ToWorld>
   void mj_stroke(SegmentLabel label, const StrokeBrushPath& path, const ToWorld& to_w, const std::string& what) {
-    const MinJerkTiming& m = o_.min_jerk;
+    const MinJerkTiming& m = options_.min_jerk;
     const double dt = m.sample_period;
     mj_begin({SegmentKind::travel, -1}, false, what);
     mj_move(scene_.canvas.to_world(path.hover_C()), m.travel_speed, m.min_move_time);
@@ -465,9 +465,9 @@ class Builder {
         case BrushPieceKind::lift: mj_move(pts.back(), 0.5 * m.travel_speed, m.min_move_time); break;
         case BrushPieceKind::press: mj_move(pts.back(), m.press_speed, m.min_press_time); break;
         case BrushPieceKind::paint: {
-          const double t0 = static_cast<double>(mj_p_.size() - 1) * dt;
+          const double t0 = static_cast<double>(min_jerk_tcp_.size() - 1) * dt;
           mj_polyline(pts, m.stroke_speed);
-          out_.paint_times.emplace_back(t0, static_cast<double>(mj_p_.size() - 1) * dt);
+          out_.paint_times.emplace_back(t0, static_cast<double>(min_jerk_tcp_.size() - 1) * dt);
           break;
         }
       }
@@ -476,7 +476,7 @@ class Builder {
 
   /// Through `pts` (above, the points inside, above): down, a dwell in a well or the water, moves inside, up.
   void mj_tool_action(const std::vector<Vec3>& pts, SegmentLabel label, const std::string& what) {
-    const MinJerkTiming& m = o_.min_jerk;
+    const MinJerkTiming& m = options_.min_jerk;
     mj_begin({SegmentKind::travel, -1}, false, what);
     mj_move(pts.front(), m.travel_speed, m.min_move_time);
     mj_begin(label, false, what);
@@ -491,20 +491,20 @@ class Builder {
   /// velocities and accelerations by central differences, one piece per segment.
   void mj_finish() {
     const int dof = robot_.dof();
-    const double dt = o_.min_jerk.sample_period;
-    const std::size_t n = mj_p_.size();
+    const double dt = options_.min_jerk.sample_period;
+    const std::size_t n = min_jerk_tcp_.size();
     std::vector<Eigen::VectorXd> q(n), qd(n, Eigen::VectorXd::Zero(dof)), qdd(n, Eigen::VectorXd::Zero(dof));
     ik_.set_rest(home_);
     JointVector qi = home_;
     std::size_t seg = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      while (seg + 1 < mj_segs_.size() && i > mj_segs_[seg + 1].first) ++seg;
-      const IkResult r = ik_.solve_axis(mj_p_[i], axis_, qi);
+      while (seg + 1 < min_jerk_segments_.size() && i > min_jerk_segments_[seg + 1].first) ++seg;
+      const IkResult r = ik_.solve_axis(min_jerk_tcp_[i], axis_, qi);
       if (!r.ok() || r.position_error > kMaxSampleIkError) {
-        const MjSegment& s = mj_segs_[seg];
+        const MjSegment& s = min_jerk_segments_[seg];
         throw InputError("plan", s.what,
-                         "unreachable: the brush cannot reach (" + format_number(mj_p_[i].x()) + ", " +
-                             format_number(mj_p_[i].y()) + ", " + format_number(mj_p_[i].z()) + ") m in W in the " +
+                         "unreachable: the brush cannot reach (" + format_number(min_jerk_tcp_[i].x()) + ", " +
+                             format_number(min_jerk_tcp_[i].y()) + ", " + format_number(min_jerk_tcp_[i].z()) + ") m in W in the " +
                              std::string(to_word(s.label.kind)) + " (IK error " + format_number(r.position_error) +
                              " m)");
       }
@@ -512,13 +512,13 @@ class Builder {
       q[i] = qi;
     }
     // Feed-forward accelerations bounded so that corners of the path do not kick the arm.
-    const double amax = o_.joint_acceleration;
+    const double amax = options_.joint_acceleration;
     for (std::size_t i = 1; i + 1 < n; ++i) {
       qd[i] = (q[i + 1] - q[i - 1]) / (2 * dt);
       qdd[i] = ((q[i + 1] - 2 * q[i] + q[i - 1]) / (dt * dt)).cwiseMax(-amax).cwiseMin(amax);
     }
-    for (std::size_t k = 0; k < mj_segs_.size(); ++k) {
-      const std::size_t first = mj_segs_[k].first, last = k + 1 < mj_segs_.size() ? mj_segs_[k + 1].first : n - 1;
+    for (std::size_t k = 0; k < min_jerk_segments_.size(); ++k) {
+      const std::size_t first = min_jerk_segments_[k].first, last = k + 1 < min_jerk_segments_.size() ? min_jerk_segments_[k + 1].first : n - 1;
       if (last <= first) continue;
       SampledPath piece;
       piece.dt = dt;
@@ -526,7 +526,7 @@ class Builder {
       piece.qd.assign(qd.begin() + static_cast<std::ptrdiff_t>(first), qd.begin() + static_cast<std::ptrdiff_t>(last + 1));
       piece.qdd.assign(qdd.begin() + static_cast<std::ptrdiff_t>(first),
                        qdd.begin() + static_cast<std::ptrdiff_t>(last + 1));
-      out_.trajectory.append_samples(std::move(piece), mj_segs_[k].label, mj_segs_[k].contact);
+      out_.trajectory.append_samples(std::move(piece), min_jerk_segments_[k].label, min_jerk_segments_[k].contact);
     }
   }
 
@@ -541,7 +541,7 @@ class Builder {
   const RobotModel& robot_;
   const SceneLayout& scene_;
   const BrushSpec& brush_;
-  const PaintingRoutineOptions& o_;
+  const PaintingRoutineOptions& options_;
   IkSolver ik_;
   KinematicsData kin_;
   Otg otg_;
@@ -549,11 +549,11 @@ class Builder {
   PathTimingLimits contact_, free_;
   Vec3 axis_;
   double z_safe_{};
-  JointVector q_, home_;
-  Vec3 p_;
+  JointVector q_now_, home_;
+  Vec3 tcp_now_;                     // TCP position in W where the routine is
   PaintingRoutine out_;
-  std::vector<Vec3> mj_p_;           // TCP samples in W (Motion::cartesian_min_jerk)
-  std::vector<MjSegment> mj_segs_;
+  std::vector<Vec3> min_jerk_tcp_;           // TCP samples in W (Motion::cartesian_min_jerk)
+  std::vector<MjSegment> min_jerk_segments_;
 };
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "sfrida/twin/brush_tuft.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <sstream>
 
 #include "sfrida/core/error.hpp"
@@ -16,7 +17,7 @@ std::vector<Eigen::Vector2d> bristle_roots(const BrushSpec& brush) {
   const int n = brush.bristle_count;
   const double radius = std::max(0.5 * brush.tuft_diameter - 0.5 * brush.bristle_diameter, 0.0);
   // Vogel's sunflower: equal area per bristle, deterministic, no clumps.
-  const double golden = 3.141592653589793 * (3.0 - std::sqrt(5.0));
+  const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
   std::vector<Eigen::Vector2d> roots;
   roots.reserve(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k) {

@@ -137,7 +137,7 @@ void PaintBuffer::dry(double before) {
       dry_alpha_[i] = o + (1.0 - o) * dry_alpha_[i];
       dry_amount_[i] += a;
       wet_amount_[i] = 0.0;
-      // The displayed colour does not change: no texel is dirtied.
+      // The displayed color does not change: no texel is dirtied.
     }
   wet_ = still_wet;
 }

@@ -1,6 +1,7 @@
 #include "sfrida/twin/scene_builder.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <map>
 #include <sstream>
 
@@ -116,7 +117,7 @@ std::string build_scene_xml(const RobotModel& robot, const BrushSpec& brush, con
   x << "  <camera name=\"" << SceneNames::overview_camera << "\" pos=\"" << vec(eye) << "\" xyaxes=\""
     << look_at(eye, Eigen::Vector3d(0.5 * c_W.x(), 0.5 * c_W.y(), 0.15)) << "\" fovy=\"50\"/>\n";
   const Eigen::Matrix3d R_WC = cv.X_WC().linear();
-  const double fovy = 2.0 * std::atan(0.5 * cv.size.height * o.top_camera_margin / o.top_camera_height) * 180.0 / 3.141592653589793;
+  const double fovy = 2.0 * std::atan(0.5 * cv.size.height * o.top_camera_margin / o.top_camera_height) * 180.0 / std::numbers::pi;
   x << "  <camera name=\"" << SceneNames::top_camera << "\" pos=\"" << vec(c_W + cv.normal_W() * o.top_camera_height)
     << "\" xyaxes=\"" << vec(R_WC.col(0)) << " " << vec(R_WC.col(1)) << "\" fovy=\"" << num(fovy) << "\"/>\n";
   // Table (the arm may not touch it: conaffinity 2), canvas (bristles and arm: 3).

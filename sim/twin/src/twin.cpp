@@ -116,7 +116,7 @@ TwinTrajectory sample_for_twin(const JointTrajectory& trajectory, double dt) {
   return t;
 }
 
-const char* to_word(TwinStatus status) {
+std::string_view to_word(TwinStatus status) {
   switch (status) {
     case TwinStatus::ok: return "ok";
     case TwinStatus::arm_contact: return "arm_contact";
@@ -469,7 +469,7 @@ void Twin::upload_paint() {
 }
 
 void Twin::set_bristle_colors() {
-  // The tips show the colour they carry (white when clean).
+  // The tips show the color they carry (white when clean).
   for (int k = 0; k < sim_brush_.bristle_count; ++k) {
     const BristleLoad& b = load_.bristle(k);
     const double fill = std::clamp(b.volume / std::max(load_.capacity_per_bristle(), 1e-30), 0.0, 1.0);

@@ -1,6 +1,6 @@
 // The twin's strokes look like a loaded round brush's (docs/twin.md#stroke-shape):
 // width grows with press, no touch-down rosette, the same path at half speed
-// lays the same paint, and a stroke across wet paint carries its colour on.
+// lays the same paint, and a stroke across wet paint carries its color on.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -95,7 +95,7 @@ Rgb mean_color(const Image& canvas, const CanvasRaster& raster, const Eigen::Vec
   return sum;
 }
 
-TEST(StrokeShape, AStrokeAcrossWetPaintCarriesItsColourOn) {
+TEST(StrokeShape, AStrokeAcrossWetPaintCarriesItsColorOn) {
   install_mujoco_handlers();
   const Rgb red{0.75, 0.08, 0.06}, blue{0.10, 0.15, 0.60};
   const Stroke across = centred(0.04, 0.6, 0.5 * std::acos(-1.0), red);  // vertical, through the centre

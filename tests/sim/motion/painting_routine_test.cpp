@@ -68,7 +68,7 @@ Plan make_plan(int n) {
     // Keep the whole stroke on the canvas.
     s.x = u(0.07, plan.canvas.width - 0.07);
     s.y = u(0.07, plan.canvas.height - 0.07);
-    s.palette_index = k < 9 ? 0 : (k < 15 ? 1 : 2);  // two colour changes
+    s.palette_index = k < 9 ? 0 : (k < 15 ? 1 : 2);  // two color changes
     s.color = plan.palette[*s.palette_index];
     plan.strokes.push_back(s);
   }
@@ -81,9 +81,9 @@ TEST(PaintingRoutine, TwentyStrokesWithinLimitsAboveTheCanvasOnTheCentreline) {
   const PaintingRoutineOptions opt;
   const PaintingRoutine r = build_painting_routine(plan, st.robot, st.scene, st.brush, st.home, opt);
   EXPECT_EQ(r.strokes, 20);
-  // FRIDA's schedule, counted independently: dip at 0, 4, 8, a colour change at 9
+  // FRIDA's schedule, counted independently: dip at 0, 4, 8, a color change at 9
   // (clean + dip), 12 (since the cleaning at 9: no, 13 is 4 after?) -- the rule:
-  // dip when k % 4 == 0 or on a cleaning; clean on a colour change or 12 strokes after the last cleaning.
+  // dip when k % 4 == 0 or on a cleaning; clean on a color change or 12 strokes after the last cleaning.
   int dips = 0, cleanings = 0, since_clean = 0, prev = -1;
   for (int k = 0; k < 20; ++k) {
     const int w = *plan.strokes[k].palette_index;
@@ -301,7 +301,7 @@ TEST(PaintingRoutine, WellOfStrokeIsTheNearestPaletteColourInCielab) {
   EXPECT_EQ(well_of_stroke(plan, s, 6), 0);
   s.palette_index = 7;
   EXPECT_EQ(well_of_stroke(plan, s, 6), 1) << "modulo the wells";
-  // Without a palette: the plan's distinct stroke colours, as the twin fills its wells.
+  // Without a palette: the plan's distinct stroke colors, as the twin fills its wells.
   Plan bare;
   for (const Rgb c : {Rgb{0.9, 0.1, 0.1}, Rgb{0.1, 0.1, 0.9}, Rgb{0.9, 0.1, 0.1}, Rgb{0.1, 0.8, 0.1}}) {
     Stroke t;

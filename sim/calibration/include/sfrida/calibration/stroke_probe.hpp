@@ -60,7 +60,7 @@ struct ProbeReport {
   std::vector<double> repeat_soft_iou;  ///< soft IoU of each pair of repeats, aligned by their planned shift
   Image grid_image;                     ///< the grid's strokes side by side (canvas.png crops)
 };
-/// The 27 strokes of the grid, centred on the canvas, in one colour.
+/// The 27 strokes of the grid, centred on the canvas, in one color.
 std::vector<Stroke> probe_grid(const CanvasSize& canvas, const Rgb& color);
 ProbeReport probe_brush(const ProbeOptions& options);
 

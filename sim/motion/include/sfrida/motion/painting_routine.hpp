@@ -1,7 +1,7 @@
 #pragma once
 /// The painting routine as one joint trajectory: home -> strokes in plan
 /// order, with a dip into the stroke's palette well every `dip_every` strokes
-/// and on a colour change, water + rag cleaning on a colour change or every
+/// and on a color change, water + rag cleaning on a color change or every
 /// `clean_every` strokes (FRIDA's defaults) -> home. What the brush does (the
 /// wells, the schedule, the stroke and tool paths) is one; how the arm moves
 /// is the `motion` option:
@@ -72,8 +72,8 @@ struct MinJerkTiming {
 /// Settings of the routine (in-class defaults are the project's defaults).
 struct PaintingRoutineOptions {
   Motion motion{Motion::joint_otg};  ///< how the arm moves
-  int dip_every{4};                  ///< reload paint every N strokes (and on a colour change)
-  int clean_every{12};               ///< water + rag every N strokes (and on a colour change)
+  int dip_every{4};                  ///< reload paint every N strokes (and on a color change)
+  int clean_every{12};               ///< water + rag every N strokes (and on a color change)
   double max_brush_speed{0.05};      ///< TCP speed while pressing a stroke [m/s]
   double max_tool_speed{0.25};       ///< TCP speed of Cartesian moves out of contact [m/s]
   double joint_acceleration{20.0};   ///< every joint [rad/s²]
@@ -102,14 +102,14 @@ struct PaintingRoutine {
   std::vector<std::pair<double, double>> paint_times;
 };
 
-/// Well colours for a plan: its palette, or else its distinct stroke colours
+/// Well colors for a plan: its palette, or else its distinct stroke colors
 /// in plan order; at most `wells` of them (what the twin fills its wells with).
 std::vector<Rgb> plan_well_colors(const Plan& plan, std::size_t wells);
 
-/// Well index of a stroke: its palette_index, else the plan palette colour
-/// nearest to its colour in CIELAB, modulo the scene's wells. Without a
+/// Well index of a stroke: its palette_index, else the plan palette color
+/// nearest to its color in CIELAB, modulo the scene's wells. Without a
 /// palette: the nearest (CIELAB) of plan_well_colors(plan, wells), which is
-/// the stroke's own colour when the plan has at most `wells` colours.
+/// the stroke's own color when the plan has at most `wells` colors.
 int well_of_stroke(const Plan& plan, const Stroke& stroke, int wells);
 
 /// Builds the routine. `robot` must have the brush attached (attach_brush);

@@ -1,6 +1,6 @@
 #pragma once
 /// The canvas paint buffer: per texel a wet layer (amount in coats and its
-/// Kubelka–Munk K/S) over the dry paint (composited colour and opacity) over
+/// Kubelka–Munk K/S) over the dry paint (composited color and opacity) over
 /// the ground. It is what the twin paints on and the texture the renderer
 /// shows (docs/twin.md#paint-model).
 #include <cstdint>
@@ -58,7 +58,7 @@ class PaintBuffer {
   double coverage(int u, int v) const;  ///< opacity of all the paint over the ground, in [0, 1]
   double total_volume() const;          ///< wet + dry [coat*m^2]
 
-  /// The displayed sRGB colour of one texel, 8 bits per channel.
+  /// The displayed sRGB color of one texel, 8 bits per channel.
   void texel_rgb8(int u, int v, unsigned char out[3]) const;
   /// The whole buffer over white as 8-bit sRGB, rows top-down (canvas.png's bytes).
   const std::vector<unsigned char>& rgb8();

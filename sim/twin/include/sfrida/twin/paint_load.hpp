@@ -1,6 +1,6 @@
 #pragma once
 /// The paint a brush carries: one load per simulated bristle (volume and
-/// Kubelka–Munk colour), and the rates of deposition, reloading and cleaning
+/// Kubelka–Munk color), and the rates of deposition, reloading and cleaning
 /// (docs/twin.md, "Paint"). Volumes are in coat·m²: a volume V spread over an
 /// area A gives V / A coats; one coat is `coat_thickness` of wet film.
 #include <array>
@@ -46,7 +46,7 @@ class BrushLoad {
   const BristleLoad& bristle(int k) const { return loads_[static_cast<std::size_t>(k)]; }
   double capacity_per_bristle() const { return capacity_; }
   double total_volume() const;  ///< [coat·m²]
-  /// Volume-weighted mean colour of the loads as sRGB (white when empty).
+  /// Volume-weighted mean color of the loads as sRGB (white when empty).
   Rgb mean_color() const;
 
   /// Load as a share of the capacity, in [0, 1].
@@ -59,8 +59,8 @@ class BrushLoad {
   /// Adds `volume` [coat·m²] of paint `ks` picked up from the canvas, shared
   /// equally among the bristles.
   void receive(double volume, const KsColor& ks);
-  /// Bristle k in a well of colour `ks` for `dt`: the load tends to capacity,
-  /// the colours mix by volume (the old paint stays in the mixture).
+  /// Bristle k in a well of color `ks` for `dt`: the load tends to capacity,
+  /// the colors mix by volume (the old paint stays in the mixture).
   void reload(int k, const KsColor& ks, double dt);
   /// Bristle k in water for `dt`: the load decays at water_rate.
   void rinse(int k, double dt);

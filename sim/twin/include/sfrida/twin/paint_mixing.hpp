@@ -15,7 +15,7 @@ using KsColor = std::array<double, 3>;
 inline constexpr double kMinReflectance = 1e-3;
 inline constexpr double kMaxReflectance = 1.0 - 1e-6;
 
-/// K/S of a masstone (infinitely thick) layer of sRGB colour `c`:
+/// K/S of a masstone (infinitely thick) layer of sRGB color `c`:
 /// R = srgb_to_linear(c), K/S = (1 - R)^2 / (2 R).
 KsColor ks_from_rgb(const Rgb& c);
 

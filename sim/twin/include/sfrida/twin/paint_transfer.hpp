@@ -25,7 +25,7 @@ double transfer_exposure(double slide, double dt, const PaintParams& params);
 /// One step of transfer over the texels `patch` at sim time `now` [s]. Per
 /// texel, with tuft film h = full_film * fill, canvas wet film a, split f,
 /// exposure e and grain gate g in [0, 1] (0 where the film f h is thinner than
-/// the texel's tooth): the tuft gives e g f h of its colour and takes
+/// the texel's tooth): the tuft gives e g f h of its color and takes
 /// e g (1 - f) a of the texel's, so at e = 1 the texel holds f (h + a).
 TransferAmounts transfer_paint(std::span<const TexelSpan> patch, double exposure, double now,
                                const PaintParams& params, PaintBuffer& canvas, BrushLoad& load);

@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -65,7 +66,7 @@ enum class TwinStatus {
   unstable,       ///< NaN, or MuJoCo reset the state (bad qacc)
   contact_full,   ///< mjWARN_CONTACTFULL / mjWARN_CNSTRFULL: the buffers are too small
 };
-const char* to_word(TwinStatus status);
+std::string_view to_word(TwinStatus status);
 
 /// Per stroke segment.
 struct StrokeRecord {
@@ -195,7 +196,7 @@ class Twin {
   std::vector<int> geom_bristle_;   // bristle index or -1
   std::vector<int> geom_well_;      // well index or -1
   std::vector<char> geom_arm_;      // 1 for arm links
-  std::vector<int> tip_geoms_;      // per bristle: its last segment (coloured by its load)
+  std::vector<int> tip_geoms_;      // per bristle: its last segment (colored by its load)
   int canvas_geom_{-1}, table_geom_{-1}, water_geom_{-1}, rag_geom_{-1}, ferrule_geom_{-1};
   int overview_cam_{-1}, top_cam_{-1}, paint_tex_{-1};
   std::vector<int> arm_qpos_, arm_dof_, pos_act_, vel_act_;
