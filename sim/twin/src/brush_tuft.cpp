@@ -28,13 +28,6 @@ std::vector<Eigen::Vector2d> bristle_roots(const BrushSpec& brush) {
   return roots;
 }
 
-double bristle_footprint_radius(const BrushSpec& brush) {
-  // A real tuft has thousands of hairs; each simulated chain stands for the
-  // disc area tuft_area / count, so its footprint has that area.
-  const double shared = 0.5 * brush.tuft_diameter / std::sqrt(static_cast<double>(brush.bristle_count));
-  return std::max(shared, 0.5 * brush.bristle_diameter);
-}
-
 std::string bristle_geom_name(int k, int s) { return "bristle" + std::to_string(k) + "_" + std::to_string(s); }
 
 std::string brush_mjcf(const BrushSpec& brush, const TuftOptions& o) {

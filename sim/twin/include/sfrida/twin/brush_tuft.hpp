@@ -23,10 +23,6 @@ struct TuftOptions {
 /// a sunflower (Vogel) pattern inside the tuft disc; size bristle_count.
 std::vector<Eigen::Vector2d> bristle_roots(const BrushSpec& brush);
 
-/// Radius of the paint footprint one simulated bristle stands for [m]: the
-/// tuft disc shared among the chains, at least the capsule radius.
-double bristle_footprint_radius(const BrushSpec& brush);
-
 /// Geom name of segment s (0 at the root) of bristle k: "bristle<k>_<s>".
 std::string bristle_geom_name(int k, int s);
 
