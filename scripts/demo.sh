@@ -2,7 +2,7 @@
 # Installs, builds and runs the main job: a sound-guided painting (thunder) planned,
 # executed on the MuJoCo twin, and left in a run folder
 # (runs/demo by default): plan.json, planned.png, painted.png, canvas.png,
-# comparison.png (target | planned | canvas), video.mp4, scene.xml, report.json, log.txt.
+# comparison.png (planned | canvas), video.mp4, scene.xml, report.json, log.txt.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${SFRIDA_BUILD_DIR:-$root/build}"
