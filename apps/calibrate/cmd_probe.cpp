@@ -17,6 +17,7 @@
 #include "sfrida/core/image.hpp"
 #include "sfrida/robot/brush_spec.hpp"
 #include "sfrida/robot/robot_model.hpp"
+#include "sfrida/stroke/brush_model.hpp"
 
 namespace sfrida::app {
 namespace {
@@ -24,6 +25,7 @@ namespace {
 struct ProbeCli {
   std::string brush{"round_8mm"};
   std::string out;
+  std::string brush_model;
   int repeats{5};
   bool quiet{false};
 };
@@ -49,6 +51,7 @@ void run_probe(const ProbeCli& c) {
   sim::ProbeOptions options;
   options.brush_file = brush;
   options.repeats = c.repeats;
+  if (!c.brush_model.empty()) options.model = read_brush_model(c.brush_model);
   if (!c.quiet) options.progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   const sim::ProbeReport report = sim::probe_brush(options);
 
@@ -83,9 +86,13 @@ void run_probe(const ProbeCli& c) {
                   {"dots_total", dots},
                   {"offset_max_m", offset_max},
                   {"half_speed_coverage_change_max", speed_worst},
-                  {"repeat_soft_iou_mean", mean(report.repeat_soft_iou)}};
+                  {"repeat_soft_iou_mean", mean(report.repeat_soft_iou)},
+                  {"overlap_mean_delta_e2000", report.overlap_delta_e},
+                  {"overlap_texels", report.overlap_texels}};
+  j["stroke_model"] = c.brush_model.empty() ? "(built-in default)" : c.brush_model;
   fs::create_directories(c.out);
   write_png(fs::path(c.out) / "grid.png", report.grid_image);
+  write_png(fs::path(c.out) / "crossings.png", report.crossings_image);
   write_json_atomic(fs::path(c.out) / "probe.json", j);
   if (!c.quiet) std::printf("probe %s: %s\n", spec.name.c_str(), j["summary"].dump().c_str());
 }
@@ -98,9 +105,12 @@ void add_probe_command(CLI::App& app) {
       "probe",
       "The twin's stroke shape for one brush: the 27-stroke grid (lengths 20/35/50 mm x bends -10/0/+10 mm x\n"
       "press 0.2/0.5/0.8), its unbent strokes at half speed, and one stroke repeated at places 20 mm apart, each\n"
-      "alone on a fresh twin. Writes DIR/probe.json (per stroke: width, centre-line continuity, dots, offset; summary) and grid.png.");
+      "alone on a fresh twin, and four pairs of crossing strokes (planned vs painted colour where they overlap).\n"
+      "Writes DIR/probe.json (per stroke: width, centre-line continuity, dots, offset; summary), grid.png, crossings.png.");
   cmd->add_option("--brush", cli->brush, "brush spec: a file or a name in models/brushes/")->capture_default_str();
   cmd->add_option("--out", cli->out, "output folder")->required();
+  cmd->add_option("--brush-model", cli->brush_model,
+                  "planner stroke model the crossing strokes are compared with (default: the built-in)");
   cmd->add_option("--repeats", cli->repeats, "paintings of the repeated stroke, 20 mm apart (2-9)")->capture_default_str();
   cmd->add_flag("--quiet", cli->quiet, "no progress or summary");
   cmd->callback([cli] { run_probe(*cli); });

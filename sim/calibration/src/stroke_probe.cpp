@@ -1,13 +1,17 @@
 #include "sfrida/calibration/stroke_probe.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 #include <opencv2/imgproc.hpp>
 
 #include "sfrida/calibration/cutout.hpp"
+#include "sfrida/core/color_difference.hpp"
 #include "sfrida/core/error.hpp"
+#include "sfrida/stroke/render.hpp"
 
 namespace sfrida::sim {
 namespace {
@@ -82,6 +86,75 @@ Painted paint_alone(const ProbeOptions& options, const Plan& palette, const Stro
   const Stroke strokes[] = {stroke};
   twin.paint(strokes);
   return {coverage_map(twin.twin().paint()), twin.twin().canvas_image()};
+}
+
+/// Per pixel, how much of `color` over white `img` shows: |img - 1| / |color - 1|.
+std::vector<double> planned_alpha(const Image& img, const Rgb& color) {
+  const double full = std::sqrt((1 - color[0]) * (1 - color[0]) + (1 - color[1]) * (1 - color[1]) + (1 - color[2]) * (1 - color[2]));
+  std::vector<double> a(static_cast<std::size_t>(img.width) * img.height);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    double d = 0.0;
+    for (int c = 0; c < 3; ++c) d += (1 - img.rgb[3 * i + c]) * (1 - img.rgb[3 * i + c]);
+    a[i] = full > 0.0 ? std::sqrt(d) / full : 0.0;
+  }
+  return a;
+}
+
+void measure_crossings(const ProbeOptions& options, ProbeReport& report) {
+  constexpr double kInside = 0.9;  // planned alpha of both strokes: the overlap's interior
+  const std::array<Rgb, 3> colors{Rgb{0.12, 0.12, 0.45}, Rgb{0.95, 0.80, 0.15}, Rgb{0.75, 0.10, 0.08}};
+  const std::array<std::pair<int, int>, 4> pairs{{{0, 1}, {2, 0}, {1, 2}, {0, 2}}};
+  Plan plan;
+  plan.palette.assign(colors.begin(), colors.end());
+  std::vector<Stroke> strokes;
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const Eigen::Vector2d centre(k % 2 == 0 ? 0.075 : 0.18, k < 2 ? 0.065 : 0.14);
+    for (int which = 0; which < 2; ++which) {
+      Stroke s;
+      s.length = 0.04;
+      s.z = 0.5;
+      s.angle = which == 0 ? 0.0 : 0.5 * std::numbers::pi;
+      s.x = centre.x() - (which == 0 ? 0.02 : 0.0);
+      s.y = centre.y() - (which == 0 ? 0.0 : 0.02);
+      const int color = which == 0 ? pairs[k].first : pairs[k].second;
+      s.color = colors[static_cast<std::size_t>(color)];
+      s.palette_index = color;
+      strokes.push_back(s);
+    }
+  }
+  TwinPainter twin(options.brush_file, plan, options.painter);
+  twin.paint(strokes);
+  const Image canvas = twin.twin().canvas_image();
+  const CanvasRaster raster = twin.twin().paint().raster();
+  const StrokeRenderer renderer(raster, options.model, RenderOptions{1});
+  Image white(raster.width_px, raster.height_px);
+  std::fill(white.rgb.begin(), white.rgb.end(), 1.0);
+  const Image planned = renderer.render(strokes, white);
+  double sum = 0.0;
+  long n = 0;
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const std::span<const Stroke> first(&strokes[2 * k], 1), second(&strokes[2 * k + 1], 1);
+    const auto a = planned_alpha(renderer.render(first, white), strokes[2 * k].color);
+    const auto b = planned_alpha(renderer.render(second, white), strokes[2 * k + 1].color);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      if (a[i] < kInside || b[i] < kInside) continue;
+      const Rgb p{planned.rgb[3 * i], planned.rgb[3 * i + 1], planned.rgb[3 * i + 2]};
+      const Rgb c{canvas.rgb[3 * i], canvas.rgb[3 * i + 1], canvas.rgb[3 * i + 2]};
+      sum += ciede2000(p, c);
+      ++n;
+    }
+  }
+  report.overlap_texels = n;
+  report.overlap_delta_e = n > 0 ? sum / static_cast<double>(n) : 0.0;
+  report.crossings_image = Image(2 * raster.width_px, raster.height_px);
+  for (int v = 0; v < raster.height_px; ++v)
+    for (int u = 0; u < raster.width_px; ++u)
+      for (int c = 0; c < 3; ++c) {
+        const std::size_t i = 3 * (static_cast<std::size_t>(v) * raster.width_px + u) + c;
+        report.crossings_image.rgb[3 * (static_cast<std::size_t>(v) * 2 * raster.width_px + u) + c] = planned.rgb[i];
+        report.crossings_image.rgb[3 * (static_cast<std::size_t>(v) * 2 * raster.width_px + raster.width_px + u) + c] =
+            canvas.rgb[i];
+      }
 }
 
 }  // namespace
@@ -194,6 +267,8 @@ ProbeReport probe_brush(const ProbeOptions& options) {
           report.grid_image.rgb[3 * (static_cast<std::size_t>(row * ch + v) * (3 * cw) + col * cw + u) + k] =
               cells[i].rgb[3 * (static_cast<std::size_t>(v) * cw + u) + k];
   }
+  say("probe: crossing strokes");
+  measure_crossings(options, report);
   // Repeats of the middle stroke (35 mm, unbent, press 0.5) at places 20 mm
   // apart along x: the same stroke relative to the canvas from the same load,
   // with the arm in another pose. At one place the twin repeats exactly (it is

@@ -10,6 +10,7 @@
 
 #include "sfrida/core/canvas.hpp"
 #include "sfrida/core/image.hpp"
+#include "sfrida/stroke/brush_model.hpp"
 #include "sfrida/stroke/stroke.hpp"
 #include "sfrida/calibration/calibrate_twin.hpp"
 #include "sfrida/twin/paint_buffer.hpp"
@@ -46,6 +47,7 @@ StrokeShape measure_stroke_shape(const CoverageMap& map, const Stroke& planned);
 struct ProbeOptions {
   std::filesystem::path brush_file;
   TwinPainterOptions painter{};
+  BrushModel model{};  ///< the planner's stroke model the crossings are compared with
   int repeats{5};  ///< paintings of the repeated stroke, 20 mm apart along x (2-9)
   /// Progress lines ("probe: stroke 3/27"); empty: silent.
   std::function<void(const std::string&)> progress{};
@@ -59,6 +61,13 @@ struct ProbeReport {
   std::vector<ProbeStroke> half_speed;  ///< the grid's unbent strokes at half the stroke speed
   std::vector<double> repeat_soft_iou;  ///< soft IoU of each pair of repeats, aligned by their planned shift
   Image grid_image;                     ///< the grid's strokes side by side (canvas.png crops)
+  /// Four pairs of crossing strokes of two colours, the second painted a few
+  /// seconds after the first (the routine's cleaning and dip between): mean
+  /// CIEDE2000 between the planner's render (options.model, strokes composited
+  /// "over") and the canvas where both planned strokes cover (alpha >= 0.9).
+  double overlap_delta_e{};
+  long overlap_texels{};
+  Image crossings_image;                ///< planned | painted, the crossings' canvas
 };
 /// The 27 strokes of the grid, centred on the canvas, in one color.
 std::vector<Stroke> probe_grid(const CanvasSize& canvas, const Rgb& color);
