@@ -124,9 +124,11 @@ class Twin {
   mjData_* data() { return d_; }
 
   /// Puts the arm at q (size dof), at rest, bristles straight (time unchanged).
+  /// Throws std::invalid_argument when q has the wrong size.
   void set_arm(const std::vector<double>& q);
   /// Executes segments [first, last) of `traj`, from the current state. The
   /// trajectory's time origin is sim time `t0` (so resumed runs line up).
+  /// Throws std::invalid_argument when the trajectory's DoFs are not the arm's.
   TwinRunResult run(const TwinTrajectory& traj, std::size_t first, std::size_t last, double t0,
                     const TwinCallbacks& callbacks = {});
 
