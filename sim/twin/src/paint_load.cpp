@@ -22,15 +22,8 @@ double BrushLoad::total_volume() const {
 }
 
 Rgb BrushLoad::mean_color() const {
-  KsColor sum{};
-  double v = 0.0;
-  for (const auto& b : loads_) {
-    for (int c = 0; c < 3; ++c) sum[c] += b.volume * b.ks[c];
-    v += b.volume;
-  }
-  if (v <= 0.0) return {1.0, 1.0, 1.0};
-  for (auto& s : sum) s /= v;
-  return rgb_from_ks(sum);
+  if (total_volume() <= 0.0) return {1.0, 1.0, 1.0};
+  return rgb_from_ks(mean_ks());
 }
 
 double BrushLoad::fill() const {
