@@ -151,22 +151,6 @@ nlohmann::json canvas_metrics(const Image& reference, const Image& canvas_at_ras
           {"mean_delta_e2000", de}};
 }
 
-// Images of one size next to each other, with a white 8 px gap.
-Image side_by_side(const std::vector<const Image*>& panels) {
-  constexpr int kGap = 8;
-  const int w = panels.front()->width, h = panels.front()->height;
-  const int n = static_cast<int>(panels.size());
-  Image out(n * w + (n - 1) * kGap, h);
-  std::fill(out.rgb.begin(), out.rgb.end(), 1.0);
-  for (int k = 0; k < n; ++k)
-    for (int v = 0; v < h; ++v)
-      for (int u = 0; u < w; ++u)
-        for (int c = 0; c < 3; ++c)
-          out.rgb[3 * (static_cast<std::size_t>(v) * out.width + k * (w + kGap) + u) + c] =
-              panels[static_cast<std::size_t>(k)]->rgb[3 * (static_cast<std::size_t>(v) * w + u) + c];
-  return out;
-}
-
 // Which stroke model the plan was made with, and whether it was calibrated
 // for the brush that executes it (docs/twin.md#planning-with-the-calibrated-model).
 nlohmann::json stroke_model_record(const BrushModel& model, const std::string& executing_brush,
@@ -240,7 +224,8 @@ void run_paint(const PlanCli& pcli, const ExecuteCli& cli, const BatchCli& bcli)
   if (setup.target) panels.push_back(&*setup.target);
   panels.push_back(&planned.planned);
   panels.push_back(&painted);
-  write_png(out / "comparison.png", side_by_side(panels));
+  constexpr int kPanelGap = 8;  // [px] of white between the panels
+  write_png(out / "comparison.png", tile_images(panels, static_cast<int>(panels.size()), kPanelGap));
   report["outputs"]["comparison"] = "comparison.png";
   report["metrics"] = metrics;
   report["outputs"]["plan"] = "plan.json";

@@ -1,7 +1,9 @@
 #include "sfrida/core/image.hpp"
 
+
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 
 #include <opencv2/imgcodecs.hpp>
@@ -85,6 +87,23 @@ std::vector<unsigned char> encode_png(const Image& img) {
 void write_png(const std::filesystem::path& path, const Image& image) {
   const auto buf = encode_png(image);
   write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(buf.data()), buf.size()));
+}
+
+Image tile_images(std::span<const Image* const> cells, int columns, int gap) {
+  if (cells.empty() || columns < 1 || gap < 0) throw std::invalid_argument("tile_images: no cells, columns < 1 or gap < 0");
+  const int w = cells.front()->width, h = cells.front()->height;
+  for (const Image* c : cells)
+    if (c->width != w || c->height != h) throw std::invalid_argument("tile_images: the cells differ in size");
+  const int n = static_cast<int>(cells.size());
+  const int cols = std::min(columns, n), rows = (n + columns - 1) / columns;
+  Image out(cols * w + (cols - 1) * gap, rows * h + (rows - 1) * gap);
+  for (int k = 0; k < n; ++k) {
+    const int u0 = (k % columns) * (w + gap), v0 = (k / columns) * (h + gap);
+    for (int v = 0; v < h; ++v)
+      std::copy_n(&cells[static_cast<std::size_t>(k)]->rgb[3 * static_cast<std::size_t>(v) * w], 3 * static_cast<std::size_t>(w),
+                  &out.rgb[3 * (static_cast<std::size_t>(v0 + v) * out.width + u0)]);
+  }
+  return out;
 }
 
 }  // namespace sfrida

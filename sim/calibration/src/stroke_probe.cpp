@@ -127,8 +127,7 @@ void measure_crossings(const ProbeOptions& options, ProbeReport& report) {
   const Image canvas = twin.twin().canvas_image();
   const CanvasRaster raster = twin.twin().paint().raster();
   const StrokeRenderer renderer(raster, options.model, RenderOptions{1});
-  Image white(raster.width_px, raster.height_px);
-  std::fill(white.rgb.begin(), white.rgb.end(), 1.0);
+  const Image white(raster.width_px, raster.height_px);
   const Image planned = renderer.render(strokes, white);
   double sum = 0.0;
   long n = 0;
@@ -146,15 +145,8 @@ void measure_crossings(const ProbeOptions& options, ProbeReport& report) {
   }
   report.overlap_texels = n;
   report.overlap_delta_e = n > 0 ? sum / static_cast<double>(n) : 0.0;
-  report.crossings_image = Image(2 * raster.width_px, raster.height_px);
-  for (int v = 0; v < raster.height_px; ++v)
-    for (int u = 0; u < raster.width_px; ++u)
-      for (int c = 0; c < 3; ++c) {
-        const std::size_t i = 3 * (static_cast<std::size_t>(v) * raster.width_px + u) + c;
-        report.crossings_image.rgb[3 * (static_cast<std::size_t>(v) * 2 * raster.width_px + u) + c] = planned.rgb[i];
-        report.crossings_image.rgb[3 * (static_cast<std::size_t>(v) * 2 * raster.width_px + raster.width_px + u) + c] =
-            canvas.rgb[i];
-      }
+  const Image* panels[] = {&planned, &canvas};
+  report.crossings_image = tile_images(panels, 2);
 }
 
 }  // namespace
@@ -257,16 +249,9 @@ ProbeReport probe_brush(const ProbeOptions& options) {
     }
   }
   // The grid image: one row per (length, bend), press across.
-  const int cw = cells.front().width, ch = cells.front().height;
-  report.grid_image = Image(3 * cw, 9 * ch);
-  for (std::size_t i = 0; i < cells.size(); ++i) {
-    const int col = static_cast<int>(i % 3), row = static_cast<int>(i / 3);
-    for (int v = 0; v < ch; ++v)
-      for (int u = 0; u < cw; ++u)
-        for (int k = 0; k < 3; ++k)
-          report.grid_image.rgb[3 * (static_cast<std::size_t>(row * ch + v) * (3 * cw) + col * cw + u) + k] =
-              cells[i].rgb[3 * (static_cast<std::size_t>(v) * cw + u) + k];
-  }
+  std::vector<const Image*> cell_ptrs;
+  for (const Image& c : cells) cell_ptrs.push_back(&c);
+  report.grid_image = tile_images(cell_ptrs, 3);
   say("probe: crossing strokes");
   measure_crossings(options, report);
   // Repeats of the middle stroke (35 mm, unbent, press 0.5) at places 20 mm

@@ -38,4 +38,9 @@ std::vector<unsigned char> encode_png(const Image& image);
 /// Resize with OpenCV's area filter (box average).
 Image resize_area(const Image& image, int width, int height);
 
+/// Images of one size laid out `columns` to a row (left to right, then top
+/// to bottom) with `gap` px of white between them. Throws
+/// std::invalid_argument when `cells` is empty or the sizes differ.
+Image tile_images(std::span<const Image* const> cells, int columns, int gap = 0);
+
 }  // namespace sfrida

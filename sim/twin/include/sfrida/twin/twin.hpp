@@ -152,7 +152,8 @@ class Twin {
   std::string load_checkpoint(const std::filesystem::path& path);
 
  private:
-  /// Buffers of one step, sized once (no allocation in the step loop).
+  /// Buffers of one step, sized once (the contact patch's outline is still
+  /// built anew in each step that has contacts).
   struct StepWorkspace {
     std::vector<double> q_des, qd_des, qdd_des;  // per arm joint
     std::vector<double> acc, tau;                // per DoF of the model
