@@ -10,6 +10,7 @@
 #include "common/cli_common.hpp"
 #include "common/commands.hpp"
 #include "common/run_report.hpp"
+#include "common/stop_signal.hpp"
 #include "sfrida/core/atomic_file.hpp"
 #include "sfrida/stroke/brush_model.hpp"
 #include "sfrida/core/error.hpp"
@@ -72,8 +73,13 @@ void write_calibrate_report(const fs::path& out, const sim::CalibrationRun& run)
   write_run_report(out, sim::calibration_report(run), page);
 }
 
+// docs/reliability.md#signals: calibrate keeps no checkpoint; a stop ends
+// it before it writes its outputs, and the rerun starts afresh.
+void stop_if_asked(const std::string& where) { throw_if_stopped(where + "; nothing written: rerun the same command"); }
+
 void run_calibrate(const CalibrateCli& c) {
   using namespace sfrida::sim;
+  install_stop_handlers();
   using L = CalibrationLimits;
   const std::string who = "sfrida calibrate";
   require_integer_in_range(c.batch, L::batch_size, who, "--batch");
@@ -109,6 +115,7 @@ void run_calibrate(const CalibrateCli& c) {
     o.robot = c.robot;
     o.models_dir = models;
     o.photo_width = static_cast<int>(c.photo_width);
+    o.segment_done = [] { stop_if_asked("in a batch of strokes"); };
     painter = std::make_unique<TwinPainter>(c.brush, plan, o);
   } else if (c.painter == "model") {
     if (c.truth_model.empty()) bad("--truth-model", "", "is required with --painter model");
@@ -134,14 +141,19 @@ void run_calibrate(const CalibrateCli& c) {
   opt.fit.seed = c.seed;
   opt.failed_photo = fs::path(c.out) / "unregistered_photo.png";
   ProgressBar paint_bar("paint", static_cast<long>(plan.strokes.size()), progress_wanted(c.quiet));
-  CalibrationRun run = run_calibration(*painter, plan, initial, opt, [&](const std::string& stage, int done, int) {
+  CalibrationRun run = run_calibration(*painter, plan, initial, opt, [&](const std::string& stage, int done, int total) {
     if (stage == "paint") paint_bar.update(done);
     else paint_bar.finish();
+    stop_if_asked(stage == "paint" ? "after " + std::to_string(done) + " of " + std::to_string(total) + " strokes"
+                  : done == 0    ? "before the fit"
+                                 : "after the fit");
   });
   if (c.painter == "twin") {
     run.brush = spec;
     run.drag_trail = fit_drag_trail(run.data, spec);
   }
+  stop_if_asked("before writing the outputs");
+  // A stop from here on lets the writes finish (they take a moment); brush_model.json comes last.
   write_calibration_outputs(c.out, run);
   write_calibrate_report(c.out, run);
   if (!c.quiet && run.drag_trail)

@@ -62,7 +62,7 @@ std::vector<JobRecord> run_local_sweep(const SweepFolder& folder, const LocalSwe
     const auto [k, launch] = it->second;
     running.erase(it);
     // Stopped (it may have died of the same Ctrl-C), or killed by SIGTERM/SIGINT: no marker, it runs again.
-    if (stop_signal() != 0 || stopped_by_signal(status)) {
+    if (stop_signal() != 0 || stop_signal_of(status) != 0) {
       if (progress) progress(folder.jobs[k], records[k], false);
       continue;
     }

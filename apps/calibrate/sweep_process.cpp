@@ -1,16 +1,15 @@
 #include "calibrate/sweep_process.hpp"
 
 #include <fcntl.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <csignal>
 #include <chrono>
 #include <vector>
 
 #include "sfrida/core/atomic_file.hpp"
-
-extern char** environ;
 
 namespace sfrida::app {
 namespace {
@@ -43,16 +42,22 @@ JobLaunch start_job(const SweepFolder& folder, const SweepJob& job, const std::f
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   const std::string log = (dir / "log.txt").string();
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
   JobLaunch launch{-1, unix_now(), steady_now()};
-  const int rc = posix_spawn(&launch.pid, argv[0], &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) launch.pid = -1;
-  return launch;
+  const pid_t parent = ::getpid();
+  launch.pid = ::fork();
+  if (launch.pid == 0) {
+    // The job dies with the sweep (docs/reliability.md#signals): a SIGKILLed
+    // sweep must not leave a job running that its rerun starts again, both
+    // writing one folder. Only async-signal-safe calls until exec.
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(127);  // the sweep died before the prctl
+    const int in = ::open("/dev/null", O_RDONLY);
+    const int out = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (in < 0 || out < 0 || ::dup2(in, 0) < 0 || ::dup2(out, 1) < 0 || ::dup2(out, 2) < 0) ::_exit(127);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  return launch;  // pid -1: fork failed
 }
 
 JobRecord finish_job(const SweepFolder& folder, const SweepJob& job, const JobLaunch& launch, int wait_status,
@@ -76,8 +81,12 @@ JobRecord finish_job(const SweepFolder& folder, const SweepJob& job, const JobLa
   return write_job_marker(folder, job, r);
 }
 
-bool stopped_by_signal(int wait_status) {
-  return WIFSIGNALED(wait_status) && (WTERMSIG(wait_status) == SIGTERM || WTERMSIG(wait_status) == SIGINT);
+int stop_signal_of(int wait_status) {
+  const auto is_stop = [](int signal) { return signal == SIGTERM || signal == SIGINT; };
+  if (WIFSIGNALED(wait_status) && is_stop(WTERMSIG(wait_status))) return WTERMSIG(wait_status);
+  // `sfrida calibrate` stops cleanly on them and exits 128 + signal.
+  if (WIFEXITED(wait_status) && is_stop(WEXITSTATUS(wait_status) - 128)) return WEXITSTATUS(wait_status) - 128;
+  return 0;
 }
 
 }  // namespace sfrida::app

@@ -21,7 +21,7 @@ struct JobLaunch {
 };
 
 /// Writes brush.json from the job table, removes an old failed marker, and
-/// starts the job's calibrate process.
+/// starts the job's calibrate process, which dies with this one (PR_SET_PDEATHSIG).
 JobLaunch start_job(const SweepFolder& folder, const SweepJob& job, const std::filesystem::path& exe);
 
 /// After the process ended with `wait_status` (waitpid's): writes the job's
@@ -29,9 +29,10 @@ JobLaunch start_job(const SweepFolder& folder, const SweepJob& job, const std::f
 JobRecord finish_job(const SweepFolder& folder, const SweepJob& job, const JobLaunch& launch, int wait_status,
                      const std::string& slurm_job);
 
-/// Whether a job's wait status says SIGTERM or SIGINT ended it: a stop
-/// request (scancel, Ctrl-C, kill), after which the job gets no marker.
-bool stopped_by_signal(int wait_status);
+/// The stop request (SIGTERM or SIGINT: scancel, Ctrl-C, kill) that ended a
+/// job, from its wait status: killed by it, or stopped cleanly by it (exit
+/// 128 + signal); 0 for any other end. A stopped job gets no marker.
+int stop_signal_of(int wait_status);
 
 
 }  // namespace sfrida::app

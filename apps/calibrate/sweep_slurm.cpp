@@ -378,7 +378,7 @@ JobRecord run_task_job(const SweepFolder& folder, const SweepJob& job, const fs:
   // scancel signals every process of the task: the job may have died of it
   // before this process saw its own signal. Either way: stopped, not failed.
   int signal = stop_signal();
-  if (signal == 0 && launch.pid >= 0 && stopped_by_signal(status)) signal = WTERMSIG(status);
+  if (signal == 0 && launch.pid >= 0) signal = stop_signal_of(status);
   if (signal != 0)
     throw Interrupted(signal, "stopped by " + signal_name(signal) + " in " + job.name +
                                   "; resubmit the sweep to run the jobs without done.json");

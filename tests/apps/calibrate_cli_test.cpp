@@ -2,10 +2,15 @@
 // sweep_cli_test.cpp and sweep_slurm_test.cpp); the twin's calibration is
 // tested in tests/sim/calibration_twin_test.cpp.
 
+#include <signal.h>
+
+#include <chrono>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "apps/cli_test_util.hpp"
+#include "apps/run_folder_util.hpp"
 #include "apps/sweep_test_util.hpp"
 #include "sfrida/stroke/brush_model.hpp"
 #include "sfrida/core/json_io.hpp"
@@ -44,6 +49,77 @@ TEST(CalibrateCli, ModelPainterRunWritesTheRunFolder) {
   EXPECT_EQ(report.at("cutouts").size(), 18u);
   std::printf("model painter 18 strokes: held-out IoU %.3f -> %.3f\n", fitted.calibration->heldout_iou_before,
               fitted.calibration->heldout_iou_after);
+}
+
+// docs/reliability.md#kill-and-resume: calibrate keeps no checkpoint. Stopped
+// by SIGINT it exits 130 before writing its outputs; SIGKILLed at seeded
+// moments it leaves no temporary; either way the rerun writes what an
+// uninterrupted run writes.
+class CalibrateRerun : public ::testing::Test {
+ protected:
+  static std::vector<std::string> args(const fs::path& out) {
+    return {"calibrate", "--painter", "model", "--truth-model", truth_->string(), "--brush",
+            source_path("models/brushes/round_8mm.json").string(), "--out", out.string(), "--grid-size", "3x2x3",
+            "--width", "384", "--batch", "6", "--quiet"};
+  }
+  static void SetUpTestSuite() {
+    truth_ = new fs::path(write_truth(fresh_dir("calib_rerun")));
+    reference_ = new fs::path(fresh_dir("calib_rerun_ref"));
+    const auto start = std::chrono::steady_clock::now();
+    const auto r = run_sfrida(args(*reference_));
+    wall_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  static void TearDownTestSuite() {
+    delete truth_;
+    delete reference_;
+  }
+  // Every output but timings.json; brush_model.json without the run folder it names.
+  static std::map<std::string, std::string> outputs(const fs::path& dir) {
+    auto files = outputs_of(dir, {"timings.json"});
+    if (files.contains("brush_model.json")) {
+      auto model = nlohmann::json::parse(files["brush_model.json"]);
+      model["calibration"].erase("run");
+      files["brush_model.json"] = model.dump();
+    }
+    return files;
+  }
+  static void expect_rerun_like_the_reference(const fs::path& out, const std::string& what) {
+    const auto r = run_sfrida(args(out));
+    ASSERT_EQ(r.status, 0) << what << ": " << r.err;
+    const auto differ = output_differences(outputs(*reference_), outputs(out));
+    EXPECT_TRUE(differ.empty()) << what << ": " << differ.front();
+    EXPECT_TRUE(temporaries_in(out).empty()) << what << ": " << temporaries_in(out).front();
+  }
+  static fs::path* truth_;
+  static fs::path* reference_;
+  static double wall_;
+};
+fs::path* CalibrateRerun::truth_ = nullptr;
+fs::path* CalibrateRerun::reference_ = nullptr;
+double CalibrateRerun::wall_ = 0.0;
+
+TEST_F(CalibrateRerun, SigintStopsBeforeTheOutputsAndTheRerunIsByteIdentical) {
+  const fs::path out = fresh_dir("calib_sigint") / "run";
+  // The folder is made once every input is read: the run is painting or fitting then.
+  const auto r = run_sfrida_and_signal(args(out), [&] { return fs::exists(out); }, SIGINT);
+  ASSERT_TRUE(r.signal_sent) << "the run ended before the signal";
+  EXPECT_EQ(r.status, 128 + SIGINT) << r.err;
+  EXPECT_NE(r.err.find("stopped by SIGINT"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out / "brush_model.json"));
+  EXPECT_FALSE(fs::exists(out / "report.json"));
+  EXPECT_TRUE(temporaries_in(out).empty()) << temporaries_in(out).front();
+  expect_rerun_like_the_reference(out, "SIGINT");
+}
+
+TEST_F(CalibrateRerun, SigkillAtSeededMomentsThenTheRerunIsByteIdentical) {
+  int kill = 0;
+  for (const double at : seeded_moments(14, 2, wall_)) {
+    const fs::path out = fresh_dir("calib_sigkill_" + std::to_string(kill++)) / "run";
+    const auto r = run_sfrida_signalled_at(args(out), at, SIGKILL);
+    ASSERT_TRUE(r.signal_sent) << "the run ended before the SIGKILL at " << at << " s";
+    expect_rerun_like_the_reference(out, "SIGKILL at " + std::to_string(at) + " s");
+  }
 }
 
 TEST(CalibrateCli, BadInputsExitWithTwo) {

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/cli_test_util.hpp"
+#include "apps/run_folder_util.hpp"
 #include "apps/sweep_test_util.hpp"
 #include "sfrida/core/image.hpp"
 #include "sfrida/core/json_io.hpp"
@@ -144,6 +145,103 @@ TEST(SweepCli, KilledSweepRerunSkipsFinishedJobs) {
   const auto rows = lines_of(slurp(out / "sweep.csv"));
   ASSERT_EQ(rows.size(), 5u);
   for (std::size_t i = 1; i < rows.size(); ++i) EXPECT_NE(rows[i].find(",done,0,"), std::string::npos) << rows[i];
+}
+
+// docs/reliability.md#kill-and-resume: a sweep SIGKILLed (the sweep alone:
+// its jobs die with it) at seeded moments, or stopped by SIGTERM, then run
+// again, ends with the uninterrupted sweep's table; no job that had finished
+// is run again, and no temporary is left.
+class SweepRerun : public ::testing::Test {
+ protected:
+  static std::vector<std::string> args(const fs::path& out) {
+    return {"sweep", "--grid", grid_->string(), "--out", out.string(), "--jobs", "2", "--quiet"};
+  }
+  static void SetUpTestSuite() {
+    const fs::path dir = fresh_dir("sweep_rerun");
+    grid_ = new fs::path(write_grid(dir, write_truth(dir), false));
+    reference_ = new fs::path(dir / "ref");
+    const auto start = std::chrono::steady_clock::now();
+    const auto r = run_sfrida(args(*reference_));
+    wall_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  static void TearDownTestSuite() {
+    delete grid_;
+    delete reference_;
+  }
+  // sweep.csv without its wall times.
+  static std::vector<std::vector<std::string>> table(const fs::path& out) {
+    auto cells = csv_cells(slurp(out / "sweep.csv"));
+    if (cells.empty()) return cells;
+    const std::size_t seconds = column(cells[0], "seconds");
+    for (std::size_t i = 1; i < cells.size(); ++i) cells[i][seconds] = "";
+    return cells;
+  }
+  // Processes whose command line names `out` (jobs left behind by a killed sweep).
+  static int processes_naming(const fs::path& out) {
+    int n = 0;
+    for (const auto& e : fs::directory_iterator("/proc")) {
+      const std::string cmdline = slurp(e.path() / "cmdline");
+      if (cmdline.find(out.string()) != std::string::npos) ++n;
+    }
+    return n;
+  }
+  // Reruns the sweep in `out` (the folder holds the grid) and checks what it ran.
+  static void expect_finished_like_the_reference(const fs::path& out, const std::string& what) {
+    std::map<std::string, std::string> markers;  // job -> done.json before the rerun
+    for (int k = 0; k < 4; ++k) {
+      const std::string job = "job_00" + std::to_string(k);
+      if (fs::exists(out / job / "done.json")) markers[job] = slurp(out / job / "done.json");
+    }
+    const auto r = run_sfrida({"sweep", "--out", out.string(), "--jobs", "2"});
+    ASSERT_EQ(r.status, 0) << what << ": " << r.err;
+    std::printf("%s: %zu of 4 jobs had finished\n", what.c_str(), markers.size());
+    for (const auto& [job, marker] : markers) {
+      EXPECT_NE(r.err.find(job + ": skipped"), std::string::npos) << what << ": " << r.err;
+      EXPECT_EQ(r.err.find(job + ": started"), std::string::npos) << what << ": " << job << " ran twice";
+      EXPECT_EQ(slurp(out / job / "done.json"), marker) << what << ": " << job;
+    }
+    EXPECT_EQ(table(out), table(*reference_)) << what;
+    for (int k = 0; k < 4; ++k) {
+      const std::string job = "job_00" + std::to_string(k);
+      for (const char* f : {"report.json", "plan.json", "width_vs_depth.png"})
+        EXPECT_TRUE(slurp(out / job / f) == slurp(*reference_ / job / f)) << what << ": " << job << "/" << f;
+    }
+    EXPECT_TRUE(temporaries_in(out).empty()) << what << ": " << temporaries_in(out).front();
+  }
+  static fs::path* grid_;
+  static fs::path* reference_;
+  static double wall_;
+};
+fs::path* SweepRerun::grid_ = nullptr;
+fs::path* SweepRerun::reference_ = nullptr;
+double SweepRerun::wall_ = 0.0;
+
+TEST_F(SweepRerun, SigkillAtSeededMomentsThenTheRerunFinishesEachJobOnce) {
+  int kill = 0;
+  for (const double at : seeded_moments(14, 2, wall_)) {
+    const fs::path out = fresh_dir("sweep_sigkill_" + std::to_string(kill++)) / "out";
+    const auto r = run_sfrida_signalled_at(args(out), at, SIGKILL);
+    ASSERT_TRUE(r.signal_sent) << "the sweep ended before the SIGKILL at " << at << " s";
+    // Its running jobs die with it (PR_SET_PDEATHSIG): none is left to write into the folder.
+    for (int i = 0; i < 100 && processes_naming(out) > 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    EXPECT_EQ(processes_naming(out), 0) << "a job outlived the SIGKILLed sweep";
+    EXPECT_FALSE(fs::exists(out / "sweep.csv"));
+    expect_finished_like_the_reference(out, "SIGKILL at " + std::to_string(at) + " s");
+  }
+}
+
+TEST_F(SweepRerun, SigtermStopsTheRunningJobsWithoutMarkers) {
+  const fs::path out = fresh_dir("sweep_sigterm") / "out";
+  // Once the first job is done: others are running.
+  const auto r = run_sfrida_and_signal(args(out), [&] { return fs::exists(out / "job_000" / "done.json"); }, SIGTERM);
+  ASSERT_TRUE(r.signal_sent) << "the sweep ended before the signal";
+  EXPECT_EQ(r.status, 128 + SIGTERM) << r.err;
+  EXPECT_NE(r.err.find("stopped by SIGTERM"), std::string::npos) << r.err;
+  EXPECT_EQ(processes_naming(out), 0) << "the sweep left a job running";
+  for (int k = 0; k < 4; ++k)  // a job the signal stopped has no marker: neither done nor failed
+    EXPECT_FALSE(fs::exists(out / ("job_00" + std::to_string(k)) / "failed.json")) << k;
+  expect_finished_like_the_reference(out, "SIGTERM");
 }
 
 /// Every file under `dir` with its bytes: to check that a refused command wrote nothing.

@@ -43,7 +43,9 @@ void TwinPainter::paint(std::span<const planner::Stroke> strokes) {
   const TwinTrajectory traj = sample_for_twin(
       build_painting_routine(batch, cfg.robot, cfg.layout, cfg.brush, home, options_.routine).trajectory,
       kTwinSamplePeriod);
-  const TwinRunResult r = twin_->run(traj, 0, traj.segments.size(), next_time_);
+  TwinCallbacks callbacks;
+  if (options_.segment_done) callbacks.segment_done = [&](std::size_t) { options_.segment_done(); };
+  const TwinRunResult r = twin_->run(traj, 0, traj.segments.size(), next_time_, callbacks);
   next_time_ += traj.duration() + traj.dt;
   if (r.status != TwinStatus::ok)
     throw RuntimeFailure("twin: " + std::string(to_word(r.status)) + ": " + r.message);

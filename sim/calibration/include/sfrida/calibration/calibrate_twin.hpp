@@ -4,6 +4,7 @@
 /// The corner markers are printed on the canvas's ground (TwinConfig::
 /// canvas_markers), so its photos register like a real camera's.
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -26,6 +27,9 @@ struct TwinPainterOptions {
   PaintingRoutineOptions routine{.motion = Motion::cartesian_min_jerk};
   MarkerLayout markers{};
   int photo_width{1000};                ///< top camera photo width [px]
+  /// Called after each segment (dip, stroke, clean, travel) of a batch; a
+  /// caller that throws from it abandons the batch (e.g. a stop request).
+  std::function<void()> segment_done{};
 };
 
 class TwinPainter : public CanvasPainter {
