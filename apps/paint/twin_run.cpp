@@ -254,10 +254,16 @@ nlohmann::json TwinRun::finish(const nlohmann::json& inputs) {
   report["sim_time_s"] = st.sim_time;
   report["steps"] = st.steps;
   report["tracking_error_rad"] = {{"max", st.max_tracking_error}, {"rms", st.rms_tracking_error()}};
+  // docs/twin.md#control: where actuators + feed-forward reached a joint's URDF effort.
+  report["torque_limits"] = {
+      {"clamped_joint_steps", st.effort_clamped_steps},
+      {"first_clamp_at_s", st.first_effort_clamp_time < 0.0 ? nlohmann::json() : nlohmann::json(st.first_effort_clamp_time)},
+      {"max_demand_over_effort", st.max_effort_demand}};
   report["contacts"] = {{"canvas", st.canvas_contacts}, {"wells", st.well_contacts}, {"water", st.water_contacts},
                         {"rag", st.rag_contacts},       {"ferrule_canvas", st.ferrule_contacts},
                         {"max_per_step", st.max_contacts}};
   report["paint_on_canvas_coat_m2"] = twin_.paint().total_volume();
+  report["max_bristle_bend_rad"] = st.max_bristle_bend;
   report["strokes"] = strokes_json(st);
   report["video"] = {{"written", video_ != nullptr}, {"fps", cli_.video_fps}, {"speed", cli_.video_speed},
                      {"frames", frames}, {"width", cfg.video_width}, {"height", cfg.video_height}};

@@ -70,6 +70,10 @@ void for_each_stat(Stats& s, F&& f) {
   f(s.rag_contacts);
   f(s.ferrule_contacts);
   f(s.max_contacts);
+  f(s.effort_clamped_steps);
+  f(s.first_effort_clamp_time);
+  f(s.max_effort_demand);
+  f(s.max_bristle_bend);
 }
 
 /// Stroke records field by field (no padding bytes in the file).

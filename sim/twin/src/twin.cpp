@@ -162,6 +162,10 @@ void Twin::classify_geoms() {
       if (g < 0) throw RuntimeFailure("scene: missing geom " + bristle_geom_name(k, s));
       geom_bristle_[static_cast<std::size_t>(g)] = k;
       if (s == ns - 1) tip_geoms_[static_cast<std::size_t>(k)] = g;
+      // The segment's two hinges (docs/twin.md#the-brush): their angles are the tuft's bend.
+      const int body = m_->geom_bodyid[g];
+      for (int j = m_->body_jntadr[body]; j >= 0 && j < m_->body_jntadr[body] + m_->body_jntnum[body]; ++j)
+        bristle_hinge_qpos_.push_back(m_->jnt_qposadr[j]);
     }
   for (std::size_t i = 0; i < config_.layout.palette.wells.size(); ++i) {
     const int g = mj_name2id(m_, mjOBJ_GEOM, SceneNames::well(static_cast<int>(i)).c_str());
@@ -191,6 +195,7 @@ void Twin::classify_geoms() {
     arm_dof_.push_back(m_->jnt_dofadr[id]);
     pos_act_.push_back(pa);
     vel_act_.push_back(va);
+    arm_effort_.push_back(j.effort);
   }
 }
 
@@ -246,7 +251,36 @@ void Twin::track() {
     step_.acc[arm_dof_[j]] = step_.qdd_des[j];
   }
   mj_mulM(m_, d_, step_.tau.data(), step_.acc.data());
-  for (std::size_t j = 0; j < dof; ++j) d_->qfrc_applied[arm_dof_[j]] = d_->qfrc_bias[arm_dof_[j]] + step_.tau[arm_dof_[j]];
+  // The total torque at a joint, actuators + feed-forward, stays within its
+  // URDF effort: the feed-forward gives way (docs/twin.md#control).
+  for (std::size_t j = 0; j < dof; ++j) {
+    const double effort = arm_effort_[j];
+    const double pd = actuator_force(pos_act_[j]) + actuator_force(vel_act_[j]);
+    const double feed_forward = d_->qfrc_bias[arm_dof_[j]] + step_.tau[arm_dof_[j]];
+    const double clamped = std::clamp(feed_forward, -effort - pd, effort - pd);
+    stats_.max_effort_demand = std::max(stats_.max_effort_demand, std::abs(pd + feed_forward) / effort);
+    if (clamped != feed_forward) {
+      ++stats_.effort_clamped_steps;
+      if (stats_.first_effort_clamp_time < 0.0) stats_.first_effort_clamp_time = d_->time;
+    }
+    d_->qfrc_applied[arm_dof_[j]] = clamped;
+  }
+}
+
+double Twin::actuator_force(int a) const {
+  // What mj_step will compute from the state it starts in (mj_fwdActuation
+  // for a fixed-gain, affine-bias actuator on a hinge with gear 1): the
+  // position and velocity actuators are exactly that.
+  const int joint = m_->actuator_trnid[2 * a];
+  double ctrl = d_->ctrl[a];
+  if (m_->actuator_ctrllimited[a]) ctrl = std::clamp(ctrl, m_->actuator_ctrlrange[2 * a], m_->actuator_ctrlrange[2 * a + 1]);
+  const mjtNum* gain = m_->actuator_gainprm + mjNGAIN * a;
+  const mjtNum* bias = m_->actuator_biasprm + mjNBIAS * a;
+  const double force = gain[0] * ctrl + bias[0] + bias[1] * d_->qpos[m_->jnt_qposadr[joint]] +
+                       bias[2] * d_->qvel[m_->jnt_dofadr[joint]];
+  return m_->actuator_forcelimited[a]
+             ? std::clamp(force, m_->actuator_forcerange[2 * a], m_->actuator_forcerange[2 * a + 1])
+             : force;
 }
 
 std::optional<std::pair<TwinStatus, std::string>> Twin::step_and_check(const int* warn_before) {
@@ -262,6 +296,7 @@ std::optional<std::pair<TwinStatus, std::string>> Twin::step_and_check(const int
     return std::pair{TwinStatus::unstable, std::string("the simulation went unstable (MuJoCo reset the state)")};
   for (int j = 0; j < m_->nq; ++j)
     if (!std::isfinite(d_->qpos[j])) return std::pair{TwinStatus::unstable, std::string("NaN in the joint positions")};
+  for (const int a : bristle_hinge_qpos_) stats_.max_bristle_bend = std::max(stats_.max_bristle_bend, std::abs(d_->qpos[a]));
   return std::nullopt;
 }
 

@@ -16,7 +16,7 @@
 namespace sfrida::sim {
 
 inline constexpr std::uint32_t kCheckpointMagic = 0x53464350;  // "SFCP"
-inline constexpr std::uint32_t kCheckpointVersion = 3;  // 3: the integration state only, compressed
+inline constexpr std::uint32_t kCheckpointVersion = 4;  // 3: the integration state only, compressed; 4: + effort clamp figures
 
 struct CheckpointFile {
   std::string extra;              ///< the caller's text

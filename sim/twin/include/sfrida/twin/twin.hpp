@@ -89,6 +89,14 @@ struct TwinStats {
   long tracking_samples{};
   long canvas_contacts{}, well_contacts{}, water_contacts{}, rag_contacts{}, ferrule_contacts{};
   int max_contacts{};              ///< largest ncon in one step
+  /// The joint torque limits (docs/twin.md#control): joint-steps at which the
+  /// feed-forward was clamped so that actuators + feed-forward stay within
+  /// the URDF effort, the sim time of the first (-1: never), and the largest
+  /// demanded |total| / effort before the clamp.
+  long effort_clamped_steps{};
+  double first_effort_clamp_time{-1.0};
+  double max_effort_demand{};
+  double max_bristle_bend{};       ///< largest |angle| of a bristle hinge in any step [rad]
   std::vector<StrokeRecord> strokes;
   double rms_tracking_error() const;
 };
@@ -181,6 +189,7 @@ class Twin {
   void restore_checkpoint_state(std::string_view state);  // checkpoint.cpp
   void desired_state(const TwinTrajectory& traj, double t0);
   void track();
+  double actuator_force(int actuator) const;  // the force mj_step will give actuator `actuator` now [N m]
   std::optional<std::pair<TwinStatus, std::string>> step_and_check(const int* warn_before);
   std::optional<std::string> gather_contacts();  ///< the failure when an arm link touched
   double tuft_slide();
@@ -206,6 +215,8 @@ class Twin {
   int canvas_geom_{-1}, table_geom_{-1}, water_geom_{-1}, rag_geom_{-1}, ferrule_geom_{-1};
   int overview_cam_{-1}, top_cam_{-1}, paint_tex_{-1};
   std::vector<int> arm_qpos_, arm_dof_, pos_act_, vel_act_;
+  std::vector<double> arm_effort_;             // per arm joint: the URDF torque limit [N m]
+  std::vector<int> bristle_hinge_qpos_;        // qpos address of every bristle hinge
   std::vector<KsColor> well_ks_;
   double patch_margin_{};                     // [m]
   StepWorkspace step_;
