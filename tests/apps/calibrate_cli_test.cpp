@@ -114,9 +114,9 @@ TEST_F(CalibrateRerun, SigintStopsBeforeTheOutputsAndTheRerunIsByteIdentical) {
 
 TEST_F(CalibrateRerun, SigkillAtSeededMomentsThenTheRerunIsByteIdentical) {
   int kill = 0;
-  for (const double at : seeded_moments(14, 2, wall_)) {
+  for (double at : seeded_moments(14, 2, wall_)) {
     const fs::path out = fresh_dir("calib_sigkill_" + std::to_string(kill++)) / "run";
-    const auto r = run_sfrida_signalled_at(args(out), at, SIGKILL);
+    const auto r = run_sfrida_signalled_during(args(out), at, SIGKILL, out);
     ASSERT_TRUE(r.signal_sent) << "the run ended before the SIGKILL at " << at << " s";
     expect_rerun_like_the_reference(out, "SIGKILL at " + std::to_string(at) + " s");
   }

@@ -186,10 +186,10 @@ TEST_F(ExecuteRun, SigintStopsCleanlyAndResumes) { expect_clean_stop(*plan_, *re
 TEST_F(ExecuteRun, SigkillAtSeededMomentsThenResumeIsByteIdentical) {
   const double wall = nlohmann::json::parse(slurp(*reference_ / "timings.json")).at("wall_time_s").get<double>();
   int kill = 0;
-  for (const double at : seeded_moments(14, 2, wall)) {
+  for (double at : seeded_moments(14, 2, wall)) {
     const fs::path out = fresh_dir("sigkill_" + std::to_string(kill++));
     const auto a = with(args(out), {"--checkpoint-every", "1"});
-    const auto r = run_sfrida_signalled_at(a, at, SIGKILL);
+    const auto r = run_sfrida_signalled_during(a, at, SIGKILL, out);
     ASSERT_TRUE(r.signal_sent) << "the run ended before the SIGKILL at " << at << " s";
     EXPECT_EQ(r.status, -1) << "killed at " << at << " s";
     const bool resumable = fs::exists(out / "checkpoint" / "state.bin");

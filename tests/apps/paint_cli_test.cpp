@@ -44,9 +44,15 @@ TEST(PaintCli, PlansExecutesAndComparesInOneRunFolder) {
   const auto& m = report["metrics"];
   for (const char* k : {"planned_vs_canvas", "canvas_vs_target"}) {
     ASSERT_TRUE(m.contains(k)) << k;
-    EXPECT_GT(m[k]["ssim"].get<double>(), 0.0) << k;
-    EXPECT_LE(m[k]["ssim"].get<double>(), 1.0) << k;
+    std::printf("6 strokes, %s: SSIM %.3f, mean dE2000 %.2f\n", k, m[k]["ssim"].get<double>(),
+                m[k]["mean_delta_e2000"].get<double>());
   }
+  // Measured: planned vs canvas SSIM 0.957 (mean dE2000 0.79), canvas vs
+  // target SSIM 0.725 (six strokes cover little of the target): bounded with margin.
+  EXPECT_GT(m["planned_vs_canvas"]["ssim"].get<double>(), 0.9);
+  EXPECT_LT(m["planned_vs_canvas"]["mean_delta_e2000"].get<double>(), 2.0);
+  EXPECT_GT(m["canvas_vs_target"]["ssim"].get<double>(), 0.65);
+  EXPECT_LE(m["planned_vs_canvas"]["ssim"].get<double>(), 1.0);
   // The planner's own report, each term at the start and the end.
   const auto& loss = report["plan_report"]["loss"];
   EXPECT_LT(loss["final"]["total"].get<double>(), loss["initial"]["total"].get<double>());
@@ -171,9 +177,9 @@ TEST_F(PaintBatches, SigkillAtSeededMomentsThenResumeIsByteIdentical) {
   const double wall = timings.at("wall_time_s").get<double>() + timings.at("plan").at("read_inputs_s").get<double>() +
                       timings.at("plan").at("optimize_s").get<double>();
   int kill = 0;
-  for (const double at : seeded_moments(14, 2, wall)) {
+  for (double at : seeded_moments(14, 2, wall)) {
     const fs::path out = fresh_dir("batches_sigkill_" + std::to_string(kill++));
-    const auto r = run_sfrida_signalled_at(args(out), at, SIGKILL);
+    const auto r = run_sfrida_signalled_during(args(out), at, SIGKILL, out);
     ASSERT_TRUE(r.signal_sent) << "the run ended before the SIGKILL at " << at << " s";
     expect_resumed_like_the_reference(out, "SIGKILL at " + std::to_string(at) + " s");
   }

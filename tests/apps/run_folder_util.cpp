@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <random>
 
 namespace sfrida::test {
@@ -70,6 +71,17 @@ CliResult run_sfrida_signalled_at(const std::vector<std::string>& args, double a
   return run_sfrida_and_signal(
       args, [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >= at; },
       signal);
+}
+
+CliResult run_sfrida_signalled_during(const std::vector<std::string>& args, double& at, int signal, const fs::path& out) {
+  CliResult r;
+  for (int attempt = 0; attempt < 4; ++attempt, at *= 0.5) {
+    r = run_sfrida_signalled_at(args, at, signal);
+    if (r.signal_sent) return r;
+    std::printf("the run ended before the signal at %.2f s: again with half the time\n", at);
+    fs::remove_all(out);
+  }
+  return r;
 }
 
 std::vector<std::string> with(std::vector<std::string> args, const std::vector<std::string>& more) {

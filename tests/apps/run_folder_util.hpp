@@ -42,6 +42,13 @@ std::vector<double> seeded_moments(unsigned seed, int count, double wall);
 /// start (CliResult::signal_sent: it was still running then).
 CliResult run_sfrida_signalled_at(const std::vector<std::string>& args, double at, int signal);
 
+/// run_sfrida_signalled_at, for a run that must still be running at `at`:
+/// when it ended first (a machine less loaded than when `at` was drawn),
+/// `out` is emptied and the run repeated with `at` halved, up to 4 times.
+/// `at` receives the moment the signal went out at.
+CliResult run_sfrida_signalled_during(const std::vector<std::string>& args, double& at, int signal,
+                                      const std::filesystem::path& out);
+
 /// `args` with `more` appended.
 std::vector<std::string> with(std::vector<std::string> args, const std::vector<std::string>& more);
 

@@ -219,9 +219,9 @@ double SweepRerun::wall_ = 0.0;
 
 TEST_F(SweepRerun, SigkillAtSeededMomentsThenTheRerunFinishesEachJobOnce) {
   int kill = 0;
-  for (const double at : seeded_moments(14, 2, wall_)) {
+  for (double at : seeded_moments(14, 2, wall_)) {
     const fs::path out = fresh_dir("sweep_sigkill_" + std::to_string(kill++)) / "out";
-    const auto r = run_sfrida_signalled_at(args(out), at, SIGKILL);
+    const auto r = run_sfrida_signalled_during(args(out), at, SIGKILL, out);
     ASSERT_TRUE(r.signal_sent) << "the sweep ended before the SIGKILL at " << at << " s";
     // Its running jobs die with it (PR_SET_PDEATHSIG): none is left to write into the folder.
     for (int i = 0; i < 100 && processes_naming(out) > 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));

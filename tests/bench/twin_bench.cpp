@@ -2,9 +2,13 @@
 // paint deposition), on one core: sim seconds per wall second, as a counter.
 //  BM_TwinPressingStroke: only the stroke segment (brush pressed on the canvas).
 //  BM_TwinOneStrokeRoutine: the whole routine of a one-stroke plan (travel, dip, stroke, cleaning, home).
+//  BM_TwinCheckpointSave / BM_TwinCheckpointLoad: writing and restoring a checkpoint
+//  after that routine (docs/reliability.md#checkpoint-size).
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <filesystem>
+#include <unistd.h>
 
 #include "sfrida/render/mujoco_runtime.hpp"
 #include "sfrida/motion/painting_routine.hpp"
@@ -63,7 +67,36 @@ void run_segments(benchmark::State& state, bool stroke_only) {
 void BM_TwinPressingStroke(benchmark::State& state) { run_segments(state, true); }
 void BM_TwinOneStrokeRoutine(benchmark::State& state) { run_segments(state, false); }
 
+// A twin that has painted one stroke, and its checkpoint on disk.
+struct Checkpointed {
+  Setup s;
+  Twin twin{s.config};
+  std::filesystem::path file =
+      std::filesystem::temp_directory_path() / ("sfrida_twin_bench_" + std::to_string(::getpid()) + ".bin");
+  Checkpointed() {
+    s.traj = routine_for(s.config, s.plan);
+    twin.run(s.traj, 0, s.traj.segments.size(), 0.0);
+    twin.save_checkpoint(file, "{}");
+  }
+  ~Checkpointed() { std::filesystem::remove(file); }
+};
+
+void BM_TwinCheckpointSave(benchmark::State& state) {
+  install_mujoco_handlers();
+  Checkpointed c;
+  for (auto _ : state) c.twin.save_checkpoint(c.file, "{}");
+  state.counters["bytes"] = static_cast<double>(std::filesystem::file_size(c.file));
+}
+
+void BM_TwinCheckpointLoad(benchmark::State& state) {
+  install_mujoco_handlers();
+  Checkpointed c;
+  for (auto _ : state) benchmark::DoNotOptimize(c.twin.load_checkpoint(c.file));
+}
+
 BENCHMARK(BM_TwinPressingStroke)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_TwinCheckpointSave)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TwinCheckpointLoad)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TwinOneStrokeRoutine)->Unit(benchmark::kMillisecond)->Iterations(2);
 
 }  // namespace

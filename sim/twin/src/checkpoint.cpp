@@ -7,7 +7,10 @@
 #include <zlib.h>
 
 #include <cstring>
-#include <sstream>
+#include <istream>
+#include <ostream>
+#include <stdexcept>
+#include <streambuf>
 #include <type_traits>
 
 #include "sfrida/core/atomic_file.hpp"
@@ -52,6 +55,34 @@ class Reader {
  private:
   std::string_view bytes_;
   std::size_t at_{0};
+};
+
+/// An output stream buffer that appends to a string (no intermediate copy).
+class AppendBuffer : public std::streambuf {
+ public:
+  explicit AppendBuffer(std::string& out) : out_(out) {}
+
+ protected:
+  std::streamsize xsputn(const char* s, std::streamsize n) override {
+    out_.append(s, static_cast<std::size_t>(n));
+    return n;
+  }
+  int_type overflow(int_type c) override {
+    if (!traits_type::eq_int_type(c, traits_type::eof())) out_.push_back(traits_type::to_char_type(c));
+    return c;
+  }
+
+ private:
+  std::string& out_;
+};
+
+/// An input stream buffer over bytes in memory (no copy of them).
+class ViewBuffer : public std::streambuf {
+ public:
+  explicit ViewBuffer(std::string_view bytes) {
+    char* p = const_cast<char*>(bytes.data());  // read only: the get area is never written
+    setg(p, p, p + bytes.size());
+  }
 };
 
 /// The run statistics a checkpoint carries, in file order: one table for
@@ -175,23 +206,36 @@ CheckpointFile decode_checkpoint(std::string_view bytes, const std::string& file
   }
 }
 
+// The state's layout (docs/twin.md#checkpoints): model sizes, time, the
+// mjData arrays, paint, loads, per-bristle contact, statistics, stroke records.
+constexpr std::size_t kModelSizes = 8;  // nq nv na nu nbody nmocap nuserdata nM, as int32
+
+std::size_t Twin::checkpoint_state_size(std::size_t stroke_records) const {
+  std::size_t bytes = kModelSizes * sizeof(std::int32_t) + sizeof(d_->time);
+  const auto array = [&](const mjtNum*, int n) { bytes += sizeof(mjtNum) * static_cast<std::size_t>(n); };
+  for_each_state_array(m_, d_, array);
+  for_each_forward_result(m_, d_, array);
+  bytes += paint_.saved_size() + load_.saved_size();
+  bytes += bristle_touched_.size() * sizeof(char) + bristle_contact_.size() * 2 * sizeof(double);
+  for_each_stat(stats_, [&](const auto& field) { bytes += sizeof field; });
+  return bytes + sizeof(std::uint64_t) + stroke_records * kRecordBytes;
+}
+
 std::string Twin::checkpoint_state() const {
   std::string s;
-  const auto put_ints = [&] {
-    for (int n : {m_->nq, m_->nv, m_->na, m_->nu, m_->nbody, m_->nmocap, m_->nuserdata, m_->nM})
-      put(s, static_cast<std::int32_t>(n));
-  };
-  put_ints();
+  s.reserve(checkpoint_state_size(stats_.strokes.size()));
+  for (int n : {m_->nq, m_->nv, m_->na, m_->nu, m_->nbody, m_->nmocap, m_->nuserdata, m_->nM})
+    put(s, static_cast<std::int32_t>(n));
   put(s, d_->time);
   const auto put_array = [&](const mjtNum* a, int n) {
     s.append(reinterpret_cast<const char*>(a), sizeof(mjtNum) * static_cast<std::size_t>(n));
   };
   for_each_state_array(m_, d_, put_array);
   for_each_forward_result(m_, d_, put_array);
-  std::ostringstream paint(std::ios::binary);
+  AppendBuffer append(s);
+  std::ostream paint(&append);
   paint_.save(paint);
   load_.save(paint);
-  s += paint.str();
   for (char t : bristle_touched_) put(s, t);
   for (const auto& p : bristle_contact_) {
     put(s, p.x());
@@ -201,64 +245,61 @@ std::string Twin::checkpoint_state() const {
   put(s, static_cast<std::uint64_t>(stats_.strokes.size()));
   for (const auto& r : stats_.strokes) for_each_record_field(r, [&](const auto& field) { put(s, field); });
   static_assert(sizeof(std::declval<StrokeRecord>().stroke) + 8 * 8 == kRecordBytes);
+  if (s.size() != checkpoint_state_size(stats_.strokes.size()))
+    throw std::logic_error("Twin::checkpoint_state: the layout and checkpoint_state_size disagree");
   return s;
 }
 
 void Twin::restore_checkpoint_state(std::string_view state) {
+  // Everything is checked before anything changes: a corrupt file changes nothing.
+  // The size first: every part but the stroke records has this twin's size.
+  const std::size_t fixed = checkpoint_state_size(0) - sizeof(std::uint64_t);
+  if (state.size() < fixed + sizeof(std::uint64_t)) throw RuntimeFailure("truncated");
+  const auto records = Reader(state.substr(fixed)).get<std::uint64_t>();
+  if (records > kMaxStrokeRecords || state.size() != checkpoint_state_size(records))
+    throw RuntimeFailure("bad stroke record count");
   Reader in(state);
   for (int n : {m_->nq, m_->nv, m_->na, m_->nu, m_->nbody, m_->nmocap, m_->nuserdata, m_->nM})
     if (in.get<std::int32_t>() != n) throw RuntimeFailure("the model's sizes differ");
-  // Everything is read and checked into temporaries first: a corrupt file changes nothing.
   const double time = in.get<double>();
-  std::vector<mjtNum> arrays;
-  const auto read_array = [&](const mjtNum*, int n) {
-    const std::string_view b = in.take(sizeof(mjtNum) * static_cast<std::size_t>(n));
-    const std::size_t at = arrays.size();
-    arrays.resize(at + static_cast<std::size_t>(n));
-    if (n > 0) std::memcpy(arrays.data() + at, b.data(), b.size());
-  };
-  for_each_state_array(m_, d_, read_array);
-  for_each_forward_result(m_, d_, read_array);
-  const std::size_t at_paint = in.offset();
-  std::istringstream paint(std::string(state.substr(at_paint)), std::ios::binary);
-  PaintBuffer restored_paint = paint_;
-  BrushLoad restored_load = load_;
-  restored_paint.load(paint);
-  restored_load.load(paint);
-  in.take(static_cast<std::size_t>(paint.tellg()));
-  std::vector<char> touched(bristle_touched_.size());
-  for (char& t : touched) t = in.get<char>();
-  std::vector<Eigen::Vector2d> contact(bristle_contact_.size());
-  for (auto& p : contact) {
-    p.x() = in.get<double>();
-    p.y() = in.get<double>();
-  }
-  TwinStats stats;
-  for_each_stat(stats, [&](auto& field) { field = in.get<std::decay_t<decltype(field)>>(); });
-  const auto records = in.get<std::uint64_t>();
-  if (records > kMaxStrokeRecords || records * kRecordBytes != in.left())
-    throw RuntimeFailure("bad stroke record count");
-  stats.strokes.resize(records);
-  for (auto& r : stats.strokes) for_each_record_field(r, [&](auto& field) { field = in.get<std::decay_t<decltype(field)>>(); });
+  const std::size_t at_arrays = in.offset();
+  std::size_t array_bytes = 0;
+  const auto count = [&](const mjtNum*, int n) { array_bytes += sizeof(mjtNum) * static_cast<std::size_t>(n); };
+  for_each_state_array(m_, d_, count);
+  for_each_forward_result(m_, d_, count);
+  const std::size_t at_paint = at_arrays + array_bytes, at_load = at_paint + paint_.saved_size();
+  paint_.check_saved(state.substr(at_paint));
+  load_.check_saved(state.substr(at_load));
 
   // Commit: the integration state, a forward pass for the derived quantities
   // (positions for the cameras), then the last step's forward results and
   // warm start as they were, so that the next step is the uninterrupted run's.
   d_->time = time;
-  std::size_t k = 0;
+  Reader arrays(state.substr(at_arrays, array_bytes));
   const auto write_array = [&](mjtNum* a, int n) {
-    if (n > 0) std::memcpy(a, arrays.data() + k, sizeof(mjtNum) * static_cast<std::size_t>(n));
-    k += static_cast<std::size_t>(n);
+    const std::string_view b = arrays.take(sizeof(mjtNum) * static_cast<std::size_t>(n));
+    if (n > 0) std::memcpy(a, b.data(), b.size());
   };
   for_each_state_array(m_, d_, write_array);
   mj_forward(m_, d_);
-  k = 0;
+  arrays = Reader(state.substr(at_arrays, array_bytes));
   for_each_state_array(m_, d_, write_array);
   for_each_forward_result(m_, d_, write_array);
-  paint_ = std::move(restored_paint);
-  load_ = std::move(restored_load);
-  bristle_touched_ = std::move(touched);
-  bristle_contact_ = std::move(contact);
+  ViewBuffer view(state.substr(at_paint));
+  std::istream paint(&view);
+  paint_.load(paint);
+  load_.load(paint);
+  in = Reader(state.substr(at_load + load_.saved_size()));
+  for (char& t : bristle_touched_) t = in.get<char>();
+  for (auto& p : bristle_contact_) {
+    p.x() = in.get<double>();
+    p.y() = in.get<double>();
+  }
+  TwinStats stats;
+  for_each_stat(stats, [&](auto& field) { field = in.get<std::decay_t<decltype(field)>>(); });
+  (void)in.get<std::uint64_t>();  // the record count, read above
+  stats.strokes.resize(records);
+  for (auto& r : stats.strokes) for_each_record_field(r, [&](auto& field) { field = in.get<std::decay_t<decltype(field)>>(); });
   stats_ = std::move(stats);
 }
 
@@ -271,8 +312,7 @@ std::string Twin::load_checkpoint(const std::filesystem::path& path,
   const std::string file = path.string();
   const std::string bytes = read_file(path);
   // This twin's state with the most stroke records a checkpoint may hold.
-  const std::size_t max_state =
-      checkpoint_state().size() + (kMaxStrokeRecords - stats_.strokes.size()) * kRecordBytes;
+  const std::size_t max_state = checkpoint_state_size(kMaxStrokeRecords);
   const CheckpointFile c = decode_checkpoint(bytes, file, max_state);
   if (accept) accept(c.extra);
   if (c.scene_digest != content_hash(xml_))

@@ -1,6 +1,7 @@
 #include "sfrida/twin/paint_buffer.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <cmath>
 #include <istream>
 #include <ostream>
@@ -242,6 +243,27 @@ void PaintBuffer::save(std::ostream& out) const {
   write_vector(out, dry_amount_);
   write_vector(out, dry_alpha_);
   write_vector(out, dry_color_);
+}
+
+std::size_t PaintBuffer::saved_size() const {
+  constexpr std::size_t kHeader = 3 * sizeof(std::uint32_t) + 4 * sizeof(int);
+  return kHeader + sizeof(double) * (wet_amount_.size() + wet_ks_sum_.size() + wet_since_.size() + dry_amount_.size() +
+                                     dry_alpha_.size() + dry_color_.size());
+}
+
+void PaintBuffer::check_saved(std::string_view saved) const {
+  if (saved.size() < saved_size()) throw RuntimeFailure("checkpoint: paint buffer truncated");
+  std::uint32_t header[3] = {};
+  int wet[4] = {};
+  std::memcpy(header, saved.data(), sizeof header);
+  std::memcpy(wet, saved.data() + sizeof header, sizeof wet);
+  if (header[0] != kMagic || header[1] != static_cast<std::uint32_t>(raster_.width_px) ||
+      header[2] != static_cast<std::uint32_t>(raster_.height_px))
+    throw RuntimeFailure("checkpoint: paint buffer does not match the canvas (" + std::to_string(raster_.width_px) +
+                         "x" + std::to_string(raster_.height_px) + " texels)");
+  const TexelRect w{wet[0], wet[1], wet[2], wet[3]};
+  if (!w.empty() && !(0 <= w.u0 && w.u1 <= raster_.width_px && 0 <= w.v0 && w.v1 <= raster_.height_px))
+    throw RuntimeFailure("checkpoint: paint buffer's wet region lies outside the canvas");
 }
 
 void PaintBuffer::load(std::istream& in) {

@@ -1,5 +1,7 @@
 #include "sfrida/twin/paint_load.hpp"
 
+#include <cstring>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -78,6 +80,15 @@ void BrushLoad::save(std::ostream& out) const {
     out.write(reinterpret_cast<const char*>(&b.volume), sizeof b.volume);
     out.write(reinterpret_cast<const char*>(b.ks.data()), sizeof(double) * 3);
   }
+}
+
+std::size_t BrushLoad::saved_size() const { return sizeof(std::uint32_t) + loads_.size() * 4 * sizeof(double); }
+
+void BrushLoad::check_saved(std::string_view saved) const {
+  std::uint32_t n = 0;
+  if (saved.size() < saved_size()) throw RuntimeFailure("checkpoint: bristle loads truncated");
+  std::memcpy(&n, saved.data(), sizeof n);
+  if (n != loads_.size()) throw RuntimeFailure("checkpoint: bristle loads do not match the brush");
 }
 
 void BrushLoad::load(std::istream& in) {

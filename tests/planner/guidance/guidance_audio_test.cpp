@@ -159,16 +159,24 @@ TEST(SoundEncoder, SurveySoundsAreDistinct) {
   std::vector<std::vector<double>> v;
   for (const char* n : names) v.push_back(encode(std::string("sounds/survey_") + n + ".wav"));
   std::printf("audio-audio cosine of the six survey sounds:\n");
+  double off_diagonal = 0.0;
   for (std::size_t i = 0; i < v.size(); ++i) {
     std::printf("%-13s", names[i]);
     for (std::size_t j = 0; j < v.size(); ++j) {
       std::printf(" %+.2f", cosine_similarity(v[i], v[j]));
       if (i != j) {
-        EXPECT_LT(cosine_similarity(v[i], v[j]), 0.995) << names[i] << " vs " << names[j];
+        // Measured: at most 0.92 (explosion and thunder, two rumbles); the
+        // others at most 0.76 (fire and thunderstorm).
+        EXPECT_LT(cosine_similarity(v[i], v[j]), 0.95) << names[i] << " vs " << names[j];
+        off_diagonal += cosine_similarity(v[i], v[j]);
       }
     }
     std::printf("\n");
   }
+  // The mean over the 30 ordered pairs, measured 0.074: the sounds spread over the space.
+  off_diagonal /= static_cast<double>(v.size() * (v.size() - 1));
+  std::printf("mean off-diagonal cosine %.3f\n", off_diagonal);
+  EXPECT_LT(off_diagonal, 0.25);
 }
 
 TEST(Prosody, ExcitedAndSadReadingsOfOneSentence) {

@@ -31,8 +31,11 @@ std::vector<std::pair<std::string, std::string>> prompts() {
 }
 
 // `voice_suffix` "" for the female en-us+f2 readings, "_m" for the male ones.
-double corpus_wer(const Transcriber& t, const char* label, const std::string& voice_suffix = "", std::size_t max = 6) {
+// `hypothesis_words`, when given, receives the number of words transcribed.
+double corpus_wer(const Transcriber& t, const char* label, const std::string& voice_suffix = "", std::size_t max = 6,
+                  std::size_t* hypothesis_words = nullptr) {
   double errors = 0.0, words = 0.0;
+  if (hypothesis_words) *hypothesis_words = 0;
   std::size_t count = 0;
   for (auto [file, ref] : prompts()) {
     if (count++ >= max) break;
@@ -42,6 +45,7 @@ double corpus_wer(const Transcriber& t, const char* label, const std::string& vo
     const double n = static_cast<double>(tokenize_words(ref).size());
     errors += word_error_rate(ref, hyp) * n;
     words += n;
+    if (hypothesis_words) *hypothesis_words += tokenize_words(hyp).size();
     std::printf("[%s] %-12s ref: %-36s hyp: %s\n", label, file.c_str(), ref.c_str(), hyp.c_str());
   }
   return words > 0 ? errors / words : 1.0;
@@ -61,15 +65,19 @@ TEST(Transcription, GrammarModeOnPaintingPrompts) {
               100.0 * wer);
   EXPECT_LE(wer, 0.30);
   const double wer_m = corpus_wer(grammar, "grammar, male", "_m");
-  std::printf("PocketSphinx grammar-mode WER, default male voice: %.1f %% (reported, not asserted)\n", 100.0 * wer_m);
-  EXPECT_LE(wer_m, 1.0);
+  std::printf("PocketSphinx grammar-mode WER, default male voice: %.1f %%\n", 100.0 * wer_m);
+  EXPECT_LE(wer_m, 0.5);  // measured 34.4 %
 }
 
 TEST(Transcription, OpenLanguageModelIsReported) {
   const PocketSphinxTranscriber open(AsrMode::open);
-  const double wer = corpus_wer(open, "open", "", 3);
-  std::printf("PocketSphinx open-LM WER over 3 prompts: %.1f %% (reported, not asserted)\n", 100.0 * wer);
-  EXPECT_LE(wer, 1.5);  // it runs and returns words
+  std::size_t words = 0;
+  const double wer = corpus_wer(open, "open", "", 3, &words);
+  std::printf("PocketSphinx open-LM WER over 3 prompts: %.1f %% (%zu words heard)\n", 100.0 * wer, words);
+  // Measured 105.3 %: more words than were said (insertions), so the WER
+  // alone cannot tell it from an empty transcript (100 %); the words can.
+  EXPECT_LE(wer, 1.3);
+  EXPECT_GE(words, 10u);  // measured 18 (19 were said)
 }
 
 TEST(Transcription, ExternalCommand) {

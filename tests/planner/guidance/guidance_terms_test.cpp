@@ -49,6 +49,7 @@ void check_gradient(const std::string& what, const LossFn& loss, const Image& x0
   std::normal_distribution<double> n(0.0, 1.0);
   const double h = 1e-5;
   std::vector<double> sink(x0.size());
+  double largest = 0.0;  // |directional derivative|: a zero gradient would pass the comparisons vacuously
   for (int trial = 0; trial < 3; ++trial) {
     std::vector<double> dir(x0.size());
     for (double& d : dir) d = n(rng) * 0.01;
@@ -62,7 +63,9 @@ void check_gradient(const std::string& what, const LossFn& loss, const Image& x0
     for (std::size_t i = 0; i < dir.size(); ++i) an += grad[i] * dir[i] / scale;
     const double denom = std::max({std::abs(fd), std::abs(an), 1e-9});
     EXPECT_LT(std::abs(fd - an), tol * denom + 1e-9) << what << ": directional fd " << fd << " analytic " << an;
+    largest = std::max(largest, std::abs(fd));
   }
+  EXPECT_GT(largest, 1e-6) << what << ": the loss hardly changes along any direction; the check would be vacuous";
   for (std::size_t i : {std::size_t{5}, x0.size() / 3 + 1, x0.size() / 2 + 7, x0.size() - 11}) {
     Image xp = x0, xm = x0;
     xp.rgb[i] += h;

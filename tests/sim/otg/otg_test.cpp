@@ -365,23 +365,31 @@ TEST(Otg, ExtremeButValidInputsNeitherCrashNorHang) {
   Otg otg(1);
   OtgTrajectory tr;
   const double tiny = 1e-9, huge = 1e6;
-  const OtgInput cases[] = {
-      one_dof(0, 0, 0, 0, 0, 1, 1, 1),          // already there
-      one_dof(0, 0, 0, 1e-12, 0, 1, 1, 1),      // a tiny move
-      one_dof(0, 0, 0, 1, 0, tiny, 1, 1),       // tiny velocity limit
-      one_dof(0, 0, 0, 1, 0, 1, 1, huge),       // huge jerk
-      one_dof(0, 0, 0, 1000, 0, huge, huge, 1), // jerk-dominated
-      one_dof(0, 1, 0, 0, -1, 1, 1, 1),         // reverse at full speed
+  // Each is reachable: the right answer is ok, with the duration the limits
+  // give (lo, hi): analytic where there is a closed form.
+  struct Extreme {
+    OtgInput in;
+    double lo, hi;
   };
-  for (const OtgInput& in : cases) {
-    const OtgResult r = otg.calculate(in, tr);
-    EXPECT_TRUE(r == OtgResult::ok || r == OtgResult::infeasible) << in.to_snippet();
-    if (r == OtgResult::ok) {
-      std::vector<double> p(1), v(1), a(1);
-      tr.at_time(tr.duration(), p, v, a);
-      EXPECT_NEAR(p[0], in.target_position[0], 1e-8 * std::max(1.0, std::abs(in.target_position[0])))
-          << in.to_snippet();
-    }
+  const Extreme cases[] = {
+      {one_dof(0, 0, 0, 0, 0, 1, 1, 1), 0.0, 0.0},             // already there
+      {one_dof(0, 0, 0, 1e-12, 0, 1, 1, 1), 0.0, 1e-3},        // a tiny move
+      {one_dof(0, 0, 0, 1, 0, tiny, 1, 1), 1e9, 1e9 + 3.0},    // tiny velocity limit: 1 m at 1e-9 m/s
+      {one_dof(0, 0, 0, 1, 0, 1, 1, huge), 2.0, 2.0 + 1e-5},   // huge jerk: the trapezoid, 1 s up, 1 s down
+      // jerk-dominated: the symmetric jerk profile covers j T^3 / 32, so T = (32 * 1000)^(1/3)
+      {one_dof(0, 0, 0, 1000, 0, huge, huge, 1), std::cbrt(32000.0) - 1e-6, std::cbrt(32000.0) + 1e-6},
+      {one_dof(0, 1, 0, 0, -1, 1, 1, 1), 2.0, 4.0},            // reverse at full speed: at least the 2 s from +1 to -1 m/s
+  };
+  for (const Extreme& c : cases) {
+    const OtgInput& in = c.in;
+    ASSERT_EQ(otg.calculate(in, tr), OtgResult::ok) << in.to_snippet();
+    std::printf("extreme case -> duration %.9g s\n", tr.duration());
+    EXPECT_GE(tr.duration(), c.lo) << in.to_snippet();
+    EXPECT_LE(tr.duration(), c.hi) << in.to_snippet();
+    std::vector<double> p(1), v(1), a(1);
+    tr.at_time(tr.duration(), p, v, a);
+    EXPECT_NEAR(p[0], in.target_position[0], 1e-8 * std::max(1.0, std::abs(in.target_position[0]))) << in.to_snippet();
+    EXPECT_NEAR(v[0], in.target_velocity[0], 1e-8) << in.to_snippet();
   }
 }
 

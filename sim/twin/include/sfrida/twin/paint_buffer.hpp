@@ -5,6 +5,7 @@
 /// shows (docs/twin.md#paint-model).
 #include <cstdint>
 #include <iosfwd>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -81,7 +82,14 @@ class PaintBuffer {
 
   /// Raw state for checkpoints; exact round trip.
   void save(std::ostream& out) const;
-  /// Throws RuntimeFailure when the stream does not hold a buffer of this size.
+  /// The bytes save() writes.
+  std::size_t saved_size() const;
+  /// Throws RuntimeFailure unless `saved` begins with what save() of a buffer
+  /// of this size writes (header, a wet region inside the canvas, the length).
+  void check_saved(std::string_view saved) const;
+  /// Throws RuntimeFailure when the stream does not hold a buffer of this
+  /// size; nothing changes then unless the stream ends inside the texels
+  /// (check_saved first to rule that out).
   void load(std::istream& in);
 
  private:

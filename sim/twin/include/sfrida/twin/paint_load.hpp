@@ -5,6 +5,7 @@
 /// area A gives V / A coats; one coat is `coat_thickness` of wet film.
 #include <array>
 #include <iosfwd>
+#include <string_view>
 #include <vector>
 
 #include "sfrida/core/color.hpp"
@@ -68,6 +69,9 @@ class BrushLoad {
   void wipe(int k, double dt);
 
   void save(std::ostream& out) const;
+  std::size_t saved_size() const;  ///< the bytes save() writes
+  /// Throws RuntimeFailure unless `saved` begins with what save() of this brush writes.
+  void check_saved(std::string_view saved) const;
   void load(std::istream& in);  ///< throws RuntimeFailure on a size mismatch
 
  private:

@@ -186,6 +186,7 @@ class Twin {
     }
   };
   std::string checkpoint_state() const;                  // checkpoint.cpp
+  std::size_t checkpoint_state_size(std::size_t stroke_records) const;  // checkpoint.cpp
   void restore_checkpoint_state(std::string_view state);  // checkpoint.cpp
   void desired_state(const TwinTrajectory& traj, double t0);
   void track();
