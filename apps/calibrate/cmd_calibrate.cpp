@@ -9,6 +9,7 @@
 
 #include "common/cli_common.hpp"
 #include "common/commands.hpp"
+#include "common/provenance.hpp"
 #include "common/run_report.hpp"
 #include "common/stop_signal.hpp"
 #include "sfrida/core/atomic_file.hpp"
@@ -77,7 +78,7 @@ void write_calibrate_report(const fs::path& out, const sim::CalibrationRun& run)
 // it before it writes its outputs, and the rerun starts afresh.
 void stop_if_asked(const std::string& where) { throw_if_stopped(where + "; nothing written: rerun the same command"); }
 
-void run_calibrate(const CalibrateCli& c) {
+void run_calibrate(const CalibrateCli& c, const CLI::App& cmd) {
   using namespace sfrida::sim;
   install_stop_handlers();
   using L = CalibrationLimits;
@@ -131,6 +132,10 @@ void run_calibrate(const CalibrateCli& c) {
   } else {
     bad("--painter", c.painter, "must be twin or model");
   }
+  std::vector<fs::path> read_files;
+  if (c.painter == "twin") read_files = {robot_urdf_path(models, c.robot), models / "scene.json"};
+  if (c.initial_model.empty()) read_files.push_back(models / "brush_model.json");
+  const nlohmann::json provenance = run_provenance(cmd, read_files);
   ensure_output_dir(c.out);
 
   CalibrationOptions opt;
@@ -154,7 +159,8 @@ void run_calibrate(const CalibrateCli& c) {
   }
   stop_if_asked("before writing the outputs");
   // A stop from here on lets the writes finish (they take a moment); brush_model.json comes last.
-  write_calibration_outputs(c.out, run);
+  write_calibration_outputs(c.out, run, {{"provenance", provenance}});
+  write_run_config(c.out, cmd);
   write_calibrate_report(c.out, run);
   if (!c.quiet && run.drag_trail)
     std::printf("drag trail scale %.3f -> %.3f (paint %.2f mm ahead of the plan on average); %s/brush.json\n",
@@ -205,7 +211,7 @@ void add_calibrate_command(CLI::App& app) {
   cmd->add_option("--truth-model", cal->truth_model, "brush_model.json the model painter paints with");
   cmd->add_option("--write-set", cal->write_set, "write the calibration stroke set to this plan file and exit");
   cmd->add_flag("--quiet", cal->quiet, "no progress or summary");
-  cmd->callback([cal] { run_calibrate(*cal); });
+  cmd->callback([cal, cmd] { run_calibrate(*cal, *cmd); });
 }
 
 }  // namespace sfrida::app

@@ -55,6 +55,7 @@ nlohmann::json report_without_video(const fs::path& dir) {
   auto j = nlohmann::json::parse(slurp(dir / "report.json"));
   j.erase("video");
   j.erase("outputs");
+  j.erase("provenance");
   return j;
 }
 

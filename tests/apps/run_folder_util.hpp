@@ -31,8 +31,8 @@ std::vector<std::string> temporaries_in(const std::filesystem::path& dir);
 /// The pid of a process that has ended (a temporary named for it is stale).
 pid_t dead_pid();
 
-/// DIR/report.json but its video and outputs entries: a resumed run's video
-/// covers only the resumed part.
+/// DIR/report.json but its video, outputs and provenance entries: a resumed
+/// run's video covers only the resumed part, and its command line says --resume.
 nlohmann::json report_without_video(const std::filesystem::path& dir);
 
 /// `count` moments spread at random over [0.1, 0.9] x `wall` seconds, drawn from `seed`.
