@@ -1,12 +1,17 @@
 #!/usr/bin/env bash
 # Kill-and-resume, the long run (docs/reliability.md#kill-and-resume): runs a
 # command once uninterrupted, then KILLS times more, each SIGKILLed at a
-# seeded random moment of its run, then resumed (--resume, when a checkpoint
-# was written) or rerun, and compares canvas.png, plan.json and report.json
-# (its video and outputs entries apart: a resumed video covers the resumed
-# part) with the uninterrupted run's, and that no *.tmp-* file is left.
+# seeded random moment of its run (10 % to 90 % of the uninterrupted run's
+# wall time), then resumed (--resume, when a checkpoint was written) or rerun,
+# and compares every output with the uninterrupted run's, and that no *.tmp-*
+# file is left. What may differ is left out: timings.json, log.txt,
+# checkpoint/, config.toml, video.mp4 (a resumed video covers the resumed
+# part), report.json's video/outputs entries, every JSON file's provenance,
+# seconds and started_at, brush_model.json's calibration.run and sweep.csv's
+# seconds column.
 #   scripts/kill_resume.sh [KILLS] [SEED] -- sfrida-args-without---out
 # e.g. scripts/kill_resume.sh 10 14 -- execute --plan runs/sunset/plan.json --checkpoint-every 1
+#      scripts/kill_resume.sh 10 14 -- sweep --grid assets/calibration/sweep_2x2.json --jobs 2
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 sfrida="${SFRIDA:-$root/build/apps/sfrida}"
@@ -16,20 +21,56 @@ shift 2 || true
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 start=$(date +%s.%N)
-"$sfrida" "$@" --out "$work/ref" --quiet
+"$sfrida" "$@" --out "$work/ref" --quiet >/dev/null
 wall=$(echo "$(date +%s.%N) - $start" | bc)
-same() {  # same REF DIR: the outputs that must be byte-identical
-  for f in canvas.png plan.json; do
-    if [ -f "$1/$f" ] && ! cmp -s "$1/$f" "$2/$f"; then echo "$f differs"; return 1; fi
-  done
-  /usr/bin/python3 - "$1/report.json" "$2/report.json" <<'PY'
-import json, sys
-a, b = (json.load(open(p)) for p in sys.argv[1:3])
-for j in (a, b):
-    j.pop("video", None); j.pop("outputs", None)
-sys.exit(0 if a == b else "report.json differs")
+same() {  # same REF DIR: every output that must be byte-identical
+  /usr/bin/python3 - "$1" "$2" <<'PY'
+import csv, io, json, os, sys
+ref, out = sys.argv[1:3]
+skip_names = {"timings.json", "log.txt", "config.toml", "video.mp4"}
+def files(root):
+    found = set()
+    for d, _, names in os.walk(root):
+        rel = os.path.relpath(d, root)
+        if rel.split(os.sep)[0] == "checkpoint":
+            continue
+        for n in names:
+            if n not in skip_names:
+                found.add(os.path.normpath(os.path.join(rel, n)))
+    return found
+def strip(j, keys):
+    if isinstance(j, dict):
+        return {k: strip(v, keys) for k, v in j.items() if k not in keys}
+    if isinstance(j, list):
+        return [strip(v, keys) for v in j]
+    return j
+def content(path):
+    name = os.path.basename(path)
+    data = open(path, "rb").read()
+    if name.endswith(".json"):
+        # Times and each run's own command line (provenance) differ run to run.
+        j = strip(json.loads(data), {"provenance", "seconds", "started_at"})
+        if name == "report.json":
+            j.pop("video", None)
+            j.pop("outputs", None)
+        if name == "brush_model.json":
+            j.get("calibration", {}).pop("run", None)
+        return j
+    if name == "sweep.csv":
+        rows = list(csv.reader(io.StringIO(data.decode())))
+        if rows and "seconds" in rows[0]:
+            c = rows[0].index("seconds")
+            for r in rows[1:]:
+                r[c] = ""
+        return rows
+    return data
+a, b = files(ref), files(out)
+bad = sorted(a ^ b) + sorted(f for f in a & b if content(os.path.join(ref, f)) != content(os.path.join(out, f)))
+tmp = [f for f in b if ".tmp-" in f]
+if bad or tmp:
+    print("differs: " + ", ".join(bad + ["temporary " + t for t in tmp]))
+    sys.exit(1)
 PY
-  if find "$2" -name '*.tmp-*' | grep -q .; then echo "temporary left"; return 1; fi
 }
 RANDOM=$seed
 survived=0
@@ -39,8 +80,8 @@ for k in $(seq 1 "$kills"); do
   "$sfrida" "$@" --out "$out" --quiet >/dev/null 2>&1 & pid=$!
   sleep "$at"; kill -KILL $pid 2>/dev/null || true; wait $pid 2>/dev/null || true
   how=rerun
-  if [ -f "$out/checkpoint/state.bin" ]; then how=resume; "$sfrida" "$@" --out "$out" --quiet --resume "$out"
-  else "$sfrida" "$@" --out "$out" --quiet; fi
+  if [ -f "$out/checkpoint/state.bin" ]; then how=resume; "$sfrida" "$@" --out "$out" --quiet --resume "$out" >/dev/null
+  else "$sfrida" "$@" --out "$out" --quiet >/dev/null; fi
   if same "$work/ref" "$out"; then survived=$((survived + 1)); echo "kill $k at ${at} s: $how, identical"
   else echo "kill $k at ${at} s: $how, DIFFERS"; fi
 done

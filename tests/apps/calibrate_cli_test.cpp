@@ -84,13 +84,19 @@ class CalibrateRerun : public ::testing::Test {
     delete truth_;
     delete reference_;
   }
-  // Every output but timings.json; brush_model.json without the run folder it names.
+  // Every output but timings.json and config.toml; brush_model.json without the
+  // run folder it names, report.json without its provenance (which names --out).
   static std::map<std::string, std::string> outputs(const fs::path& dir) {
-    auto files = outputs_of(dir, {"timings.json"});
+    auto files = outputs_of(dir, {"timings.json", "config.toml"});
     if (files.contains("brush_model.json")) {
       auto model = nlohmann::json::parse(files["brush_model.json"]);
       model["calibration"].erase("run");
       files["brush_model.json"] = model.dump();
+    }
+    if (files.contains("report.json")) {
+      auto report = nlohmann::json::parse(files["report.json"]);
+      report.erase("provenance");
+      files["report.json"] = report.dump();
     }
     return files;
   }
