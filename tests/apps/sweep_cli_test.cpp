@@ -207,14 +207,16 @@ class SweepRerun : public ::testing::Test {
     EXPECT_EQ(table(out), table(*reference_)) << what;
     for (int k = 0; k < 4; ++k) {
       const std::string job = "job_00" + std::to_string(k);
+      const fs::path run = fs::path(job) / "calibrate";  // the job's calibrate run folder
       for (const char* f : {"plan.json", "width_vs_depth.png", "heldout_error.png"})
-        EXPECT_TRUE(slurp(out / job / f) == slurp(*reference_ / job / f)) << what << ": " << job << "/" << f;
+        EXPECT_TRUE(slurp(out / run / f) == slurp(*reference_ / run / f)) << what << ": " << run << "/" << f;
       // report.json but its provenance, which names the job's folder.
-      auto report = nlohmann::json::parse(slurp(out / job / "report.json"));
-      auto expected = nlohmann::json::parse(slurp(*reference_ / job / "report.json"));
+      ASSERT_TRUE(fs::exists(out / run / "report.json")) << what << ": " << run;
+      auto report = nlohmann::json::parse(slurp(out / run / "report.json"));
+      auto expected = nlohmann::json::parse(slurp(*reference_ / run / "report.json"));
       report.erase("provenance");
       expected.erase("provenance");
-      EXPECT_EQ(report, expected) << what << ": " << job << "/report.json";
+      EXPECT_EQ(report, expected) << what << ": " << run << "/report.json";
     }
     EXPECT_TRUE(temporaries_in(out).empty()) << what << ": " << temporaries_in(out).front();
   }
