@@ -76,7 +76,9 @@ RANDOM=$seed
 survived=0
 for k in $(seq 1 "$kills"); do
   out="$work/kill$k"
-  at=$(echo "scale=3; $wall * (10 + $RANDOM % 80) / 100" | bc)
+  # 10..89 % of the run, in shell arithmetic (bc's % with a scale is not a remainder)
+  percent=$((10 + RANDOM % 80))
+  at=$(echo "scale=3; $wall * $percent / 100" | bc)
   "$sfrida" "$@" --out "$out" --quiet >/dev/null 2>&1 & pid=$!
   sleep "$at"; kill -KILL $pid 2>/dev/null || true; wait $pid 2>/dev/null || true
   how=rerun
