@@ -73,6 +73,8 @@ sfrida_add_test(sweep_cli_test SOURCES apps/sweep_cli_test.cpp apps/cli_test_uti
 sfrida_add_test(cli_bad_input_test SOURCES apps/bad_input_test.cpp apps/cli_test_util.cpp LIBS sfrida::core RUNS_CLI LABELS sanitized_ci)
 sfrida_add_test(plan_cli_test SOURCES apps/plan_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::core RUNS_CLI)
 sfrida_add_test(capture_cli_test SOURCES apps/capture_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::core RUNS_CLI)
+sfrida_add_test(real_canvas_cli_test SOURCES apps/real_canvas_cli_test.cpp apps/cli_test_util.cpp apps/sweep_test_util.cpp
+  LIBS sfrida::capture sfrida::stroke RUNS_CLI)
 sfrida_add_test(plan_e2e_test SOURCES apps/plan_e2e_test.cpp apps/cli_test_util.cpp LIBS sfrida::core RUNS_CLI)
 # report: the pictures and the page (tests/report/), and the page in a real browser
 sfrida_add_test(report_test SOURCES report/report_test.cpp LIBS sfrida::report)

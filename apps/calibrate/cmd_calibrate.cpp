@@ -20,6 +20,8 @@
 #include "sfrida/calibration/calibrate.hpp"
 #include "sfrida/calibration/calibrate_strokes.hpp"
 #include "sfrida/calibration/calibrate_twin.hpp"
+#include "sfrida/calibration/photo_painter.hpp"
+#include "sfrida/capture/registration.hpp"
 #include "sfrida/robot/robot_model.hpp"
 
 namespace sfrida::app {
@@ -30,7 +32,7 @@ using sim::CalibrationGrid;
 
 struct CalibrateCli {
   std::string brush, out, robot{"xarm7"}, scene, models, set, grid_size{"4x3x4"}, initial_model, painter{"twin"},
-      truth_model, write_set;
+      truth_model, write_set, photos;
   long long batch{16}, width{512}, iterations{30}, photo_width{1000};
   double heldout{0.25};
   std::uint64_t seed{1};
@@ -78,6 +80,29 @@ void write_calibrate_report(const fs::path& out, const sim::CalibrationRun& run)
   write_run_report(out, sim::calibration_report(run), page);
 }
 
+// The photos of a real robot's run (docs/calibration.md#photos-of-a-real-canvas):
+// photo_00 of the blank canvas, then one after every --batch strokes. Each is
+// read and registered now, so that a missing or unregistrable photo is an
+// error before the output folder exists.
+std::unique_ptr<sim::CanvasPainter> photo_painter(const CalibrateCli& c, const planner::Plan& plan) {
+  if (c.photos.empty())
+    bad("--photos", "\"\"", "is required with --painter photos (the folder of photo_00.png, photo_01.png, ...)");
+  if (!fs::is_directory(c.photos)) bad("--photos", c.photos, "is not a folder");
+  const std::size_t n = plan.strokes.size(), batch = static_cast<std::size_t>(c.batch);
+  const int batches = static_cast<int>((n + batch - 1) / batch);
+  const std::string need = "with --batch " + std::to_string(c.batch) + " the set's " + std::to_string(n) +
+                           " strokes need " + sim::photo_name(0) + " (the blank canvas) to " +
+                           sim::photo_name(batches) + ", one after every " + std::to_string(c.batch) +
+                           " strokes; for a set painted in one go (two photos) pass --batch " + std::to_string(n);
+  sim::PhotoFolder check(c.photos, {.missing_hint = [&](int) { return need; }});
+  for (int k = 0; k <= batches; ++k) {
+    const Image photo = check.next();
+    (void)sim::estimate_registration(photo, plan.canvas, {}, check.path_of(k).string());
+  }
+  if (check.has(batches + 1)) throw InputError(check.path_of(batches + 1).string(), "", "one photo too many: " + need);
+  return std::make_unique<sim::PhotoPainter>(sim::PhotoFolder(c.photos));
+}
+
 void run_calibrate(const CalibrateCli& c) {
   using namespace sfrida::sim;
   if (c.batch < 1 || c.batch > 1000) bad("--batch", std::to_string(c.batch), "must be in [1, 1000]");
@@ -100,6 +125,7 @@ void run_calibrate(const CalibrateCli& c) {
   }
   if (c.brush.empty()) bad("--brush", "", "is required");
   if (c.out.empty()) bad("--out", "", "is required");
+  if (c.painter != "photos" && !c.photos.empty()) bad("--photos", c.photos, "goes with --painter photos only");
   const BrushSpec spec = read_brush_spec(c.brush);
   plan.brush = spec.name;
   planner::BrushModel initial;
@@ -126,8 +152,10 @@ void run_calibrate(const CalibrateCli& c) {
     constexpr int kTextureWidthPx = 1016;  // the model painter's canvas texture
     constexpr double kPhotoNoise = 0.01;   // of the simulated photograph
     painter = std::make_unique<ModelPainter>(plan.canvas, truth, cam, kTextureWidthPx, kPhotoNoise, c.seed);
+  } else if (c.painter == "photos") {
+    painter = photo_painter(c, plan);
   } else {
-    bad("--painter", c.painter, "must be twin or model");
+    bad("--painter", c.painter, "must be twin, model or photos");
   }
   ensure_output_dir(c.out);
 
@@ -169,6 +197,8 @@ void add_calibrate_command(CLI::App& app) {
       "calibrate",
       "Real2Sim2Real: paint the calibration stroke set on the twin, photograph and register the canvas,\n"
       "cut the strokes out, fit the stroke model (brush_model.json) and score it on held-out strokes.\n"
+      "A real robot: paint the set of --write-set (its trajectory: sfrida trajectory --plan SET), photograph\n"
+      "the canvas with the printed markers (sfrida markers) and pass --painter photos --photos DIR.\n"
       "Writes DIR/brush_model.json, report.json, plan.json, photos/, width_vs_depth.png, heldout_error.png.");
   cmd->add_option("--brush", cal->brush, "brush spec (models/brushes/NAME.json)");
   cmd->add_option("--out", cal->out, "output folder");
@@ -184,8 +214,13 @@ void add_calibrate_command(CLI::App& app) {
   cmd->add_option("--heldout", cal->heldout, "share of strokes held out of the fit")->capture_default_str();
   cmd->add_option("--seed", cal->seed, "picks the held-out strokes")->capture_default_str();
   cmd->add_option("--initial-model", cal->initial_model, "model before the fit (default: models/brush_model.json)");
-  cmd->add_option("--painter", cal->painter, "twin (MuJoCo) or model (renderer with --truth-model, a dry run)")
+  cmd->add_option("--painter", cal->painter,
+                  "twin (MuJoCo), model (renderer with --truth-model, a dry run) or photos (a real robot's "
+                  "canvas: --photos)")
       ->capture_default_str();
+  cmd->add_option("--photos", cal->photos,
+                  "with --painter photos: folder of photo_00.png (the blank canvas), photo_01.png, ... one after "
+                  "every --batch strokes of the set (.jpg too)");
   cmd->add_option("--truth-model", cal->truth_model, "brush_model.json the model painter paints with");
   cmd->add_option("--write-set", cal->write_set, "write the calibration stroke set to this plan file and exit");
   cmd->add_flag("--quiet", cal->quiet, "no progress or summary");

@@ -18,6 +18,7 @@
 #include "common/run_report.hpp"
 #include "common/stop_signal.hpp"
 #include "plan/plan_setup.hpp"
+#include "paint/manual_run.hpp"
 #include "paint/run_fingerprint.hpp"
 #include "paint/twin_run.hpp"
 #include "sfrida/core/atomic_file.hpp"
@@ -196,10 +197,16 @@ nlohmann::json stroke_model_record(const planner::BrushModel& model, const std::
           {"note", note}};
 }
 
-void run_paint(const PlanCli& pcli, const ExecuteCli& cli, const BatchCli& bcli) {
+void run_paint(const PlanCli& pcli, const ExecuteCli& cli, const BatchCli& bcli, const ManualCli& mcli) {
   install_stop_handlers();
   // 1. Every option and input, before any output.
   check_execute_options(cli, "paint");
+  check_manual_options(mcli, bcli.batches);
+  const bool manual = mcli.painter == "manual";
+  if (manual && (!cli.resume.empty() || cli.stop_after > 0))
+    throw InputError("sfrida paint", cli.resume.empty() ? "--stop-after" : "--resume",
+                     "does not go with --painter manual (rerun the same command instead: it re-makes the batches "
+                     "from the photos already taken)");
   if (bcli.batches < 1 || bcli.batches > 100)
     throw InputError("sfrida paint", "--batches = " + std::to_string(bcli.batches), "must be in [1, 100]");
   if (bcli.replan_iterations < 0 || bcli.replan_iterations > 10000)
@@ -230,7 +237,19 @@ void run_paint(const PlanCli& pcli, const ExecuteCli& cli, const BatchCli& bcli)
   // 3. The execution.
   Executed run;
   planner::Plan executed = planned.plan;
-  if (bcli.batches == 1) {
+  const auto started = std::chrono::steady_clock::now();
+  if (manual) {
+    const ManualBatchOptions options{cli.out, static_cast<int>(bcli.batches), static_cast<int>(bcli.replan_iterations),
+                                     cli.quiet};
+    std::tie(run.report, executed) = paint_manually(mcli, options, planned.plan, config, setup);
+    run.report["inputs"] = inputs;
+    run.report["inputs"]["robot"] = cli.robot;
+    run.report["inputs"]["brush"] = config.brush.name;
+    run.timings = {{"format", "sfrida.timings"}, {"version", 1}, {"command", "paint"},
+                   {"wall_time_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count()}};
+    planner::write_plan(out / "executed_plan.json", executed);
+    run.report["outputs"]["executed_plan"] = "executed_plan.json";
+  } else if (bcli.batches == 1) {
     run = execute_plan(cli, "paint", planned.plan, std::move(config), inputs);
   } else {
     std::tie(run, executed) = execute_in_batches(cli, bcli, planned.plan, std::move(config), setup, inputs);
@@ -244,7 +263,7 @@ void run_paint(const PlanCli& pcli, const ExecuteCli& cli, const BatchCli& bcli)
   // 4. What was painted against what was planned (and the target), at the planner's raster.
   const Image painted = resize_area(read_image(out / "canvas.png"), planned.planned.width, planned.planned.height);
   nlohmann::json metrics = {{"planned_vs_canvas", canvas_metrics(planned.planned, painted)}};
-  if (bcli.batches > 1) {
+  if (bcli.batches > 1 || manual) {
     const Image replanned = planner::StrokeRenderer(setup.raster, setup.model).render(executed.strokes, setup.background);
     write_png(out / "executed.png", replanned);
     report["outputs"]["executed"] = "executed.png";
@@ -266,12 +285,19 @@ void run_paint(const PlanCli& pcli, const ExecuteCli& cli, const BatchCli& bcli)
   write_json_atomic(out / "timings.json", run.timings);
   write_json_atomic(out / "report.json", report);
   RunReportContent page{"sfrida paint", setup.target, planned.planned, painted, &setup.guidance, {}, "Photos"};
-  page.figures.push_back({"painted.png", "The top camera's photo of the canvas after the run."});
-  for (std::size_t k = 1; k < static_cast<std::size_t>(bcli.batches); ++k)
+  page.figures.push_back({"painted.png", manual ? "The last photo of the canvas, as taken."
+                                                : "The top camera's photo of the canvas after the run."});
+  for (std::size_t k = 1; k < static_cast<std::size_t>(bcli.batches) + (manual ? 1 : 0); ++k)
     page.figures.push_back({"batch" + std::to_string(k) + "_registered.png",
                             "The photo after batch " + std::to_string(k) + ", registered onto the planner's raster (what the re-plan saw)."});
   write_run_report(out, report, page);
-  print_summary("paint", run, cli, executed.strokes.size());
+  if (manual) {
+    if (!cli.quiet)
+      std::cout << "paint: " << executed.strokes.size() << " strokes painted by hand in " << bcli.batches
+                << " batches; wrote " << cli.out << "\n";
+  } else {
+    print_summary("paint", run, cli, executed.strokes.size());
+  }
   if (!cli.quiet) {
     std::cout << "paint: planned vs painted: SSIM "
               << format_fixed(metrics["planned_vs_canvas"]["ssim"].get<double>(), 3) << ", mean dE2000 "
@@ -306,7 +332,9 @@ void add_execute_command(CLI::App& app) {
       "--seed, --brush-model, the guidance options such as --audio ...), then the execution on the\n"
       "twin, then planned.png against the canvas (SSIM, L1, mean CIEDE2000; and the canvas against\n"
       "--target). --batches B paints in B batches and after each re-plans the remaining strokes on\n"
-      "the registered top-camera photo (FRIDA's loop).\n"
+      "the registered top-camera photo (FRIDA's loop). --painter manual: a person or a real robot paints\n"
+      "each batch from DIR/batchK_trajectory.json and photographs the canvas (photo_00.png blank, then\n"
+      "photo_KK.png after batch K, in DIR or --photos); each photo is registered and the rest re-planned on it.\n"
       "Example: sfrida paint --audio assets/sounds/thunder.wav --out runs/thunder --strokes 30 --iters 100");
   paint->add_option("--out", ecli->out, "output folder (created)")->required();
   auto pcli = add_plan_options(paint);
@@ -315,7 +343,9 @@ void add_execute_command(CLI::App& app) {
       ->capture_default_str();
   paint->add_option("--replan-iters", bcli->replan_iterations, "optimization iterations of each re-plan")
       ->capture_default_str();
-  paint->callback([pcli, ecli, bcli] { run_paint(*pcli, *ecli, *bcli); });
+  auto mcli = std::make_shared<ManualCli>();
+  add_manual_options(paint, *mcli);
+  paint->callback([pcli, ecli, bcli, mcli] { run_paint(*pcli, *ecli, *bcli, *mcli); });
 }
 
 }  // namespace sfrida::app

@@ -9,6 +9,8 @@
 #include "plan/plugin_models.hpp"
 #include "sfrida/guidance/emotion_model.hpp"
 #include "sfrida/guidance/embedding_file.hpp"
+#include "sfrida/capture/registration.hpp"
+#include "sfrida/capture/white_balance.hpp"
 #include "sfrida/core/error.hpp"
 #include "sfrida/guidance/guidance_terms.hpp"
 #include "sfrida/guidance/sketch_term.hpp"
@@ -41,7 +43,8 @@ std::shared_ptr<GuidanceCli> add_guidance_options(CLI::App* cmd) {
   cmd->add_option("--text", cli->text, "a prompt read with the built-in lexicon (colors, objects, moods)")->group(g);
   cmd->add_option("--sketch", cli->sketch, "line drawing whose soft edge map the painting should match")->group(g);
   cmd->add_option("--style", cli->style, "style image: filter-bank Gram matrices and color statistics")->group(g);
-  cmd->add_option("--init", cli->init, "start from this image (or photographed canvas) instead of a white canvas")
+  cmd->add_option("--init", cli->init, "start from this image instead of a white canvas; a photo of a canvas with the printed markers "
+                  "(sfrida markers) is registered onto the canvas, a plain image resized")
       ->group(g);
   cmd->add_option("--transcriber", cli->transcriber,
                   "external speech-to-text command, run as CMD FILE, that prints the transcript (default: PocketSphinx)")
@@ -169,9 +172,19 @@ GuidanceRecord add_guidance_terms(const GuidanceCli& cli, const CanvasRaster& ra
   return record;
 }
 
-Image initial_canvas(const GuidanceCli& cli, const CanvasRaster& raster) {
+Image initial_canvas(const GuidanceCli& cli, const CanvasRaster& raster, GuidanceRecord& record) {
   if (cli.init.empty()) return Image(raster.width_px, raster.height_px, Rgb{1.0, 1.0, 1.0});
-  return read_image(cli.init, raster.width_px, raster.height_px);
+  const Image picture = read_image(cli.init);
+  // A photo of a canvas with the printed markers is registered onto the
+  // raster and white-balanced, as the batch loop treats its photos; a plain
+  // picture is resized (docs/calibration.md#photos-of-a-real-canvas).
+  const auto registration = sim::registration_if_marked(picture, raster.canvas, {}, cli.init);
+  if (!registration) return resize_area(picture, raster.width_px, raster.height_px);
+  record.init_markers = static_cast<int>(registration->marker_ids.size());
+  record.init_rms_m = registration->rms_residual;
+  Image canvas = sim::warp_to_raster(picture, *registration, raster);
+  sim::white_balance(canvas);
+  return canvas;
 }
 
 }  // namespace sfrida::app

@@ -27,6 +27,8 @@ struct GuidanceRecord {
   std::optional<planner::AudioClip> audio, speech;  ///< the clips as the encoders heard them
   std::string transcript, speech_tone;              ///< of --speech
   std::string emotion, text, sketch, style, init;   ///< as given
+  int init_markers{0};     ///< canvas markers --init was registered with (0: a plain picture, resized)
+  double init_rms_m{0.0};  ///< the registration's RMS residual [m]
 };
 
 /// Adds a weighted term for every guidance input given (reads and checks the
@@ -34,6 +36,9 @@ struct GuidanceRecord {
 GuidanceRecord add_guidance_terms(const GuidanceCli& cli, const CanvasRaster& raster, planner::Objective& objective);
 
 /// The --init image at the raster size, or a white canvas when not given.
-Image initial_canvas(const GuidanceCli& cli, const CanvasRaster& raster);
+/// A photo that shows the canvas markers is registered (and white-balanced)
+/// instead of resized; `record` says which it was. Throws InputError naming
+/// the file when it shows some markers but too few to register.
+Image initial_canvas(const GuidanceCli& cli, const CanvasRaster& raster, GuidanceRecord& record);
 
 }  // namespace sfrida::app

@@ -115,7 +115,7 @@ PlanSetup prepare_plan(const PlanCli& cli, const std::string& command) {
   s.guidance = add_guidance_terms(*cli.guidance, s.raster, s.objective);
   if (s.objective.empty())
     throw InputError(who, "--w-target = 0", "every objective weight is 0: nothing to optimize");
-  s.background = initial_canvas(*cli.guidance, s.raster);
+  s.background = initial_canvas(*cli.guidance, s.raster, s.guidance);
   validate(s.options);
   s.read_seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
   return s;
@@ -147,6 +147,11 @@ nlohmann::json plan_report(const PlanCli& cli, const PlanSetup& setup, const pla
                       {"brush_model", cli.brush_model_file.empty() ? "(built-in default = models/brush_model.json)"
                                                                    : cli.brush_model_file},
                       {"guidance", has_guidance(*cli.guidance)}};
+  if (!setup.guidance.init.empty())
+    report["inputs"]["init"] = {{"file", setup.guidance.init},
+                                {"registered", setup.guidance.init_markers > 0},
+                                {"markers", setup.guidance.init_markers},
+                                {"registration_rms_m", setup.guidance.init_rms_m}};
   report["options"] = {{"strokes", opt.strokes},       {"iterations", opt.iterations},
                        {"palette_size", opt.palette_size}, {"fixed_palette", !opt.fixed_palette.empty()},
                        {"width_px", setup.raster.width_px}, {"height_px", setup.raster.height_px},

@@ -8,23 +8,6 @@
 
 namespace sfrida::sim {
 
-void white_balance(Image& image) {
-  const std::size_t n = static_cast<std::size_t>(image.width) * image.height;
-  if (n == 0) return;
-  for (int c = 0; c < 3; ++c) {
-    std::vector<double> ch(n);
-    for (std::size_t i = 0; i < n; ++i) ch[i] = image.rgb[3 * i + static_cast<std::size_t>(c)];
-    const std::size_t k = std::min(n - 1, static_cast<std::size_t>(0.98 * static_cast<double>(n)));
-    std::nth_element(ch.begin(), ch.begin() + static_cast<std::ptrdiff_t>(k), ch.end());
-    const double white = ch[k];
-    if (white < 0.2) continue;  // not a canvas photo worth correcting
-    for (std::size_t i = 0; i < n; ++i) {
-      double& v = image.rgb[3 * i + static_cast<std::size_t>(c)];
-      v = std::clamp(v / white, 0.0, 1.0);
-    }
-  }
-}
-
 BatchPaintingResult paint_in_batches(CanvasPainter& painter, const planner::Plan& plan, const planner::Objective& objective,
                                      const planner::BrushModel& model, const planner::PlanOptions& plan_options,
                                      const BatchPaintingOptions& options, const BatchProgress& progress) {
@@ -50,7 +33,7 @@ BatchPaintingResult paint_in_batches(CanvasPainter& painter, const planner::Plan
     const std::size_t end = res.batch_starts[static_cast<std::size_t>(k) + 1];
     painter.paint(std::span<const planner::Stroke>(res.executed.strokes).subspan(first, end - first));
     if (progress) progress(k + 1, B);
-    if (k + 1 == B) break;  // nothing left to re-plan
+    if (k + 1 == B && !options.photograph_last) break;  // nothing left to re-plan
     res.photos.push_back(painter.photograph());
     const std::string what = "photo after batch " + std::to_string(k + 1);
     try {
@@ -62,6 +45,7 @@ BatchPaintingResult paint_in_batches(CanvasPainter& painter, const planner::Plan
     Image photographed = warp_to_raster(res.photos.back(), *last, raster);
     if (options.white_balance) white_balance(photographed);
     res.registered.push_back(photographed);
+    if (k + 1 == B) break;
     const planner::PlanResult re =
         planner::replan_remaining(objective, res.executed, end, options.replan_iterations, popt, model, photographed);
     // Painted strokes are what they are; only the rest changes.

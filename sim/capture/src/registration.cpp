@@ -31,8 +31,18 @@ std::string list_ids(const std::vector<int>& ids) {
 
 Eigen::Vector2d Registration::to_canvas(const Eigen::Vector2d& uv_photo) const { return apply(H_C_photo, uv_photo); }
 
-Registration estimate_registration(const Image& photo, const CanvasSize& canvas, const RegistrationOptions& options,
-                                   const std::string& what) {
+namespace {
+
+// The layout's markers found in a photo: their ids and corner correspondences.
+struct DetectedMarkers {
+  std::vector<int> layout_ids;        // ascending
+  std::vector<int> all_ids;           // every id detected, for messages
+  std::vector<cv::Point2d> photo_px;  // continuous photo pixels
+  std::vector<cv::Point2d> canvas_m;  // the same corners in C [m]
+};
+
+DetectedMarkers detect_markers(const Image& photo, const CanvasSize& canvas, const RegistrationOptions& options,
+                               const std::string& what) {
   if (photo.width < 8 || photo.height < 8) throw InputError(what, "", "photo is empty or smaller than 8x8 pixels");
   if (options.min_markers < 2 || options.min_markers > 4)
     throw InputError(what, "min_markers", "must be in [2, 4] (got " + std::to_string(options.min_markers) + ")");
@@ -42,39 +52,60 @@ Registration estimate_registration(const Image& photo, const CanvasSize& canvas,
   params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
   params->cornerRefinementWinSize = 3;
   std::vector<std::vector<cv::Point2f>> corners;
-  std::vector<int> ids;
-  cv::aruco::detectMarkers(gray, dict, corners, ids, params);
+  DetectedMarkers found;
+  cv::aruco::detectMarkers(gray, dict, corners, found.all_ids, params);
   // Only the layout's ids count; an id seen twice is ambiguous and dropped.
   std::map<int, int> seen;
-  for (int id : ids) ++seen[id];
-  const auto geometry = canvas_marker_geometry(canvas, options.markers);
-  std::vector<cv::Point2d> src, dst;
-  Registration reg;
-  for (const auto& g : geometry)
-    for (std::size_t k = 0; k < ids.size(); ++k) {
-      if (ids[k] != g.id || seen[g.id] != 1) continue;
-      reg.marker_ids.push_back(g.id);
+  for (int id : found.all_ids) ++seen[id];
+  for (const auto& g : canvas_marker_geometry(canvas, options.markers))
+    for (std::size_t k = 0; k < found.all_ids.size(); ++k) {
+      if (found.all_ids[k] != g.id || seen[g.id] != 1) continue;
+      found.layout_ids.push_back(g.id);
       for (int c = 0; c < 4; ++c) {
-        src.emplace_back(corners[k][static_cast<std::size_t>(c)].x + 0.5, corners[k][static_cast<std::size_t>(c)].y + 0.5);
-        dst.emplace_back(g.corners_C[static_cast<std::size_t>(c)].x(), g.corners_C[static_cast<std::size_t>(c)].y());
+        const auto ci = static_cast<std::size_t>(c);
+        found.photo_px.emplace_back(corners[k][ci].x + 0.5, corners[k][ci].y + 0.5);
+        found.canvas_m.emplace_back(g.corners_C[ci].x(), g.corners_C[ci].y());
       }
     }
-  std::sort(reg.marker_ids.begin(), reg.marker_ids.end());
-  if (static_cast<int>(reg.marker_ids.size()) < options.min_markers) {
+  std::sort(found.layout_ids.begin(), found.layout_ids.end());
+  return found;
+}
+
+Registration fit_registration(const DetectedMarkers& found, const RegistrationOptions& options, const std::string& what) {
+  if (static_cast<int>(found.layout_ids.size()) < options.min_markers) {
     std::vector<int> expected(options.markers.ids.begin(), options.markers.ids.end());
-    throw InputError(what, "", "found " + std::to_string(reg.marker_ids.size()) + " of the 4 canvas markers (ArUco ids " +
-                                   list_ids(expected) + "; detected: " + list_ids(ids) + "), at least " +
+    throw InputError(what, "", "found " + std::to_string(found.layout_ids.size()) +
+                                   " of the 4 canvas markers (ArUco ids " + list_ids(expected) +
+                                   "; detected: " + list_ids(found.all_ids) + "), at least " +
                                    std::to_string(options.min_markers) + " are needed to register the photo");
   }
-  const cv::Mat H = cv::findHomography(src, dst, 0);
+  const cv::Mat H = cv::findHomography(found.photo_px, found.canvas_m, 0);
   if (H.empty()) throw InputError(what, "", "the canvas markers are degenerate: no homography");
+  Registration reg;
+  reg.marker_ids = found.layout_ids;
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) reg.H_C_photo(r, c) = H.at<double>(r, c);
   double sum = 0.0;
-  for (std::size_t i = 0; i < src.size(); ++i)
-    sum += (reg.to_canvas({src[i].x, src[i].y}) - Eigen::Vector2d(dst[i].x, dst[i].y)).squaredNorm();
-  reg.rms_residual = std::sqrt(sum / static_cast<double>(src.size()));
+  for (std::size_t i = 0; i < found.photo_px.size(); ++i)
+    sum += (reg.to_canvas({found.photo_px[i].x, found.photo_px[i].y}) -
+            Eigen::Vector2d(found.canvas_m[i].x, found.canvas_m[i].y))
+               .squaredNorm();
+  reg.rms_residual = std::sqrt(sum / static_cast<double>(found.photo_px.size()));
   return reg;
+}
+
+}  // namespace
+
+Registration estimate_registration(const Image& photo, const CanvasSize& canvas, const RegistrationOptions& options,
+                                   const std::string& what) {
+  return fit_registration(detect_markers(photo, canvas, options, what), options, what);
+}
+
+std::optional<Registration> registration_if_marked(const Image& photo, const CanvasSize& canvas,
+                                                   const RegistrationOptions& options, const std::string& what) {
+  const DetectedMarkers found = detect_markers(photo, canvas, options, what);
+  if (found.layout_ids.empty()) return std::nullopt;
+  return fit_registration(found, options, what);
 }
 
 Image warp_to_raster(const Image& photo, const Registration& registration, const CanvasRaster& raster) {

@@ -14,6 +14,7 @@
 #include "sfrida/stroke/plan.hpp"
 #include "sfrida/calibration/calibrate_painter.hpp"
 #include "sfrida/capture/registration.hpp"
+#include "sfrida/capture/white_balance.hpp"  // white_balance(), applied to each registered photo
 
 namespace sfrida::sim {
 
@@ -22,13 +23,17 @@ struct BatchPaintingOptions {
   int replan_iterations{150};   ///< FRIDA's default per re-plan
   RegistrationOptions registration{};
   bool white_balance{true};     ///< scale the registered photo so the canvas white reads 1
+  /// Photograph and register the canvas after the last batch too (no
+  /// re-plan follows): a painter without a canvas of its own (photos of a
+  /// real one) gives the finished canvas this way.
+  bool photograph_last{false};
 };
 
 struct BatchPaintingResult {
   planner::Plan executed;                          ///< the strokes as finally painted
   std::vector<std::size_t> batch_starts;  ///< first stroke of each batch, then the end
-  std::vector<Image> photos;              ///< one per batch, as the camera saw it
-  std::vector<Image> registered;          ///< on the planner's raster (white-balanced)
+  std::vector<Image> photos;              ///< after each batch but the last (and the last with photograph_last)
+  std::vector<Image> registered;          ///< the same on the planner's raster (white-balanced)
   std::vector<int> markers_found;         ///< per photo; 0 when the last good registration was reused
 };
 
@@ -42,9 +47,5 @@ using BatchProgress = std::function<void(int, int)>;
 BatchPaintingResult paint_in_batches(CanvasPainter& painter, const planner::Plan& plan, const planner::Objective& objective,
                                      const planner::BrushModel& model, const planner::PlanOptions& plan_options,
                                      const BatchPaintingOptions& options, const BatchProgress& progress = {});
-
-/// Scales each channel so its 98th percentile is 1 (the canvas white; the
-/// paper covers most of a canvas photo), then clamps.
-void white_balance(Image& image);
 
 }  // namespace sfrida::sim

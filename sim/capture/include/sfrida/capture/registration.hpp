@@ -3,6 +3,7 @@
 /// homography from photo pixels to canvas frame C, and warp the photo to the
 /// planner's raster. Works for any camera that sees the canvas (tilted,
 /// shifted, any focal length), as a real camera would need.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,14 @@ struct Registration {
 /// Throws InputError when fewer than options.min_markers markers are found.
 Registration estimate_registration(const Image& photo, const CanvasSize& canvas, const RegistrationOptions& options = {},
                                    const std::string& what = "photo");
+
+/// The same for a picture that may or may not be a photo of the canvas:
+/// nullopt when it shows none of the canvas markers (a plain image), the
+/// registration when it shows enough; InputError when it shows some, but
+/// fewer than options.min_markers.
+std::optional<Registration> registration_if_marked(const Image& photo, const CanvasSize& canvas,
+                                                   const RegistrationOptions& options = {},
+                                                   const std::string& what = "photo");
 
 /// The photo resampled onto `raster` (bilinear on a finer raster, then an
 /// area filter, so a large photo does not alias). Points outside the photo
