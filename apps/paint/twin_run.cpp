@@ -15,6 +15,7 @@
 #include "sfrida/core/report.hpp"
 #include "sfrida/calibration/calibrate_twin.hpp"
 #include "sfrida/motion/painting_routine.hpp"
+#include "sfrida/render/video_overlay.hpp"
 #include "sfrida/robot/robot_model.hpp"
 
 namespace sfrida::app {
@@ -25,6 +26,15 @@ using Clock = std::chrono::steady_clock;
 
 // Paint wells of the scene that the plan's palette fills.
 constexpr std::size_t kPaintWells = 12;
+// joints.csv: the arm's joint positions every 20 ms of sim time, enough to
+// replay the motion (docs/twin.md#video).
+constexpr double kJointSamplePeriod = 0.02;  // [s]
+
+std::string joints_header(const sim::RobotModel& robot) {
+  std::string h = "time_s";
+  for (const auto& j : robot.joints) h += "," + j.name + "_rad";
+  return h + "\n";
+}
 
 nlohmann::json strokes_json(const sim::TwinStats& s) {
   auto a = nlohmann::json::array();
@@ -168,10 +178,34 @@ std::size_t TwinRun::resume(const std::string& dir, std::size_t segments) {
   return first;
 }
 
+std::vector<std::string> TwinRun::caption() const {
+  const sim::TwinStats& st = twin_.stats();
+  return {"strokes " + std::to_string(st.strokes.size()) + " / " + std::to_string(total_strokes_),
+          "sim " + format_fixed(st.sim_time, 1) + " s  (" + format_number(cli_.video_speed) + "x)"};
+}
+
 bool TwinRun::run(const sim::TwinTrajectory& traj, std::size_t first, double t0, bool checkpoints) {
   sim::TwinCallbacks cb;
   cb.video_period = video_ ? cli_.video_speed / cli_.video_fps : 0.0;
-  cb.video_frame = [&](const sim::RgbFrame& f) { video_->write(f); };
+  sim::RgbFrame framed;
+  cb.video_frame = [&](const sim::RgbFrame& f) {
+    framed = f;
+    sim::draw_caption(framed, caption());
+    video_->write(framed);
+  };
+  cb.sample_period = kJointSamplePeriod;
+  cb.sample = [&](double t) {
+    char cell[32];
+    std::snprintf(cell, sizeof cell, "%.3f", t);
+    joints_csv_ += cell;
+    for (const double q : twin_.arm_positions()) {
+      const double micro = std::round(q * 1e6) / 1e6;  // no "-0.000000"
+      std::snprintf(cell, sizeof cell, ",%.6f", micro == 0.0 ? 0.0 : micro);
+      joints_csv_ += cell;
+    }
+    joints_csv_ += "\n";
+    ++joint_rows_;
+  };
   bool stop = false;
   cb.segment_done = [&](std::size_t si) {
     const sim::TwinSegment& seg = traj.segments[si];
@@ -225,6 +259,7 @@ nlohmann::json TwinRun::finish(const nlohmann::json& inputs) {
   write_png(out_ / "painted.png", sim::to_image(twin_.photograph_top()));
   write_png(out_ / "canvas.png", twin_.canvas_image());
   write_file_atomic(out_ / "scene.xml", twin_.scene_xml());
+  write_file_atomic(out_ / "joints.csv", joints_header(twin_.config().robot) + joints_csv_);
   const sim::TwinStats& st = twin_.stats();
   wall_seconds_ = std::chrono::duration<double>(Clock::now() - start_).count();
   const sim::TwinConfig& cfg = twin_.config();
@@ -248,8 +283,12 @@ nlohmann::json TwinRun::finish(const nlohmann::json& inputs) {
   report["paint_on_canvas_coat_m2"] = twin_.paint().total_volume();
   report["strokes"] = strokes_json(st);
   report["video"] = {{"written", video_ != nullptr}, {"fps", cli_.video_fps}, {"speed", cli_.video_speed},
-                     {"frames", frames}, {"width", cfg.video_width}, {"height", cfg.video_height}};
+                     {"frames", frames}, {"width", cfg.video_width}, {"height", cfg.video_height},
+                     {"inset_width", cfg.video_inset_width},
+                     // After a resume, the video and joints.csv cover the resumed part.
+                     {"joints", {{"file", "joints.csv"}, {"period_s", kJointSamplePeriod}, {"rows", joint_rows_}}}};
   report["outputs"] = {{"painted", "painted.png"}, {"canvas", "canvas.png"}, {"scene", "scene.xml"},
+                       {"joints", "joints.csv"},
                        {"video", video_ ? "video.mp4" : ""}, {"log", "log.txt"}, {"report", "report.json"},
                        {"timings", "timings.json"}};
   note("done: sim " + format_fixed(st.sim_time, 2) + " s");

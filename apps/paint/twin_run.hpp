@@ -4,8 +4,9 @@
 /// plan, trajectories run segment by segment with the overview video, the
 /// log (streamed: each line is on disk when the next segment starts), the
 /// progress bar, checkpoints and a clean stop on SIGINT/SIGTERM, then
-/// painted.png, canvas.png, scene.xml, the execution part of report.json and
-/// timings.json (docs/reliability.md).
+/// painted.png, canvas.png, scene.xml, joints.csv (the arm's joint positions
+/// for a replay), the execution part of report.json and timings.json
+/// (docs/reliability.md, docs/twin.md#video).
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -84,7 +85,7 @@ class TwinRun {
   /// naming the stroke when the twin fails, Interrupted after SIGINT/SIGTERM
   /// (with a checkpoint at the segment reached when `checkpoints`).
   bool run(const sim::TwinTrajectory& traj, std::size_t first, double t0, bool checkpoints);
-  /// Closes the video, writes painted.png, canvas.png, scene.xml; returns the
+  /// Closes the video, writes painted.png, canvas.png, scene.xml, joints.csv; returns the
   /// execution report (not yet written). Same inputs, same report: no wall times.
   nlohmann::json finish(const nlohmann::json& inputs);
   /// Wall times of the run (timings.json), after finish().
@@ -98,12 +99,15 @@ class TwinRun {
   std::unique_ptr<sim::VideoWriter> video_;
   std::FILE* log_file_{nullptr};
   std::vector<std::string> pending_log_;  // lines noted before open_outputs()
+  std::string joints_csv_;                 // joints.csv as recorded so far (rows of sim time and arm joints)
+  long joint_rows_{0};
   nlohmann::json fingerprint_;
   double wall_seconds_{0.0};
   ProgressBar progress_;
   long total_strokes_;
   std::chrono::steady_clock::time_point start_;
   void save_checkpoint(std::size_t next_segment);
+  std::vector<std::string> caption() const;
 };
 
 }  // namespace sfrida::app

@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/cli_test_util.hpp"
+#include "sfrida/core/image.hpp"
 
 namespace sfrida::test {
 namespace {
@@ -278,9 +279,66 @@ TEST(ExecuteCli, VideoDecodesWithTheExpectedFramesAndSize) {
   int w = 0, h = 0;
   long n = 0;
   ASSERT_EQ(std::sscanf(line, "%d,%d,%ld", &w, &h, &n), 3) << line;
-  EXPECT_EQ(w, 640);
-  EXPECT_EQ(h, 480);
+  EXPECT_EQ(w, 1280);
+  EXPECT_EQ(h, 720);
   EXPECT_EQ(n, frames);
+  // The last frame (docs/twin.md#video): a light backdrop above the table,
+  // the top view inset in the top-right corner (the canvas, mostly white),
+  // the caption band in the top-left corner (dark, with white text).
+  const fs::path last = out / "last_frame.png";
+  const CliResult grab = run_program("ffmpeg", {"-v", "error", "-sseof", "-0.5", "-i", (out / "video.mp4").string(),
+                                                "-frames:v", "1", "-y", last.string()});
+  ASSERT_EQ(grab.status, 0) << grab.err;
+  const Image frame = read_image(last);
+  auto mean = [&](int u0, int v0, int u1, int v1) {
+    double sum = 0.0;
+    for (int v = v0; v < v1; ++v)
+      for (int u = u0; u < u1; ++u) sum += frame.at(u, v, 0) + frame.at(u, v, 1) + frame.at(u, v, 2);
+    return sum / (3.0 * (u1 - u0) * (v1 - v0));
+  };
+  const double backdrop = mean(500, 5, 780, 40), inset = mean(900, 60, 1230, 290), caption = mean(2, 2, 200, 80);
+  std::printf("last frame: backdrop %.2f, inset %.2f, caption band %.2f (mean sRGB)\n", backdrop, inset, caption);
+  EXPECT_GT(backdrop, 0.6) << "a light backdrop, not black";
+  EXPECT_GT(inset, 0.8) << "the inset shows the (white) canvas";
+  EXPECT_LT(caption, 0.45) << "the caption's dark band";
+  EXPECT_GT(caption, 0.1) << "with white text on it";
+}
+
+// joints.csv: the arm's joint positions every 20 ms of sim time, for a replay.
+TEST(ExecuteCli, JointsCsvRecordsTheArmEvery20Ms) {
+  const fs::path plan = plan_file("joints");
+  const fs::path out = fresh_dir("joints_out");
+  auto r = run_sfrida({"execute", "--plan", plan.string(), "--out", out.string(), "--no-video", "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto report = nlohmann::json::parse(slurp(out / "report.json"));
+  std::ifstream in(out / "joints.csv");
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header, "time_s,joint1_rad,joint2_rad,joint3_rad,joint4_rad,joint5_rad,joint6_rad,joint7_rad");
+  std::vector<std::vector<double>> rows;
+  for (std::string l; std::getline(in, l);) {
+    std::vector<double> row;
+    std::stringstream cells(l);
+    for (std::string c; std::getline(cells, c, ',');) row.push_back(std::stod(c));
+    ASSERT_EQ(row.size(), 8u) << l;
+    rows.push_back(row);
+  }
+  ASSERT_FALSE(rows.empty());
+  EXPECT_EQ(static_cast<long>(rows.size()), report["video"]["joints"]["rows"].get<long>());
+  const double sim = report["sim_time_s"].get<double>();
+  EXPECT_NEAR(static_cast<double>(rows.size()), sim / 0.02, 1.0);
+  for (std::size_t i = 0; i < rows.size(); ++i) EXPECT_NEAR(rows[i][0], 0.02 * static_cast<double>(i + 1), 1e-9) << i;
+  // From home back to home (models/scene.json), within the tracking error.
+  const std::vector<double> home = {0.0, 0.03797, 0.0, 0.657693, 0.0, 0.619723, 0.0};
+  const double tracking = report["tracking_error_rad"]["max"].get<double>();
+  for (std::size_t j = 0; j < home.size(); ++j) {
+    EXPECT_NEAR(rows.front()[j + 1], home[j], tracking + 1e-6) << "joint " << j + 1;
+    EXPECT_NEAR(rows.back()[j + 1], home[j], 0.01) << "joint " << j + 1;
+  }
+  // And away from it in between: the arm went to the wells and the canvas.
+  double farthest = 0.0;
+  for (const auto& row : rows) farthest = std::max(farthest, std::abs(row[1] - home[0]));
+  EXPECT_GT(farthest, 0.2);
 }
 
 TEST(ExecuteCli, BadPlansExitTwoAndWriteNothing) {

@@ -2,11 +2,20 @@
 // paint deposition), on one core: sim seconds per wall second, as a counter.
 //  BM_TwinPressingStroke: only the stroke segment (brush pressed on the canvas).
 //  BM_TwinOneStrokeRoutine: the whole routine of a one-stroke plan (travel, dip, stroke, cleaning, home).
+// Video frames per second (docs/twin.md#video), rendered, captioned and encoded
+// as `sfrida execute` writes them, the arm mid-stroke:
+//  BM_VideoFrame/...:0 (legacy): the frame before #16: 640 x 480, 4x anti-aliased, black
+//    backdrop, no inset, no caption.
+//  BM_VideoFrame/...:1 (default): 1280 x 720, no anti-aliasing, backdrop, top-view inset, caption.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <filesystem>
+#include <unistd.h>
 
 #include "sfrida/render/mujoco_runtime.hpp"
+#include "sfrida/render/video_overlay.hpp"
+#include "sfrida/render/video_writer.hpp"
 #include "sfrida/motion/painting_routine.hpp"
 #include "sfrida/twin/twin.hpp"
 #include "sfrida/motion/twin_trajectory.hpp"
@@ -63,8 +72,47 @@ void run_segments(benchmark::State& state, bool stroke_only) {
 void BM_TwinPressingStroke(benchmark::State& state) { run_segments(state, true); }
 void BM_TwinOneStrokeRoutine(benchmark::State& state) { run_segments(state, false); }
 
+// Frames as the run writes them: rendered at the state reached mid-stroke,
+// captioned (default), piped to ffmpeg; the time includes ffmpeg finishing.
+void video_frames(benchmark::State& state, bool legacy) {
+  install_mujoco_handlers();
+  Setup s;
+  if (legacy) {
+    s.config.video_width = 640;
+    s.config.video_height = 480;
+    s.config.video_inset_width = 0;
+    s.config.scene.backdrop = false;
+    s.config.scene.video_multisamples = s.config.scene.multisamples;  // one context, 4x anti-aliased
+  }
+  s.traj = routine_for(s.config, s.plan);
+  std::size_t stroke = 0;
+  for (std::size_t i = 0; i < s.traj.segments.size(); ++i)
+    if (s.traj.segments[i].kind == SegmentKind::stroke) stroke = i;
+  Twin twin(s.config);
+  twin.run(s.traj, 0, stroke + 1, 0.0);
+  const std::filesystem::path video =
+      std::filesystem::temp_directory_path() / ("sfrida_bench_video_" + std::to_string(::getpid()) + ".mp4");
+  constexpr int kFrames = 60;
+  long frames = 0;
+  for (auto _ : state) {
+    VideoWriter writer(video, s.config.video_width, s.config.video_height, 30.0);
+    for (int i = 0; i < kFrames; ++i) {
+      RgbFrame f = twin.render_overview();
+      if (!legacy) draw_caption(f, {"strokes 1 / 1", "sim 12.3 s  (4x)"});
+      writer.write(f);
+    }
+    writer.close();
+    frames += kFrames;
+  }
+  std::filesystem::remove(video);
+  state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
+}
+
+void BM_VideoFrame(benchmark::State& state) { video_frames(state, state.range(0) == 0); }
+
 BENCHMARK(BM_TwinPressingStroke)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_TwinOneStrokeRoutine)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_VideoFrame)->ArgName("legacy0_default1")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
 
 }  // namespace
 }  // namespace sfrida::sim

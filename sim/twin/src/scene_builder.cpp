@@ -98,14 +98,18 @@ std::string build_scene_xml(const RobotModel& robot, const BrushSpec& brush, con
     << o.solver_iterations << "\" tolerance=\"1e-10\" cone=\"pyramidal\" solver=\"Newton\"/>\n";
   x << "<size nconmax=\"" << o.nconmax << "\" njmax=\"" << o.njmax << "\"/>\n";
   x << "<visual>\n  <global offwidth=\"" << o.offscreen_width << "\" offheight=\"" << o.offscreen_height
-    << "\"/>\n  <quality shadowsize=\"0\" offsamples=\"4\"/>\n"
+    << "\"/>\n  <quality shadowsize=\"0\" offsamples=\"" << o.multisamples << "\"/>\n"
     << "  <headlight ambient=\"0.45 0.45 0.45\" diffuse=\"0.5 0.5 0.5\" specular=\"0 0 0\"/>\n"
     << "  <map znear=\"0.01\" zfar=\"20\"/>\n</visual>\n";
   x << "<asset>\n  <texture name=\"" << SceneNames::paint_texture << "\" type=\"2d\" builtin=\"flat\" width=\""
     << o.texture_width << "\" height=\"" << o.texture_height << "\" rgb1=\"1 1 1\" rgb2=\"1 1 1\"/>\n"
     << "  <material name=\"canvas\" texture=\"" << SceneNames::paint_texture
     << "\" texrepeat=\"1 1\" texuniform=\"false\" specular=\"0\" shininess=\"0\" reflectance=\"0\"/>\n"
-    << "  <material name=\"wood\" rgba=\"0.55 0.42 0.3 1\" specular=\"0.05\"/>\n</asset>\n";
+    << "  <material name=\"wood\" rgba=\"0.55 0.42 0.3 1\" specular=\"0.05\"/>\n";
+  if (o.backdrop)
+    x << "  <texture name=\"backdrop\" type=\"skybox\" builtin=\"gradient\" rgb1=\"0.86 0.87 0.89\" "
+         "rgb2=\"0.6 0.61 0.63\" width=\"64\" height=\"384\"/>\n";
+  x << "</asset>\n";
   x << "<worldbody>\n";
   x << "  <light name=\"sun\" directional=\"true\" pos=\"0 0 3\" dir=\"0 0 -1\" diffuse=\"0.35 0.35 0.35\" "
        "specular=\"0 0 0\" castshadow=\"false\"/>\n";
@@ -113,15 +117,23 @@ std::string build_scene_xml(const RobotModel& robot, const BrushSpec& brush, con
   // looking straight down on the canvas, image x along C's x, up along C's y.
   const CanvasPose& cv = layout.canvas;
   const Eigen::Vector3d c_W = cv.center_W();
-  const Eigen::Vector3d eye = c_W + Eigen::Vector3d(0.75, -0.75, 0.55);
+  // The overview frames the arm, the canvas, the wells, the water and the rag
+  // in the left two thirds of a 16:9 frame, the arm's highest point included,
+  // keeping clear of the top-right corner where the top view is inset
+  // (docs/twin.md#video: chosen by projecting those points).
+  const Eigen::Vector3d eye = c_W + Eigen::Vector3d(0.38, -0.78, 1.15);
+  const Eigen::Vector3d aim = c_W + Eigen::Vector3d(-0.10, 0.05, 0.195);
   x << "  <camera name=\"" << SceneNames::overview_camera << "\" pos=\"" << vec(eye) << "\" xyaxes=\""
-    << look_at(eye, Eigen::Vector3d(0.5 * c_W.x(), 0.5 * c_W.y(), 0.15)) << "\" fovy=\"50\"/>\n";
+    << look_at(eye, aim) << "\" fovy=\"35\"/>\n";
   const Eigen::Matrix3d R_WC = cv.X_WC().linear();
   const double fovy = 2.0 * std::atan(0.5 * cv.size.height * o.top_camera_margin / o.top_camera_height) * 180.0 / std::numbers::pi;
   x << "  <camera name=\"" << SceneNames::top_camera << "\" pos=\"" << vec(c_W + cv.normal_W() * o.top_camera_height)
     << "\" xyaxes=\"" << vec(R_WC.col(0)) << " " << vec(R_WC.col(1)) << "\" fovy=\"" << num(fovy) << "\"/>\n";
   // Table (the arm may not touch it: conaffinity 2), canvas (bristles and arm: 3).
   const Table& t = layout.table;
+  if (o.backdrop)  // a floor 0.75 m below the table top, seen around it; no contacts
+    x << "  <geom name=\"floor\" type=\"plane\" pos=\"" << num(t.center.x()) << " " << num(t.center.y()) << " "
+      << num(t.top_z - 0.75) << "\" size=\"6 6 0.1\" rgba=\"0.7 0.7 0.7 1\" contype=\"0\" conaffinity=\"0\"/>\n";
   x << "  <geom name=\"" << SceneNames::table << "\" type=\"box\" pos=\"" << num(t.center.x()) << " " << num(t.center.y())
     << " " << num(t.top_z - 0.5 * t.thickness) << "\" size=\"" << num(0.5 * t.size.x()) << " " << num(0.5 * t.size.y())
     << " " << num(0.5 * t.thickness) << "\" material=\"wood\" contype=\"0\" conaffinity=\"2\"/>\n";

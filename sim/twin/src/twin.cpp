@@ -13,6 +13,7 @@
 #include "sfrida/core/error.hpp"
 #include "sfrida/robot/ik.hpp"
 #include "sfrida/render/mujoco_runtime.hpp"
+#include "sfrida/render/video_overlay.hpp"
 #include "sfrida/twin/paint_transfer.hpp"
 
 namespace sfrida::sim {
@@ -144,7 +145,8 @@ Twin::Twin(TwinConfig config)
 }
 
 Twin::~Twin() {
-  renderer_.reset();
+  photo_view_.renderer.reset();
+  video_view_.renderer.reset();
   if (d_ != nullptr) mj_deleteData(d_);
   if (m_ != nullptr) mj_deleteModel(m_);
 }
@@ -369,6 +371,8 @@ TwinRunResult Twin::run(const TwinTrajectory& traj, std::size_t first, std::size
   const double h = m_->opt.timestep;
   // The next video frame is due at the next multiple of the period.
   double next_frame = cb.video_period > 0 ? std::ceil(d_->time / cb.video_period - 1e-9) * cb.video_period : 0.0;
+  // Samples are due at the multiples of their period after now; counted, so that their times do not drift.
+  long next_sample = cb.sample_period > 0 ? std::lround(std::floor((d_->time + 1e-9) / cb.sample_period)) + 1 : 0;
   int warn_before[mjNWARNING];
   for (int w = 0; w < mjNWARNING; ++w) warn_before[w] = d_->warning[w].number;
 
@@ -403,6 +407,10 @@ TwinRunResult Twin::run(const TwinTrajectory& traj, std::size_t first, std::size
         cb.video_frame(render_overview());
         next_frame += cb.video_period;
       }
+      if (cb.sample_period > 0 && cb.sample && d_->time + 1e-9 >= next_sample * cb.sample_period) {
+        cb.sample(d_->time);
+        ++next_sample;
+      }
     }
     if (seg.kind == SegmentKind::stroke && rec.contact_steps == 0)
       return fail(TwinStatus::no_contact, "the brush never touched the canvas");
@@ -417,7 +425,6 @@ TwinRunResult Twin::run(const TwinTrajectory& traj, std::size_t first, std::size
 }
 
 void Twin::upload_paint() {
-  if (!renderer_) renderer_ = std::make_unique<OffscreenRenderer>(m_);
   const TexelRect dirty = paint_.take_dirty();
   if (dirty.empty()) return;
   const auto& bytes = paint_.shown_rgb8();
@@ -427,7 +434,27 @@ void Twin::upload_paint() {
   // canvas face: copied as they are. (Flipping them mirrored the canvas in
   // the renders: a straight-down photo then showed mirrored markers.)
   std::memcpy(m_->tex_rgb + adr, bytes.data(), bytes.size());
-  renderer_->upload_texture(m_, paint_tex_);
+  for (RenderView* v : {&photo_view_, &video_view_}) v->texture_stale = true;
+}
+
+OffscreenRenderer& Twin::renderer(RenderView& view, int width, int height, int samples) {
+  upload_paint();
+  if (!view.renderer) {
+    // mjr_makeContext sizes the buffer and its anti-aliasing from the model's
+    // <visual>: one context each for the photos and the video (docs/twin.md#video).
+    const mjVisual saved = m_->vis;
+    m_->vis.global.offwidth = width;
+    m_->vis.global.offheight = height;
+    m_->vis.quality.offsamples = samples;
+    view.renderer = std::make_unique<OffscreenRenderer>(m_);
+    m_->vis = saved;
+    view.texture_stale = false;  // the context was made from the texture as it is now
+  }
+  if (view.texture_stale) {
+    view.renderer->upload_texture(m_, paint_tex_);
+    view.texture_stale = false;
+  }
+  return *view.renderer;
 }
 
 void Twin::set_bristle_colors() {
@@ -443,25 +470,42 @@ void Twin::set_bristle_colors() {
 }
 
 RgbFrame Twin::render_overview() {
-  upload_paint();
   set_bristle_colors();
+  OffscreenRenderer& r = renderer(video_view_, config_.video_width, config_.video_height, config_.scene.video_multisamples);
   RgbFrame f;
-  renderer_->render(m_, d_, overview_cam_, f, config_.video_width, config_.video_height);
+  r.render(m_, d_, overview_cam_, f, config_.video_width, config_.video_height);
+  if (config_.video_inset_width > 0) {
+    const CanvasSize& cs = config_.layout.canvas.size;
+    const FrameBox box = top_right_inset(f.width, f.height, config_.video_inset_width, cs.width / cs.height);
+    render_top(r, inset_, box.width, box.height, true);
+    draw_inset(f, inset_, box);
+  }
   return f;
 }
 
+std::vector<double> Twin::arm_positions() const {
+  std::vector<double> q(arm_qpos_.size());
+  for (std::size_t j = 0; j < q.size(); ++j) q[j] = d_->qpos[arm_qpos_[j]];
+  return q;
+}
+
+void Twin::render_top(OffscreenRenderer& r, RgbFrame& frame, int width, int height, bool show_brush) {
+  // Geom group 5 is not drawn: the arm always (it would cover the canvas), the brush in photos.
+  const std::vector<unsigned char> saved(m_->geom_group, m_->geom_group + m_->ngeom);
+  for (int g = 0; g < m_->ngeom; ++g) {
+    const bool brush = geom_bristle_[static_cast<std::size_t>(g)] >= 0 || g == ferrule_geom_;
+    if (geom_arm_[static_cast<std::size_t>(g)] || (brush && !show_brush)) m_->geom_group[g] = 5;
+  }
+  r.render(m_, d_, top_cam_, frame, width, height);
+  for (int g = 0; g < m_->ngeom; ++g) m_->geom_group[g] = static_cast<int>(saved[static_cast<std::size_t>(g)]);
+}
+
 RgbFrame Twin::photograph_top() {
-  upload_paint();
   const int h = static_cast<int>(std::lround(config_.photo_width * config_.layout.canvas.size.height /
                                              config_.layout.canvas.size.width));
-  // The photo shows the canvas, not the arm above it: hide geom group 1 (arm, brush).
-  const std::vector<unsigned char> saved(m_->geom_group, m_->geom_group + m_->ngeom);
+  // The photo shows the canvas, not the arm and brush above it.
   RgbFrame f;
-  for (int g = 0; g < m_->ngeom; ++g)
-    if (geom_arm_[static_cast<std::size_t>(g)] || geom_bristle_[static_cast<std::size_t>(g)] >= 0 || g == ferrule_geom_)
-      m_->geom_group[g] = 5;
-  renderer_->render(m_, d_, top_cam_, f, config_.photo_width, h);
-  for (int g = 0; g < m_->ngeom; ++g) m_->geom_group[g] = static_cast<int>(saved[static_cast<std::size_t>(g)]);
+  render_top(renderer(photo_view_, config_.photo_width, h, m_->vis.quality.offsamples), f, config_.photo_width, h, false);
   return f;
 }
 

@@ -31,6 +31,14 @@ struct SceneOptions {
   double arm_damping{0.5};          ///< arm joint damping when the URDF gives none [N m s/rad]
   double top_camera_margin{1.08};   ///< top photo frames the canvas with this margin (>= 1)
   double top_camera_height{0.45};   ///< above the canvas [m]
+  int multisamples{4};              ///< <quality offsamples>: anti-aliasing of the photos
+  /// Anti-aliasing of the video frames (their own context): none, as at
+  /// 1280 x 720 it cost half the frame rate (docs/twin.md#video).
+  int video_multisamples{0};
+  /// A neutral backdrop for the overview camera (docs/twin.md#video): a grey
+  /// floor under the table and a light grey gradient sky, instead of black.
+  /// Visual only (no contacts); the top camera sees the table alone.
+  bool backdrop{true};
   TuftOptions tuft{};
 };
 

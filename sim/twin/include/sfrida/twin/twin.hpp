@@ -51,7 +51,10 @@ struct TwinConfig {
   SceneOptions scene{.timestep = 0.002, .integrator = "Euler", .solver_iterations = 12};
   PaintParams paint{};
   TuftBudget budget{};
-  int video_width{640}, video_height{480};  ///< overview frames [px] (even)
+  int video_width{1280}, video_height{720};  ///< overview frames [px] (even)
+  /// The top camera's view of the canvas (the brush shown, the arm not) as an
+  /// inset in the overview frames' top-right corner, this wide [px]; 0: none.
+  int video_inset_width{400};
   int photo_width{800};                     ///< top photo width [px]; height from the canvas aspect
   /// ArUco markers printed at the canvas corners, under the paint (the
   /// canvas's texture shows them, canvas.png does not); nullopt: plain white.
@@ -106,6 +109,10 @@ struct TwinCallbacks {
   std::function<void(std::size_t segment)> segment_done;
   std::function<void(const RgbFrame& frame)> video_frame;
   double video_period{0.0};  ///< sim seconds between frames (0: no frames)
+  /// Called every sample_period sim seconds (at multiples of it), with the
+  /// sim time [s], e.g. to record arm_positions() (joints.csv).
+  std::function<void(double t)> sample;
+  double sample_period{0.0};  ///< [s] (0: no samples)
 };
 
 class Twin {
@@ -139,8 +146,11 @@ class Twin {
   Image canvas_image() { return paint_.image(); }
   /// A photo by the top camera (arm and brush hidden), photo_width wide.
   RgbFrame photograph_top();
-  /// A frame of the overview camera at video size.
+  /// A frame of the overview camera at video size, with the top view inset
+  /// (video_inset_width).
   RgbFrame render_overview();
+  /// The arm's joint positions now [rad], in the robot's joint order.
+  std::vector<double> arm_positions() const;
 
   /// Writes what resuming needs (integration state, paint, loads, stats) and
   /// the caller's `extra` text to `path` atomically (checkpoint.hpp).
@@ -153,6 +163,10 @@ class Twin {
                               const std::function<void(const std::string& extra)>& accept = {});
 
  private:
+  struct RenderView {
+    std::unique_ptr<OffscreenRenderer> renderer;
+    bool texture_stale{false};  // the paint texture changed since its last upload
+  };
   /// Buffers of one step, sized once (the contact patch's outline is still
   /// built anew in each step that has contacts).
   struct StepWorkspace {
@@ -188,6 +202,11 @@ class Twin {
   void classify_geoms();
   void upload_paint();
   void set_bristle_colors();
+  /// `view`'s renderer (made at width x height, `samples` anti-aliasing, on
+  /// first use), with the paint texture up to date.
+  OffscreenRenderer& renderer(RenderView& view, int width, int height, int samples);
+  /// The top camera at width x height; the arm hidden, and the brush too unless `show_brush`.
+  void render_top(OffscreenRenderer& r, RgbFrame& frame, int width, int height, bool show_brush);
 
   TwinConfig config_;
   BrushSpec sim_brush_;
@@ -197,7 +216,10 @@ class Twin {
   PaintBuffer paint_;
   BrushLoad load_;
   TwinStats stats_;
-  std::unique_ptr<OffscreenRenderer> renderer_;
+  // The photos and the video render through a context each (their buffer
+  // sizes and anti-aliasing differ), made on first use.
+  RenderView photo_view_, video_view_;
+  RgbFrame inset_;  // the top view of the video frames, reused
   // geom id -> role
   std::vector<int> geom_bristle_;   // bristle index or -1
   std::vector<int> geom_well_;      // well index or -1
