@@ -7,6 +7,7 @@
 //  BM_VideoFrame/...:0 (legacy): the frame before #16: 640 x 480, 4x anti-aliased, black
 //    backdrop, no inset, no caption.
 //  BM_VideoFrame/...:1 (default): 1280 x 720, no anti-aliasing, backdrop, top-view inset, caption.
+//  BM_VideoFrame/...:2: the default frame 4x anti-aliased (what the video context leaves out).
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -74,9 +75,10 @@ void BM_TwinOneStrokeRoutine(benchmark::State& state) { run_segments(state, fals
 
 // Frames as the run writes them: rendered at the state reached mid-stroke,
 // captioned (default), piped to ffmpeg; the time includes ffmpeg finishing.
-void video_frames(benchmark::State& state, bool legacy) {
+void video_frames(benchmark::State& state, bool legacy, bool antialiased) {
   install_mujoco_handlers();
   Setup s;
+  if (antialiased) s.config.scene.video_multisamples = s.config.scene.multisamples;
   if (legacy) {
     s.config.video_width = 640;
     s.config.video_height = 480;
@@ -108,11 +110,11 @@ void video_frames(benchmark::State& state, bool legacy) {
   state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
 }
 
-void BM_VideoFrame(benchmark::State& state) { video_frames(state, state.range(0) == 0); }
+void BM_VideoFrame(benchmark::State& state) { video_frames(state, state.range(0) == 0, state.range(0) == 2); }
 
 BENCHMARK(BM_TwinPressingStroke)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_TwinOneStrokeRoutine)->Unit(benchmark::kMillisecond)->Iterations(2);
-BENCHMARK(BM_VideoFrame)->ArgName("legacy0_default1")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
+BENCHMARK(BM_VideoFrame)->ArgName("legacy0_default1_aa2")->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
 
 }  // namespace
 }  // namespace sfrida::sim
