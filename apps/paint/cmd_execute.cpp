@@ -287,7 +287,10 @@ void run_paint(const PlanCli& pcli, const ExecuteCli& cli, const BatchCli& bcli,
   RunReportContent page{"sfrida paint", setup.target, planned.planned, painted, &setup.guidance, {}, "Photos"};
   page.figures.push_back({"painted.png", manual ? "The last photo of the canvas, as taken."
                                                 : "The top camera's photo of the canvas after the run."});
-  for (std::size_t k = 1; k < static_cast<std::size_t>(bcli.batches) + (manual ? 1 : 0); ++k)
+  // The photos re-planned on; a manual run also photographed the canvas after its last batch.
+  const std::size_t registered =
+      manual ? report["batches"]["count"].get<std::size_t>() : static_cast<std::size_t>(bcli.batches) - 1;
+  for (std::size_t k = 1; k <= registered; ++k)
     page.figures.push_back({"batch" + std::to_string(k) + "_registered.png",
                             "The photo after batch " + std::to_string(k) + ", registered onto the planner's raster (what the re-plan saw)."});
   write_run_report(out, report, page);
