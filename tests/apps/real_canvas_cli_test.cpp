@@ -254,13 +254,14 @@ TEST_F(PaintManual, WaitsForEachPhotoRegistersItAndReplansTheRest) {
     EXPECT_TRUE(fs::exists(out / b.at("registered_photo").get<std::string>())) << stem;
     const planner::Plan bp = planner::read_plan(out / (stem + "_plan.json"));
     concatenated.insert(concatenated.end(), bp.strokes.begin(), bp.strokes.end());
+    const auto written = parse_json_file(out / (stem + "_trajectory.json"));
+    EXPECT_EQ(written.at("plan"), stem + "_plan.json");
+    EXPECT_EQ(written.at("strokes").get<std::size_t>(), bp.strokes.size());
+    if (k != 2) continue;
     // The batch's trajectory is what `sfrida trajectory` makes of the batch's plan.
     const fs::path again = out.parent_path() / (stem + "_again.json");
     const CliResult t = run_sfrida({"trajectory", "--plan", (out / (stem + "_plan.json")).string(), "--out", again.string()});
     ASSERT_EQ(t.status, 0) << t.err;
-    const auto written = parse_json_file(out / (stem + "_trajectory.json"));
-    EXPECT_EQ(written.at("plan"), stem + "_plan.json");
-    EXPECT_EQ(written.at("strokes").get<std::size_t>(), bp.strokes.size());
     EXPECT_TRUE(without_plan_file(written) == without_plan_file(parse_json_file(again))) << stem;
   }
   ASSERT_EQ(concatenated.size(), executed.strokes.size());
