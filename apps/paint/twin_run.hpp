@@ -4,8 +4,9 @@
 /// plan, trajectories run segment by segment with the overview video, the
 /// log (streamed: each line is on disk when the next segment starts), the
 /// progress bar, checkpoints and a clean stop on SIGINT/SIGTERM, then
-/// painted.png, canvas.png, scene.xml, the execution part of report.json and
-/// timings.json (docs/reliability.md).
+/// painted.png, canvas.png, scene.xml, joints.csv (the arm's joint positions
+/// for a replay), the execution part of report.json and timings.json
+/// (docs/reliability.md, docs/twin.md#video).
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -96,7 +97,7 @@ class TwinRun {
   /// A stop between trajectories: ends the progress bar and abandons the
   /// partial video (stops ffmpeg, removes its temporary).
   void abandon_video();
-  /// Closes the video, writes painted.png, canvas.png, scene.xml; returns the
+  /// Closes the video, writes painted.png, canvas.png, scene.xml, joints.csv; returns the
   /// execution report (not yet written). Same inputs, same report: no wall times.
   nlohmann::json finish(const nlohmann::json& inputs);
   /// Wall times of the run (timings.json), after finish().
@@ -110,6 +111,8 @@ class TwinRun {
   std::unique_ptr<sim::VideoWriter> video_;
   std::FILE* log_file_{nullptr};
   std::vector<std::string> pending_log_;  // lines noted before open_outputs()
+  std::string joints_csv_;                 // joints.csv as recorded so far (rows of sim time and arm joints)
+  long joint_rows_{0};
   nlohmann::json fingerprint_;
   nlohmann::json checkpoint_extra_ = nlohmann::json::object();
   std::string resumed_file_;  // the checkpoint resume() restored, for messages
@@ -117,6 +120,7 @@ class TwinRun {
   ProgressBar progress_;
   long total_strokes_;
   std::chrono::steady_clock::time_point start_;
+  std::vector<std::string> caption() const;
 };
 
 }  // namespace sfrida::app

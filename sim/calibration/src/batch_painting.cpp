@@ -8,23 +8,6 @@
 
 namespace sfrida::sim {
 
-void white_balance(Image& image) {
-  const std::size_t n = static_cast<std::size_t>(image.width) * image.height;
-  if (n == 0) return;
-  for (int c = 0; c < 3; ++c) {
-    std::vector<double> ch(n);
-    for (std::size_t i = 0; i < n; ++i) ch[i] = image.rgb[3 * i + static_cast<std::size_t>(c)];
-    const std::size_t k = std::min(n - 1, static_cast<std::size_t>(0.98 * static_cast<double>(n)));
-    std::nth_element(ch.begin(), ch.begin() + static_cast<std::ptrdiff_t>(k), ch.end());
-    const double white = ch[k];
-    if (white < 0.2) continue;  // not a canvas photo worth correcting
-    for (std::size_t i = 0; i < n; ++i) {
-      double& v = image.rgb[3 * i + static_cast<std::size_t>(c)];
-      v = std::clamp(v / white, 0.0, 1.0);
-    }
-  }
-}
-
 std::vector<std::size_t> batch_starts(std::size_t strokes, int batches) {
   if (batches < 1) throw std::invalid_argument("batch_starts: batches must be at least 1");
   const auto B = std::min<std::size_t>(static_cast<std::size_t>(batches), std::max<std::size_t>(strokes, 1));
@@ -81,8 +64,9 @@ BatchPaintingResult paint_in_batches(CanvasPainter& painter, const planner::Plan
     const std::size_t end = res.batch_starts[static_cast<std::size_t>(k) + 1];
     painter.paint(std::span<const planner::Stroke>(state.executed.strokes).subspan(first, end - first));
     if (hooks.batch_done) hooks.batch_done(k + 1, B);
-    if (k + 1 == B) break;  // nothing left to re-plan
+    if (k + 1 == B && !options.photograph_last) break;  // nothing left to re-plan
     const Image photo = painter.photograph();
+    if (hooks.photographed) hooks.photographed(k + 1, photo);
     const std::string what = "photo after batch " + std::to_string(k + 1);
     try {
       state.registration = estimate_registration(photo, plan.canvas, options.registration, what);
@@ -93,6 +77,7 @@ BatchPaintingResult paint_in_batches(CanvasPainter& painter, const planner::Plan
     Image photographed = warp_to_raster(photo, state.registration, raster);
     if (options.white_balance) white_balance(photographed);
     if (hooks.registered) hooks.registered(k + 1, photographed);
+    if (k + 1 == B) break;  // the last photo (photograph_last): no re-plan follows
     const planner::PlanResult re =
         planner::replan_remaining(objective, state.executed, end, options.replan_iterations, popt, model, photographed,
                                   hooks.replan_progress);

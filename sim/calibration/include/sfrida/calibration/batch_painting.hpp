@@ -17,6 +17,7 @@
 #include "sfrida/stroke/plan.hpp"
 #include "sfrida/calibration/calibrate_painter.hpp"
 #include "sfrida/capture/registration.hpp"
+#include "sfrida/capture/white_balance.hpp"  // white_balance(), applied to each registered photo
 
 namespace sfrida::sim {
 
@@ -32,6 +33,10 @@ struct BatchPaintingOptions {
   int replan_iterations{150};   ///< FRIDA's default per re-plan, BatchPaintingLimits::replan_iterations
   RegistrationOptions registration{};
   bool white_balance{true};     ///< scale the registered photo so the canvas white reads 1
+  /// Photograph and register the canvas after the last batch too (no
+  /// re-plan follows): a painter without a canvas of its own (photos of a
+  /// real one) gives the finished canvas this way.
+  bool photograph_last{false};
 };
 
 /// Where the loop stands at the start of a batch: all it needs to go on.
@@ -53,8 +58,11 @@ struct BatchPaintingHooks {
   /// Before each batch is painted, with the state to continue from (write a
   /// checkpoint here; the painter may be interrupted during the batch).
   std::function<void(const BatchPaintingState&)> batch_starting;
-  /// After each batch but the last: batch k (1-based) painted, its photo
-  /// registered onto the planner's raster (and white-balanced), before the re-plan.
+  /// After each batch but the last (and the last with photograph_last):
+  /// batch k (1-based) painted and photographed, the photo as taken.
+  std::function<void(int, const Image&)> photographed;
+  /// The same photo registered onto the planner's raster (and
+  /// white-balanced), before the re-plan.
   std::function<void(int, const Image&)> registered;
   /// After each batch: (batches done, batches).
   std::function<void(int, int)> batch_done;
@@ -77,9 +85,5 @@ BatchPaintingResult paint_in_batches(CanvasPainter& painter, const planner::Plan
 
 /// First stroke of each of the `batches` batches of `strokes` strokes, then `strokes`.
 std::vector<std::size_t> batch_starts(std::size_t strokes, int batches);
-
-/// Scales each channel so its 98th percentile is 1 (the canvas white; the
-/// paper covers most of a canvas photo), then clamps.
-void white_balance(Image& image);
 
 }  // namespace sfrida::sim
