@@ -18,6 +18,7 @@
 #include "sfrida/core/report.hpp"
 #include "sfrida/motion/joint_trajectory.hpp"
 #include "sfrida/motion/painting_routine.hpp"
+#include "sfrida/motion/trajectory_export.hpp"
 #include "sfrida/motion/trajectory_file.hpp"
 
 namespace sfrida::app {
@@ -26,7 +27,7 @@ namespace {
 namespace fs = std::filesystem;
 
 // The rate of the batch trajectories: that of `sfrida trajectory`'s default.
-constexpr double kTrajectoryRate = 100.0;  // [Hz]
+constexpr double kTrajectoryRate = sim::XarmServoLimits::max_rate_hz;  // [Hz]
 constexpr double kPollSeconds = 0.5;       // between two looks for a photo
 
 std::string registered_name(int batch) { return "batch" + std::to_string(batch) + "_registered.png"; }

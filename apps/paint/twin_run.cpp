@@ -6,6 +6,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "sfrida/core/atomic_file.hpp"
@@ -153,6 +155,12 @@ void TwinRun::save_checkpoint(std::size_t next_segment) {
   extra["fingerprint"] = fingerprint_;
   extra["next_segment"] = next_segment;
   extra["strokes_done"] = twin_.stats().strokes.size();
+  // joints.csv so far beside the state: only ever appended to, so a copy
+  // newer than state.bin (a kill between the two writes) still holds the
+  // rows state.bin counts as its first joints_bytes.
+  write_file_atomic(out_ / "checkpoint" / "joints.csv", joints_csv_);
+  extra["joint_rows"] = joint_rows_;
+  extra["joints_bytes"] = joints_csv_.size();
   twin_.save_checkpoint(out_ / "checkpoint" / "state.bin", extra.dump());
 }
 
@@ -173,10 +181,26 @@ nlohmann::json TwinRun::resume(const std::string& dir) {
   if (!j.is_object() || !j.contains("next_segment") || !j["next_segment"].is_number_unsigned())
     throw InputError(cp.string(), "next_segment", "missing in the checkpoint");
   resumed_file_ = cp.string();
+  restore_joints(fs::path(dir) / "checkpoint" / "joints.csv", j);
   const bool batched = j.contains("batch") && j["batch"].contains("batch") && j["batch"]["batch"].is_number_integer();
   note("resumed from " + dir + " at segment " + std::to_string(j["next_segment"].get<std::size_t>()) +
        (batched ? " of batch " + std::to_string(j["batch"]["batch"].get<long long>() + 1) : ""));
   return j;
+}
+
+void TwinRun::restore_joints(const fs::path& file, const nlohmann::json& where) {
+  if (!where.contains("joints_bytes") || !where["joints_bytes"].is_number_unsigned() || !where.contains("joint_rows") ||
+      !where["joint_rows"].is_number_integer())
+    throw InputError(resumed_file_, "joints_bytes", "missing in the checkpoint");
+  const auto bytes = where["joints_bytes"].get<std::size_t>();
+  std::ifstream in(file, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in.good() && !in.eof()) throw InputError(file.string(), "", "cannot be read");
+  if (text.size() < bytes || (bytes > 0 && text[bytes - 1] != '\n'))
+    throw InputError(file.string(), "", "holds fewer joint rows than the checkpoint counts: not resumed");
+  text.resize(bytes);
+  joints_csv_ = std::move(text);
+  joint_rows_ = where["joint_rows"].get<long>();
 }
 
 std::size_t TwinRun::next_segment(const nlohmann::json& where, std::size_t segments) const {
@@ -303,7 +327,7 @@ nlohmann::json TwinRun::finish(const nlohmann::json& inputs) {
   report["video"] = {{"written", video_ != nullptr}, {"fps", cli_.video_fps}, {"speed", cli_.video_speed},
                      {"frames", frames}, {"width", cfg.video_width}, {"height", cfg.video_height},
                      {"inset_width", cfg.video_inset_width},
-                     // After a resume, the video and joints.csv cover the resumed part.
+                     // After a resume, the video covers the resumed part; joints.csv the whole run.
                      {"joints", {{"file", "joints.csv"}, {"period_s", kJointSamplePeriod}, {"rows", joint_rows_}}}};
   report["outputs"] = {{"painted", "painted.png"}, {"canvas", "canvas.png"}, {"scene", "scene.xml"},
                        {"joints", "joints.csv"},

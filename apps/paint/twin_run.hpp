@@ -121,6 +121,8 @@ class TwinRun {
   long total_strokes_;
   std::chrono::steady_clock::time_point start_;
   std::vector<std::string> caption() const;
+  /// joints.csv as it was at the checkpoint `where` describes (checkpoint/joints.csv).
+  void restore_joints(const std::filesystem::path& file, const nlohmann::json& where);
 };
 
 }  // namespace sfrida::app

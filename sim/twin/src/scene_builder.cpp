@@ -171,7 +171,13 @@ std::string build_scene_xml(const RobotModel& robot, const BrushSpec& brush, con
     const urdf::LinkConstSharedPtr link = urdf->getLink(j.child_link);
     if (!link) throw InputError(robot.file, "link " + j.child_link, "missing");
     const urdf::JointConstSharedPtr uj = urdf->getJoint(j.name);
-    const double damping = (uj && uj->dynamics && uj->dynamics->damping > 0) ? uj->dynamics->damping : o.arm_damping;
+    const double friction = (uj && uj->dynamics && uj->dynamics->damping > 0) ? uj->dynamics->damping : o.arm_damping;
+    // The servo's velocity gain is joint damping here, toward q̇ = 0, with
+    // kv q̇_des added by its actuator: the same torque kv (q̇_des - q̇), but
+    // MuJoCo's Euler integrator treats joint damping implicitly and an
+    // actuator's velocity gain explicitly, which rings (kv h / I up to 2.4 at
+    // the wrist joints, above explicit Euler's 2; docs/twin.md#control).
+    const double damping = friction + o.kv_per_effort * j.effort;
     x << indent << "<body name=\"" << j.child_link << "\" pos=\"" << vec(j.X_PJ.translation()) << "\" quat=\""
       << quat(Eigen::Quaterniond(j.X_PJ.linear())) << "\">\n";
     x << indent << "  <joint name=\"" << j.name << "\" type=\"hinge\" axis=\"" << vec(j.axis) << "\" range=\""
@@ -188,15 +194,18 @@ std::string build_scene_xml(const RobotModel& robot, const BrushSpec& brush, con
     x << indent << "</body>\n";
   }
   x << "</worldbody>\n";
-  // Position + velocity actuators per joint: together a PD with velocity
-  // feed-forward; gravity and inertia feed-forward go to qfrc_applied.
+  // Position + velocity actuators per joint: with the joint damping, a PD
+  // with velocity feed-forward (the velocity actuator gives kv q̇_des, the
+  // damping -kv q̇); gravity and inertia feed-forward go to qfrc_applied.
+  // kv q̇_des alone has no force range: only its sum with the damping is a
+  // servo's torque, and the twin holds the whole sum within the effort.
   x << "<actuator>\n";
   for (const RobotJoint& j : robot.joints) {
     x << "  <position name=\"" << SceneNames::position_actuator(j.name) << "\" joint=\"" << j.name << "\" kp=\""
       << num(o.kp_per_effort * j.effort) << "\" ctrlrange=\"" << num(j.lower) << " " << num(j.upper)
       << "\" forcerange=\"" << num(-j.effort) << " " << num(j.effort) << "\"/>\n";
-    x << "  <velocity name=\"" << SceneNames::velocity_actuator(j.name) << "\" joint=\"" << j.name << "\" kv=\""
-      << num(o.kv_per_effort * j.effort) << "\" forcerange=\"" << num(-j.effort) << " " << num(j.effort) << "\"/>\n";
+    x << "  <general name=\"" << SceneNames::velocity_actuator(j.name) << "\" joint=\"" << j.name << "\" gainprm=\""
+      << num(o.kv_per_effort * j.effort) << "\" biasprm=\"0 0 0\"/>\n";
   }
   x << "</actuator>\n";
   if (!home.empty()) {

@@ -257,7 +257,10 @@ void Twin::track() {
   // URDF effort: the feed-forward gives way (docs/twin.md#control).
   for (std::size_t j = 0; j < dof; ++j) {
     const double effort = arm_effort_[j];
-    const double pd = actuator_force(pos_act_[j]) + actuator_force(vel_act_[j]);
+    // The servo's torque: position actuator, kv q̇_des, and the -kv q̇ that
+    // the joint damping carries (the scene's joint damping is kv + friction).
+    const double kv = m_->actuator_gainprm[mjNGAIN * vel_act_[j]];
+    const double pd = actuator_force(pos_act_[j]) + actuator_force(vel_act_[j]) - kv * d_->qvel[arm_dof_[j]];
     const double feed_forward = d_->qfrc_bias[arm_dof_[j]] + step_.tau[arm_dof_[j]];
     const double clamped = std::clamp(feed_forward, -effort - pd, effort - pd);
     stats_.max_effort_demand = std::max(stats_.max_effort_demand, std::abs(pd + feed_forward) / effort);

@@ -45,10 +45,14 @@ TEST_F(TwinControl, TrackingErrorStaysWithinItsBoundDuringAStroke) {
               1e3 * s.max_tracking_error, 1e3 * s.rms_tracking_error(), s.effort_clamped_steps, 7 * s.steps,
               s.max_effort_demand);
   ASSERT_GT(s.tracking_samples, 0);
-  // Measured 2.97 mrad max and 0.48 mrad rms (0.99 and 0.25 before the torque limits bound
-  // the total); bounded at about twice that.
-  EXPECT_LT(s.max_tracking_error, 6e-3);
-  EXPECT_LT(s.rms_tracking_error(), 1.2e-3);
+  // Measured 0.62 mrad max and 0.093 mrad rms, no joint-step at the limit
+  // (largest demand 0.76 x effort), with the velocity gain as implicit joint
+  // damping; 2.97 and 0.48 mrad, 8629 clamped steps, when Euler integrated it
+  // explicitly and the servos rang. Bounded at about twice that.
+  EXPECT_LT(s.max_tracking_error, 1.3e-3);
+  EXPECT_LT(s.rms_tracking_error(), 0.2e-3);
+  EXPECT_EQ(s.effort_clamped_steps, 0);
+  EXPECT_LT(s.max_effort_demand, 0.95);
 }
 
 TEST_F(TwinControl, BristleHingesDeflectUnderPressAndHardlyInTheAir) {
