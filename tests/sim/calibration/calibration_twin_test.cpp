@@ -61,10 +61,11 @@ TEST_P(CalibrationTwinBrush, FittedModelBeatsTheDefaultOnHeldOutStrokes) {
               f.mean_ssim_before, f.mean_ssim_after, f.model.width_at(0.2) * 1e3, f.model.width_at(0.8) * 1e3);
   EXPECT_GT(f.mean_iou_after, f.mean_iou_before);
   // The planner's model can represent the twin's strokes (docs/calibration.md#measured-on-the-twin):
-  // measured 0.688 (soft tuft, whose touch-down splays) and 0.880 (stiff) on this set
-  // with the version 2 model and the joint torque limits (0.733 and 0.887 before
-  // them; 0.700 and 0.876 with version 1's nine parameters).
-  EXPECT_GE(f.mean_soft_iou_after, spec.name == "round_8mm_stiff" ? 0.85 : 0.65);
+  // measured 0.768 (soft tuft, whose touch-down splays) and 0.889 (stiff) on this set
+  // with the version 2 model, the torque limits and the servo damping implicit
+  // (0.688 / 0.880 while the servos rang; 0.733 / 0.887 before the torque limits;
+  // 0.700 / 0.876 with version 1's nine parameters).
+  EXPECT_GE(f.mean_soft_iou_after, spec.name == "round_8mm_stiff" ? 0.85 : 0.72);
   EXPECT_LT(f.loss_after, f.loss_before);
   int painted = 0;
   for (const auto& c : run.data.cutouts) painted += c.area > 0.0 ? 1 : 0;
