@@ -24,8 +24,10 @@ add_custom_target(sfrida_build_info
   BYPRODUCTS ${sfrida_build_info_cpp}
   COMMENT "git commit of the build" VERBATIM)
 
-add_executable(sfrida
-  main.cpp
+# Every command, shared by the program and the Python module (which runs
+# execute and calibrate through the same command line, common/sfrida_app.hpp).
+add_library(sfrida_app_commands OBJECT
+  common/sfrida_app.cpp
   common/run_report.cpp common/provenance.cpp ${sfrida_build_info_cpp}
   check/cmd_check.cpp check/report_bounds.cpp check/junit_xml.cpp
   plan/cmd_plan.cpp plan/cmd_render.cpp
@@ -37,7 +39,13 @@ add_executable(sfrida
   calibrate/sweep_local.cpp calibrate/sweep_slurm.cpp calibrate/sweep_collect.cpp calibrate/sweep_plot.cpp
   capture/cmd_markers.cpp
 )
-target_include_directories(sfrida PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sfrida PRIVATE sfrida_app_plan sfrida::sim sfrida::planner sfrida::report CLI11::CLI11 ZLIB::ZLIB
-  OpenSSL::Crypto sfrida_warnings)
-add_dependencies(sfrida sfrida_build_info)
+target_include_directories(sfrida_app_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sfrida_app_commands PUBLIC sfrida_app_plan sfrida::sim sfrida::planner sfrida::report CLI11::CLI11
+  ZLIB::ZLIB OpenSSL::Crypto PRIVATE sfrida_warnings)
+add_dependencies(sfrida_app_commands sfrida_build_info)
+if(SFRIDA_WITH_PYTHON)
+  set_target_properties(sfrida_app_commands PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()
+
+add_executable(sfrida main.cpp)
+target_link_libraries(sfrida PRIVATE sfrida_app_commands sfrida_app_plan sfrida_warnings)

@@ -2,4 +2,4 @@
 # Use it with PYTHONPATH=build/python.
 pybind11_add_module(sfrida_python sfrida_module.cpp)
 set_target_properties(sfrida_python PROPERTIES OUTPUT_NAME sfrida)
-target_link_libraries(sfrida_python PRIVATE sfrida_app_plan sfrida::planner sfrida_warnings)
+target_link_libraries(sfrida_python PRIVATE sfrida_app_commands sfrida_app_plan sfrida::planner sfrida_warnings)

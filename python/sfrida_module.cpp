@@ -11,13 +11,21 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <csignal>
 #include <cmath>
+#include <fstream>
+#include <iterator>
+#include <memory>
+#include <optional>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "common/sfrida_app.hpp"
+#include "common/stop_signal.hpp"
 #include "plan/plan_setup.hpp"
 #include "sfrida/core/error.hpp"
 #include "sfrida/guidance/audio_clip.hpp"
@@ -204,6 +212,118 @@ std::vector<double> encode_image(const py::array& image, const std::string& mode
 #endif
 }
 
+// Runs `sfrida ARGS` through the program's own command line
+// (apps/common/sfrida_app.hpp): the same options, checks and outputs as the
+// CLI. The GIL is released meanwhile. The command installs its SIGINT/SIGTERM
+// handlers (a Ctrl-C stops the run cleanly, docs/reliability.md#signals);
+// Python's are put back afterwards.
+void run_command(const std::string& who, std::vector<std::string> args) {
+  struct sigaction old_int {}, old_term {};
+  sigaction(SIGINT, nullptr, &old_int);
+  sigaction(SIGTERM, nullptr, &old_term);
+  const auto restore = [&] {
+    sigaction(SIGINT, &old_int, nullptr);
+    sigaction(SIGTERM, &old_term, nullptr);
+  };
+  const std::unique_ptr<CLI::App> app = app::make_sfrida_app();
+  std::reverse(args.begin(), args.end());
+  try {
+    py::gil_scoped_release release;
+    app->parse(args);
+  } catch (const CLI::ParseError& e) {
+    restore();
+    throw InputError(who, "options", e.what());
+  } catch (...) {
+    restore();
+    throw;
+  }
+  restore();
+}
+
+// Keywords -> "--name value" (underscores become dashes; True -> a flag).
+std::vector<std::string> command_options(const std::string& who, const py::kwargs& kwargs) {
+  std::vector<std::string> args;
+  for (const auto& [key, value] : kwargs) {
+    std::string name = py::str(key);
+    std::replace(name.begin(), name.end(), '_', '-');
+    if (py::isinstance<py::bool_>(value)) {
+      if (!value.cast<bool>()) throw InputError(who, std::string(py::str(key)), "is a flag: pass True or leave it out");
+      args.push_back("--" + name);
+      continue;
+    }
+    args.push_back("--" + name);
+    args.push_back(py::isinstance<py::float_>(value) ? format_number(value.cast<double>()) : std::string(py::str(value)));
+  }
+  return args;
+}
+
+py::object read_json_file(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return py::module_::import("json").attr("loads")(text);
+}
+
+// A folder for a run the caller gave no `out` for; removed when done.
+struct ScratchFolder {
+  fs::path path;
+  explicit ScratchFolder(const std::string& what) {
+    char name[] = "/tmp/sfrida_py_XXXXXX";
+    if (::mkdtemp(name) == nullptr) throw RuntimeFailure("cannot make a temporary folder for " + what);
+    path = name;
+  }
+  ~ScratchFolder() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+
+// The twin as Python sees it: robot and brush chosen once, then plans executed.
+struct PyTwin {
+  std::string robot, brush;
+
+  // `sfrida execute --plan P --out OUT --no-video --quiet [options]`: the
+  // canvas (canvas.png) and report.json of the run.
+  // `plan`: a Plan (written to a temporary file, which report.json's
+  // inputs.plan then names) or the path of a plan file.
+  py::tuple execute(const py::object& plan, const std::string& out, const py::kwargs& kwargs) const {
+    std::optional<ScratchFolder> scratch;
+    if (out.empty()) scratch.emplace("Twin.execute");
+    const fs::path dir = out.empty() ? scratch->path / "run" : fs::path(out);
+    const bool given_file = !py::isinstance<planner::Plan>(plan);
+    const fs::path plan_file = given_file ? fs::path(std::string(py::str(plan)))
+                                          : (out.empty() ? scratch->path : fs::temp_directory_path()) /
+                                                ("sfrida_py_plan_" + std::to_string(::getpid()) + ".json");
+    if (!given_file) planner::write_plan(plan_file, plan.cast<const planner::Plan&>());
+    std::vector<std::string> args = {"execute", "--plan", plan_file.string(), "--out", dir.string(), "--robot", robot,
+                                     "--quiet"};
+    if (!brush.empty()) args.insert(args.end(), {"--brush", brush});
+    const bool video = kwargs.contains("video") && kwargs["video"].cast<bool>();
+    py::kwargs rest;
+    for (const auto& [key, value] : kwargs)
+      if (std::string(py::str(key)) != "video") rest[key] = value;
+    if (!video) args.push_back("--no-video");
+    for (auto& a : command_options("Twin.execute", rest)) args.push_back(std::move(a));
+    try {
+      run_command("Twin.execute", args);
+    } catch (...) {
+      if (!given_file) fs::remove(plan_file);
+      throw;
+    }
+    if (!given_file) fs::remove(plan_file);
+    return py::make_tuple(to_numpy(read_image(dir / "canvas.png")), read_json_file(dir / "report.json"));
+  }
+};
+
+// `sfrida calibrate --brush B --out OUT --quiet [options]`: report.json of the fit.
+py::object calibrate(const std::string& brush, const std::string& out, const py::kwargs& kwargs) {
+  if (brush.empty()) throw InputError("sfrida.calibrate", "brush", "is required (models/brushes/NAME.json)");
+  if (out.empty()) throw InputError("sfrida.calibrate", "out", "is required (the folder of brush_model.json)");
+  std::vector<std::string> args = {"calibrate", "--brush", brush, "--out", out, "--quiet"};
+  for (auto& a : command_options("sfrida.calibrate", kwargs)) args.push_back(std::move(a));
+  run_command("sfrida.calibrate", args);
+  return read_json_file(fs::path(out) / "report.json");
+}
+
 py::dict stroke_dict(const planner::Stroke& s) {
   py::dict d;
   d["x"] = s.x;
@@ -234,6 +354,8 @@ PYBIND11_MODULE(sfrida, m) {
       PyErr_SetString(input_error.ptr(), e.what());
     } catch (const RuntimeFailure& e) {
       PyErr_SetString(runtime_failure.ptr(), e.what());
+    } catch (const app::Interrupted& e) {
+      PyErr_SetString(PyExc_KeyboardInterrupt, e.what());
     }
   });
 #ifdef SFRIDA_HAS_TORCH
@@ -289,6 +411,21 @@ PYBIND11_MODULE(sfrida, m) {
       "Plans strokes: the options of `sfrida plan` as keywords (strokes=, iters=, seed=, width=, audio=, "
       "emotion=, text=, image_encoder=, ...). target: a path or an HxWx3 array. Returns a dict with plan, "
       "planned and initial (HxWx3 float32) and loss (the loss curve).");
+  py::class_<PyTwin>(m, "Twin", "The MuJoCo twin: an xArm with a compliant brush over the canvas (docs/twin.md)")
+      .def(py::init([](const std::string& robot, const std::string& brush) { return PyTwin{robot, brush}; }),
+           py::arg("robot") = "xarm7", py::arg("brush") = "",
+           "robot: xarm7 or xarm6; brush: a brush spec (models/brushes/NAME.json; default: the plan's brush). "
+           "The models folder is found as the program finds it (SFRIDA_MODELS_DIR, else the source tree's).")
+      .def("execute", &PyTwin::execute, py::arg("plan"), py::kw_only(), py::arg("out") = "",
+           "Executes the plan (a Plan or a plan file's path) on the twin, as `sfrida execute` (the same code): "
+           "returns (canvas, report), the "
+           "registered top photo as HxWx3 float32 and report.json as a dict. out: the run folder to keep "
+           "(default: a temporary one, removed); video=True writes video.mp4; other keywords are execute's "
+           "options (checkpoint_every=, video_fps=, ...).");
+  m.def("calibrate", &calibrate, py::kw_only(), py::arg("brush"), py::arg("out"),
+        "Calibrates the stroke model on the twin, as `sfrida calibrate` (the same code): paints the "
+        "calibration set, fits brush_model.json into out and returns report.json as a dict. Other keywords "
+        "are calibrate's options (grid_size=, iterations=, heldout=, seed=, painter=, ...).");
   m.def("render", &render_plan, py::arg("plan"), py::arg("width") = 256, py::arg("brush_model") = "",
         "The plan through the planner's stroke model over white: HxWx3 float32 in [0, 1].");
   m.def(

@@ -1,6 +1,9 @@
 # The simulated painter: motion planning for the robot, the MuJoCo twin, its
 # renderer, the camera's view of the canvas, and calibration. One folder (and
 # target) per stage; docs/architecture.md#targets gives the graph.
+if(SFRIDA_WITH_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # linked into the Python module (python/: Twin, calibrate)
+endif()
 add_subdirectory(otg)          # sfrida_otg: the jerk-limited online trajectory generator (a leaf)
 add_subdirectory(robot)        # sfrida_robot: URDF model, FK, Jacobian, IK, scene layout, reach (no MuJoCo)
 add_subdirectory(motion)       # sfrida_motion: brush paths, timing, the painting routine, trajectories (no MuJoCo)

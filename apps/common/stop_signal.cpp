@@ -14,6 +14,9 @@ extern "C" void record_stop_signal(int signal) { g_stop_signal = signal; }
 }  // namespace
 
 void install_stop_handlers() {
+  // A fresh start: a process that runs several commands (the Python module)
+  // does not see the stop of an earlier one.
+  g_stop_signal = 0;
   struct sigaction action {};
   action.sa_handler = record_stop_signal;
   sigemptyset(&action.sa_mask);

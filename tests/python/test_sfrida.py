@@ -172,3 +172,69 @@ def test_cli_embedding_of_the_wrong_size_exit_2(tmp_path):
             "--width", 64, "--out", tmp_path / "out", "--quiet")
     assert r.returncode == 2
     assert "text_embedding.json: vector: has 8 entries; the image encoder gives 7" in r.stderr
+
+
+BRUSH = str(SRC / "models" / "brushes" / "round_8mm.json")
+
+
+def two_stroke_plan(tmp_path):
+    r = cli("plan", "--target", TARGET, "--strokes", 2, "--iters", 2, "--width", 64, "--seed", 5,
+            "--out", tmp_path / "planned", "--quiet")
+    assert r.returncode == 0, r.stderr
+    return tmp_path / "planned" / "plan.json"
+
+
+def without_provenance(report):
+    report = dict(report)
+    report.pop("provenance", None)
+    return report
+
+
+def test_twin_execute_is_the_cli_execution_byte_for_byte(tmp_path):
+    plan_file = two_stroke_plan(tmp_path)
+    r = cli("execute", "--plan", plan_file, "--out", tmp_path / "cli", "--no-video", "--quiet")
+    assert r.returncode == 0, r.stderr
+    # The plan file's path: report.json names the same input as the CLI's.
+    canvas, report = sfrida.Twin(robot="xarm7").execute(str(plan_file), out=str(tmp_path / "py"))
+    for f in ("canvas.png", "painted.png", "joints.csv", "scene.xml"):
+        assert (tmp_path / "py" / f).read_bytes() == (tmp_path / "cli" / f).read_bytes(), f
+    import json
+    cli_report = json.loads((tmp_path / "cli" / "report.json").read_text())
+    assert without_provenance(report) == without_provenance(cli_report)
+    assert len(report["strokes"]) == 2
+    assert report["strokes"][0]["contact_steps"] > 0
+    # The canvas comes back as the run's canvas.png, as floats.
+    assert canvas.dtype == np.float32 and canvas.shape[2] == 3
+    assert np.array_equal(canvas, sfrida.read_image(str(tmp_path / "cli" / "canvas.png")))
+    assert canvas.min() < 0.8  # paint on the white canvas
+    # A Plan object and no out folder: the same canvas, the temporary run folder removed.
+    again, report2 = sfrida.Twin().execute(sfrida.Plan.load(str(plan_file)))
+    assert np.array_equal(again, canvas)
+    assert report2["strokes"] == report["strokes"]
+    assert not pathlib.Path(report2["inputs"]["plan"]).exists()
+
+
+def test_twin_and_calibrate_bad_input_raise_input_error(tmp_path):
+    plan = sfrida.Plan.load(str(two_stroke_plan(tmp_path)))
+    with pytest.raises(sfrida.InputError, match="xarm9"):
+        sfrida.Twin(robot="xarm9").execute(plan)
+    with pytest.raises(sfrida.InputError, match="missing_brush.json"):
+        sfrida.Twin(brush=str(tmp_path / "missing_brush.json")).execute(plan)
+    with pytest.raises(sfrida.InputError, match="--no-such-option"):
+        sfrida.Twin().execute(plan, no_such_option=3)
+    with pytest.raises(sfrida.InputError, match="missing_brush.json"):
+        sfrida.calibrate(brush=str(tmp_path / "missing_brush.json"), out=str(tmp_path / "cal"))
+    with pytest.raises(sfrida.InputError, match="--heldout"):
+        sfrida.calibrate(brush=BRUSH, out=str(tmp_path / "cal"), heldout=2.0)
+    assert not (tmp_path / "cal").exists()  # nothing written on bad input
+
+
+def test_calibrate_from_python_fits_the_stroke_model(tmp_path):
+    # A 2 x 2 x 2 grid (8 strokes, 2 held out): seconds, not the default's 48 strokes.
+    report = sfrida.calibrate(brush=BRUSH, out=str(tmp_path / "cal"), grid_size="2x2x2", seed=1)
+    assert (tmp_path / "cal" / "brush_model.json").exists()
+    assert report["strokes"] == 8
+    held = report["heldout"]
+    # The fit beats the default model on strokes it did not see (the CLI's own
+    # calibration test measures 0.57 -> 0.83 on the 48-stroke grid).
+    assert held["mean_soft_iou_after"] > held["mean_soft_iou_before"] + 0.05, held
