@@ -34,7 +34,7 @@ namespace fs = std::filesystem;
 using sim::CalibrationGrid;
 
 struct CalibrateCli {
-  std::string brush, out, robot{"xarm7"}, scene, models, set, grid_size{"4x3x4"}, initial_model, painter{"twin"},
+  std::string brush, out, robot{"xarm7"}, models, set, grid_size{"4x3x4"}, initial_model, painter{"twin"},
       truth_model, write_set, photos;
   long long batch{16}, width{512}, iterations{30}, photo_width{1000};
   double heldout{0.25};
@@ -57,6 +57,12 @@ CalibrationGrid grid_from_size(const std::string& text) {
         "must be LxBxZ with " + L::lengths.help() + " lengths, " + L::bends.help() + " bends, " + L::depths.help() +
             " depths (e.g. 4x3x4)");
   return sim::calibration_grid_of_size(lengths, bends, depths);
+}
+
+/// The calibration stroke set: --set's plan file, else the generated grid of --grid-size.
+planner::Plan calibration_set(const std::string& set, const std::string& grid_size) {
+  if (!set.empty()) return planner::read_plan(set);
+  return sim::make_calibration_plan(grid_from_size(grid_size));
 }
 
 // report.html of a calibration: the set through the fitted model against the
@@ -110,23 +116,19 @@ void run_calibrate(const CalibrateCli& c, const CLI::App& cmd) {
   const std::string who = "sfrida calibrate";
   require_integer_in_range(c.batch, L::batch_size, who, "--batch");
   require_integer_in_range(c.width, L::width_px, who, "--width");
-  require_integer_in_range(c.iterations, L::iterations, who, "--iterations");
+  require_integer_in_range(c.iterations, L::iterations, who, "--iters");
   require_in_range(c.heldout, L::heldout_fraction, who, "--heldout");
   require_integer_in_range(c.photo_width, L::photo_width_px, who, "--photo-width");
   const fs::path models = c.models.empty() ? find_models_dir() : fs::path(c.models);
 
-  planner::Plan plan;
-  if (!c.set.empty()) {
-    plan = planner::read_plan(c.set);
-  } else {
-    plan = make_calibration_plan(grid_from_size(c.grid_size));
-  }
-  if (!c.write_set.empty()) {
+  planner::Plan plan = calibration_set(c.set, c.grid_size);
+  if (!c.write_set.empty()) {  // the old spelling of `sfrida calibration-set`
     planner::write_plan(c.write_set, plan);
     return;
   }
-  if (c.brush.empty()) bad("--brush", "", "is required");
-  if (c.out.empty()) bad("--out", "", "is required");
+  // Empty values can still come from a config file (brush="").
+  if (c.brush.empty()) bad("--brush", "\"\"", "must name a brush spec file");
+  if (c.out.empty()) bad("--out", "\"\"", "must name an output folder");
   if (c.painter != "photos" && !c.photos.empty()) bad("--photos", c.photos, "goes with --painter photos only");
   const BrushSpec spec = read_brush_spec(c.brush);
   plan.brush = spec.name;
@@ -202,6 +204,41 @@ void run_calibrate(const CalibrateCli& c, const CLI::App& cmd) {
                 run.fit.fit.size(), run.fit.heldout.size(), c.out.c_str());
 }
 
+/// --set / --grid-size: the stroke set, shared by calibrate and calibration-set.
+void add_set_options(CLI::App* cmd, std::string& set, std::string& grid_size) {
+  using G = sim::CalibrationGridLimits;
+  cmd->add_option("--set", set, "calibration stroke set (a plan file, e.g. assets/calibration/grid48.json)");
+  cmd->add_option("--grid-size", grid_size,
+                  "generated set when no --set: lengths x bends x depths, " + G::lengths.help() + " x " +
+                      G::bends.help() + " x " + G::depths.help())
+      ->capture_default_str();
+}
+
+struct CalibrationSetCli {
+  std::string out, set, grid_size{"4x3x4"};
+  bool quiet{false};
+};
+
+void run_calibration_set(const CalibrationSetCli& c) {
+  const planner::Plan plan = calibration_set(c.set, c.grid_size);
+  planner::write_plan(c.out, plan);
+  if (!c.quiet)
+    std::printf("calibration set: %zu strokes; %s (its trajectory: sfrida trajectory --plan %s)\n", plan.strokes.size(),
+                c.out.c_str(), c.out.c_str());
+}
+
+void add_calibration_set_command(CLI::App& app) {
+  auto c = std::make_shared<CalibrationSetCli>();
+  auto* cmd = app.add_subcommand(
+      "calibration-set",
+      "Write the calibration stroke set (a plan file) that `sfrida calibrate` paints: what a real robot\n"
+      "paints for `calibrate --painter photos` (its joint trajectory: sfrida trajectory --plan SET).");
+  cmd->add_option("--out", c->out, "plan file to write (sfrida.plan v1)")->required();
+  add_set_options(cmd, c->set, c->grid_size);
+  add_quiet_flag(cmd, c->quiet);
+  cmd->callback([c] { run_calibration_set(*c); });
+}
+
 }  // namespace
 
 void add_calibrate_command(CLI::App& app) {
@@ -210,32 +247,41 @@ void add_calibrate_command(CLI::App& app) {
       "calibrate",
       "Real2Sim2Real: paint the calibration stroke set on the twin, photograph and register the canvas,\n"
       "cut the strokes out, fit the stroke model (brush_model.json) and score it on held-out strokes.\n"
-      "A real robot: paint the set of --write-set (its trajectory: sfrida trajectory --plan SET), photograph\n"
-      "the canvas with the printed markers (sfrida markers) and pass --painter photos --photos DIR.\n"
+      "A real robot: paint the set of `sfrida calibration-set` (its trajectory: sfrida trajectory --plan SET),\n"
+      "photograph the canvas with the printed markers (sfrida markers) and pass --painter photos --photos DIR.\n"
       "Writes DIR/brush_model.json, report.json, plan.json, photos/, width_vs_depth.png, heldout_error.png.");
-  cmd->add_option("--brush", cal->brush, "brush spec (models/brushes/NAME.json)");
-  cmd->add_option("--out", cal->out, "output folder");
-  cmd->add_option("--robot", cal->robot, "xarm7 or xarm6")->capture_default_str();
-  cmd->add_option("--models", cal->models, "models folder with scene.json (default: found from the program)");
-  cmd->add_option("--set", cal->set, "calibration stroke set (a plan file, e.g. assets/calibration/grid48.json)");
+  auto* brush = cmd->add_option("--brush", cal->brush, "brush spec file (sfrida.brush v1, e.g. models/brushes/NAME.json)")
+                    ->required();
+  auto* out = cmd->add_option("--out", cal->out, "output folder")->required();
+  // --write-set FILE: the old spelling of calibration-set, hidden, kept for
+  // scripts. Its callback runs before CLI11 checks the required options, so
+  // it alone may go without --brush and --out.
+  cmd->add_option("--write-set")
+      ->description("deprecated: use sfrida calibration-set --out FILE")
+      ->type_name("FILE")
+      ->group("")
+      ->each([cal, brush, out](const std::string& file) {
+        cal->write_set = file;
+        brush->required(false);
+        out->required(false);
+      });
+  add_robot_option(cmd, cal->robot);
+  add_models_option(cmd, cal->models);
+  add_set_options(cmd, cal->set, cal->grid_size);
   using L = sim::CalibrationLimits;
-  using G = sim::CalibrationGridLimits;
-  cmd->add_option("--grid-size", cal->grid_size,
-                  "generated set when no --set: lengths x bends x depths, " + G::lengths.help() + " x " +
-                      G::bends.help() + " x " + G::depths.help())
-      ->capture_default_str();
   cmd->add_option("--batch", cal->batch, "strokes painted between two photos, " + L::batch_size.help())
       ->capture_default_str();
   cmd->add_option("--width", cal->width, "raster width of registration and fit [px], " + L::width_px.help())
       ->capture_default_str();
   cmd->add_option("--photo-width", cal->photo_width, "top camera photo width [px], " + L::photo_width_px.help())
       ->capture_default_str();
-  cmd->add_option("--iterations", cal->iterations, "Levenberg-Marquardt iterations, " + L::iterations.help())
-      ->capture_default_str();
+  auto* iters = cmd->add_option("--iters", cal->iterations, "Levenberg-Marquardt iterations, " + L::iterations.help())
+                    ->capture_default_str();
+  add_deprecated_alias(cmd, "--iterations", iters, cal->iterations);
   cmd->add_option("--heldout", cal->heldout, "share of strokes held out of the fit, " + L::heldout_fraction.help())
       ->capture_default_str();
   cmd->add_option("--seed", cal->seed, "picks the held-out strokes")->capture_default_str();
-  cmd->add_option("--initial-model", cal->initial_model, "model before the fit (default: models/brush_model.json)");
+  cmd->add_option("--initial-model", cal->initial_model, "model before the fit (default: MODELS/brush_model.json)");
   cmd->add_option("--painter", cal->painter,
                   "twin (MuJoCo), model (renderer with --truth-model, a dry run) or photos (a real robot's "
                   "canvas: --photos)")
@@ -244,9 +290,9 @@ void add_calibrate_command(CLI::App& app) {
                   "with --painter photos: folder of photo_00.png (the blank canvas), photo_01.png, ... one after "
                   "every --batch strokes of the set (.jpg too)");
   cmd->add_option("--truth-model", cal->truth_model, "brush_model.json the model painter paints with");
-  cmd->add_option("--write-set", cal->write_set, "write the calibration stroke set to this plan file and exit");
-  cmd->add_flag("--quiet", cal->quiet, "no progress or summary");
+  add_quiet_flag(cmd, cal->quiet);
   cmd->callback([cal, cmd] { run_calibrate(*cal, *cmd); });
+  add_calibration_set_command(app);
 }
 
 }  // namespace sfrida::app

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/cli_common.hpp"
 #include "common/commands.hpp"
 #include "sfrida/calibration/stroke_probe.hpp"
 #include "sfrida/core/atomic_file.hpp"
@@ -25,7 +26,7 @@ namespace {
 struct ProbeCli {
   std::string brush{"round_8mm"};
   std::string out;
-  std::string brush_model;
+  std::string brush_model, robot{"xarm7"}, models;
   int repeats{5};
   bool quiet{false};
 };
@@ -47,11 +48,14 @@ void run_probe(const ProbeCli& c) {
   if (c.out.empty()) throw InputError("sfrida probe", "--out", "is required");
   if (c.repeats < 2 || c.repeats > 9) throw InputError("sfrida probe", "--repeats = " + std::to_string(c.repeats), "must be in [2, 9]");
   namespace fs = std::filesystem;
-  const fs::path brush = fs::exists(c.brush) ? fs::path(c.brush) : sim::find_models_dir() / "brushes" / (c.brush + ".json");
+  const fs::path models = c.models.empty() ? sim::find_models_dir() : fs::path(c.models);
+  const fs::path brush = fs::exists(c.brush) ? fs::path(c.brush) : models / "brushes" / (c.brush + ".json");
   const sim::BrushSpec spec = sim::read_brush_spec(brush);  // a bad file fails before any work
   sim::ProbeOptions options;
   options.brush_file = brush;
   options.repeats = c.repeats;
+  options.painter.robot = c.robot;
+  options.painter.models_dir = models;
   if (!c.brush_model.empty()) options.model = planner::read_brush_model(c.brush_model);
   if (!c.quiet) options.progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   const sim::ProbeReport report = sim::probe_brush(options);
@@ -112,10 +116,12 @@ void add_probe_command(CLI::App& app) {
       "Writes DIR/probe.json (per stroke: width, centre-line continuity, dots, offset; summary), grid.png, crossings.png.");
   cmd->add_option("--brush", cli->brush, "brush spec: a file or a name in models/brushes/")->capture_default_str();
   cmd->add_option("--out", cli->out, "output folder")->required();
+  add_robot_option(cmd, cli->robot);
+  add_models_option(cmd, cli->models);
   cmd->add_option("--brush-model", cli->brush_model,
                   "planner stroke model the crossing strokes are compared with (default: the built-in)");
   cmd->add_option("--repeats", cli->repeats, "paintings of the repeated stroke, 20 mm apart (2-9)")->capture_default_str();
-  cmd->add_flag("--quiet", cli->quiet, "no progress or summary");
+  add_quiet_flag(cmd, cli->quiet);
   cmd->callback([cli] { run_probe(*cli); });
 }
 

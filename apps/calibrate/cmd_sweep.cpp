@@ -30,7 +30,7 @@ struct SweepCli {
   std::string grid, out, backend{"local"}, collect, status, run_task, sbatch{"sbatch"};
   long long jobs{1}, per_task{1}, max_running{4}, task{-1};
   std::vector<std::string> sbatch_args;
-  bool wait{false}, quiet{false};
+  bool wait{false}, quiet{false}, json{false};
 };
 
 [[noreturn]] void bad(const std::string& option, const std::string& reason) {
@@ -180,10 +180,43 @@ void print_timing(const SlurmSubmission& s, const SlurmTiming& t) {
   std::printf("; submission -> last job end: %.1f s\n", t.submit_to_last_end);
 }
 
+// --status --json: what run_status prints, as one JSON object.
+nlohmann::json status_json(const SweepFolder& f, const std::vector<JobRecord>& records, const SweepTally& t) {
+  auto failed = nlohmann::json::array();
+  for (std::size_t k = 0; k < records.size(); ++k)
+    if (records[k].status == JobStatus::failed)
+      failed.push_back({{"job", f.jobs[k].name}, {"exit_code", records[k].exit_code},
+                        {"slurm_job", records[k].slurm_job}, {"error", records[k].error}});
+  nlohmann::json doc = {{"dir", f.dir.string()}, {"jobs", f.jobs.size()}, {"done", t.done},
+                        {"failed", t.failed},    {"pending", t.pending},  {"failed_jobs", failed},
+                        {"slurm", nullptr}};
+  const auto subs = read_submissions(f);
+  if (subs.empty()) return doc;
+  const SlurmSubmission& last = subs.back();
+  nlohmann::json slurm = {{"job_id", last.job_id}, {"source", nullptr}, {"tasks", nlohmann::json::array()}};
+  if (const auto q = query_slurm_job(last.job_id)) {
+    slurm["source"] = q->source;
+    for (const auto& task : q->tasks)
+      slurm["tasks"].push_back({{"task", task.task}, {"state", task.state}, {"exit_code", task.exit_code},
+                                {"signal", task.signal}});
+  }
+  auto timings = nlohmann::json::array();
+  for (const auto& s : subs) {
+    const SlurmTiming timing = slurm_timing(records, s);
+    if (timing.tasks == 0) continue;
+    timings.push_back({{"job_id", s.job_id}, {"tasks", timing.tasks}, {"submit_to_start_s", timing.submit_to_start},
+                       {"slot_to_start_s", timing.slot_to_start}, {"submit_to_last_end_s", timing.submit_to_last_end}});
+  }
+  slurm["timing"] = timings;
+  doc["slurm"] = slurm;
+  return doc;
+}
+
 void run_status(const SweepCli& c) {
   const SweepFolder f = open_sweep(c.status);
   const auto records = read_job_records(f);
   const SweepTally t = tally_sweep(records);
+  if (c.json) return print_json(status_json(f, records, t));
   std::printf("%s: %zu jobs: %zu done, %zu failed, %zu pending\n", f.dir.c_str(), f.jobs.size(), t.done, t.failed,
               t.pending);
   for (std::size_t k = 0; k < records.size(); ++k)
@@ -220,6 +253,7 @@ void run_sweep_command(const SweepCli& c, const CLI::App& cmd) {
   install_stop_handlers();  // the job loops stop cleanly (docs/reliability.md#signals)
   const int modes = !c.out.empty() + !c.collect.empty() + !c.status.empty() + !c.run_task.empty();
   if (modes != 1) bad("--out/--collect/--status/--run-task", "give exactly one of them");
+  if (c.json && c.status.empty()) bad("--json", "goes with --status only");
   if (!c.status.empty()) return run_status(c);
   if (!c.run_task.empty()) return run_task(c);
   // sweep.json records the command that collected it (docs/reliability.md#provenance).
@@ -264,7 +298,8 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("--status", sw->status, "what DIR's jobs and its last Slurm submission are doing");
   cmd->add_option("--run-task", sw->run_task, "run the jobs of one array task of DIR (what a Slurm task runs)");
   cmd->add_option("--task", sw->task, "with --run-task: the task id ($SLURM_ARRAY_TASK_ID)");
-  cmd->add_flag("--quiet", sw->quiet, "no progress or summary");
+  add_quiet_flag(cmd, sw->quiet);
+  add_json_flag(cmd, sw->json)->description("with --status: print it as one JSON document on stdout (nothing else on stdout)");
   cmd->callback([sw, cmd] { run_sweep_command(*sw, *cmd); });
 }
 

@@ -9,6 +9,7 @@
 #include <set>
 
 #include "common/build_info.hpp"
+#include "common/cli_common.hpp"
 #include "sfrida/core/atomic_file.hpp"
 #include "sfrida/core/error.hpp"
 
@@ -53,25 +54,37 @@ bool excluded_by_a_given_option(const CLI::Option& opt) {
 // Options whose values are outputs or folders written, never inputs to hash.
 bool names_an_output(const std::string& option) { return option == "out" || option == "write-set" || option == "junit"; }
 
+// The deprecated alias of `opt` (e.g. --iterations of --iters) when it was
+// given: its value is recorded under the current name.
+const CLI::Option* given_alias_of(const CLI::App& cmd, const CLI::Option& opt) {
+  std::string current;
+  for (const CLI::Option* other : cmd.get_options())
+    if (other->count() > 0 && is_deprecated_alias(*other, &current) && current == opt.get_name()) return other;
+  return nullptr;
+}
+
 }  // namespace
 
 std::vector<EffectiveOption> effective_options(const CLI::App& cmd) {
   std::vector<EffectiveOption> out;
-  for (const CLI::Option* opt : cmd.get_options()) {
-    if (!opt->get_configurable()) continue;  // --help (and --config, which main holds)
+  for (const CLI::Option* option : cmd.get_options()) {
+    if (!option->get_configurable()) continue;  // --help (and --config, which main holds)
+    if (is_deprecated_alias(*option)) continue;  // recorded under the name it stands for
+    const CLI::Option* alias = given_alias_of(cmd, *option);
+    const CLI::Option* source = alias != nullptr ? alias : option;
     EffectiveOption e;
-    e.name = opt->get_single_name();
-    e.flag = opt->get_expected_min() == 0;
-    e.given = opt->count() > 0;
+    e.name = option->get_single_name();
+    e.flag = source->get_expected_min() == 0;
+    e.given = source->count() > 0;
     if (e.given && e.flag) {
       // A flag's results are "true", "-1" (a config's false) etc.: one spelling, so a config
       // read back writes the same config.toml.
-      e.values = {opt->as<bool>() ? "true" : "false"};
+      e.values = {source->as<bool>() ? "true" : "false"};
     } else if (e.given) {
-      e.values = opt->reduced_results();
+      e.values = source->reduced_results();
     } else {
-      const std::string d = opt->get_default_str();
-      if (d.empty() || d == "[]" || excluded_by_a_given_option(*opt)) continue;
+      const std::string d = source->get_default_str();
+      if (d.empty() || d == "[]" || excluded_by_a_given_option(*option)) continue;
       e.values = {d};
     }
     out.push_back(std::move(e));

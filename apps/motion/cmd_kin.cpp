@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "common/cli_common.hpp"
 #include "common/commands.hpp"
 #include "sfrida/core/atomic_file.hpp"
 #include "sfrida/core/csv.hpp"
@@ -33,6 +34,7 @@ struct KinOptions {
   int restarts{20};
   bool allow_failures{false};  // ik: exit 0 even when some poses did not converge
   std::string plan, brush, scene;
+  bool quiet{false}, json{false};
 };
 
 std::filesystem::path models_dir(const KinOptions& o) {
@@ -163,17 +165,34 @@ void run_ik(const KinOptions& o) {
                            " poses did not converge (status not_converged in " + o.out + ")";
   // The table is written either way; without --allow-failures a miss is a failure of the run.
   if (!o.allow_failures) throw RuntimeFailure("kin ik: " + what);
-  std::cerr << "sfrida: kin ik: " << what << "\n";
+  if (!o.quiet) std::cerr << "sfrida: kin ik: " << what << "\n";
 }
 
 void run_reach(const KinOptions& o) {
   const planner::Plan plan = planner::read_plan(o.plan);
   sim::RobotModel robot = load_robot(o);
   const auto dir = models_dir(o);
-  const sim::BrushSpec brush = sim::load_brush(dir, o.brush.empty() ? plan.brush : o.brush);
+  // --brush is a spec file, as on every command; a bare name (the old
+  // spelling) is still read from MODELS/brushes/.
+  const bool name_only = !o.brush.empty() && !std::filesystem::exists(o.brush) && o.brush.find('/') == std::string::npos &&
+                         !o.brush.ends_with(".json");
+  const sim::BrushSpec brush = o.brush.empty() ? sim::load_brush(dir, plan.brush)
+                               : name_only    ? sim::load_brush(dir, o.brush)
+                                              : sim::read_brush_spec(o.brush);
   sim::attach_brush(robot, brush);
   const auto scene = sim::read_scene_layout(o.scene.empty() ? dir / "scene.json" : std::filesystem::path(o.scene));
   const auto rep = sim::require_plan_reachable(plan, o.plan, robot, brush, scene);
+  if (o.json) {
+    print_json({{"reachable", true},
+                {"strokes", rep.strokes_checked},
+                {"brush_points", rep.points_checked},
+                {"robot", robot.name},
+                {"brush", brush.name},
+                {"min_manipulability", rep.min_manipulability},
+                {"min_joint_limit_margin_rad", rep.min_limit_margin}});
+    return;
+  }
+  if (o.quiet) return;
   char buf[256];
   std::snprintf(buf, sizeof buf,
                 "reachable: %d strokes, %d brush points, robot %s, brush %s; min manipulability %.4g, min joint-limit "
@@ -184,9 +203,10 @@ void run_reach(const KinOptions& o) {
 }
 
 void add_common(CLI::App* c, KinOptions& o) {
-  c->add_option("--robot", o.robot, "xarm7 or xarm6")->capture_default_str();
+  add_robot_option(c, o.robot);
   c->add_option("--urdf", o.urdf, "URDF file (default: models/<robot>.urdf)");
-  c->add_option("--models", o.models, "models folder (default: found next to the program, or $SFRIDA_MODELS_DIR)");
+  add_models_option(c, o.models);
+  add_quiet_flag(c, o.quiet);
 }
 
 }  // namespace
@@ -211,7 +231,7 @@ void add_kin_command(CLI::App& app) {
                  "previous solution");
   ik->add_option("--restarts", o->restarts, "random restarts for a pose the seed misses")->capture_default_str()
       ->check(CLI::Range(0, 1000));
-  ik->add_option("--scene", o->scene, "scene layout for the home seed (default: models/scene.json)");
+  add_scene_option(ik, o->scene)->description("scene layout for the home seed (default: MODELS/scene.json)");
   ik->add_flag("--allow-failures", o->allow_failures,
                "exit 0 even when some poses did not converge (default: exit 1; the table is written either way)");
   ik->callback([o] { run_ik(*o); });
@@ -219,8 +239,9 @@ void add_kin_command(CLI::App& app) {
   auto* reach = cmd->add_subcommand("reach", "Check that every stroke of a plan is reachable with the brush normal to the canvas");
   add_common(reach, *o);
   reach->add_option("--plan", o->plan, "plan.json")->required();
-  reach->add_option("--brush", o->brush, "brush spec name (default: the plan's brush)");
-  reach->add_option("--scene", o->scene, "scene layout (default: models/scene.json)");
+  reach->add_option("--brush", o->brush, "brush spec file (sfrida.brush v1; default: MODELS/brushes/<plan brush>.json)");
+  add_scene_option(reach, o->scene);
+  add_json_flag(reach, o->json)->excludes("--quiet");
   reach->callback([o] { run_reach(*o); });
 }
 

@@ -3,7 +3,8 @@
 //      space-separated vector of `dofs` numbers).
 // OUT: id,duration,status (duration with 17 significant digits; "nan" when the
 //      status is not ok). The last stdout line is `mean_solve_us X`: the
-//      thread CPU time per solve [us] (the wall-clock mean is the line before).
+//      thread CPU time per solve [us] (the wall-clock mean is the line before);
+//      --json prints the same figures as one JSON object, --quiet nothing.
 #include <time.h>
 
 #include <chrono>
@@ -14,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "common/cli_common.hpp"
 #include "common/commands.hpp"
 #include "sfrida/core/atomic_file.hpp"
 #include "sfrida/core/csv.hpp"
@@ -60,7 +62,14 @@ double thread_cpu_us() {
   return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
 }
 
-void run(const std::string& cases_path, const std::string& out_path) {
+struct OtgCli {
+  std::string cases, out;
+  bool quiet{false}, json{false};
+};
+
+void run(const OtgCli& cli) {
+  const std::string& cases_path = cli.cases;
+  const std::string& out_path = cli.out;
   const std::vector<Case> cases = read_cases(cases_path);
   std::map<std::size_t, std::unique_ptr<sim::Otg>> generators;
   for (const Case& c : cases) {
@@ -95,21 +104,26 @@ void run(const std::string& cases_path, const std::string& out_path) {
   }
   write_file_atomic(out_path, out.text());
   const double n = cases.empty() ? 1.0 : static_cast<double>(cases.size());
-  std::printf("cases %zu ok %zu\n", cases.size(), ok);
-  std::printf("mean_solve_wall_us %.4f\n", wall_us / n);
-  std::printf("mean_solve_us %.4f\n", cpu_us / n);
+  if (cli.json) {
+    print_json({{"cases", cases.size()}, {"ok", ok}, {"mean_solve_wall_us", wall_us / n}, {"mean_solve_us", cpu_us / n}});
+  } else if (!cli.quiet) {
+    std::printf("cases %zu ok %zu\n", cases.size(), ok);
+    std::printf("mean_solve_wall_us %.4f\n", wall_us / n);
+    std::printf("mean_solve_us %.4f\n", cpu_us / n);
+  }
 }
 
 }  // namespace
 
 void add_otg_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("otg", "Batch-solve jerk-limited OTG cases from a CSV file (tests, benchmarks)");
-  auto cases = std::make_shared<std::string>();
-  auto out = std::make_shared<std::string>();
-  cmd->add_option("--cases", *cases, "input CSV: id,dofs,p0,v0,a0,pt,vt,vmax,amax,jmax (vectors space-separated)")
+  auto cli = std::make_shared<OtgCli>();
+  cmd->add_option("--cases", cli->cases, "input CSV: id,dofs,p0,v0,a0,pt,vt,vmax,amax,jmax (vectors space-separated)")
       ->required();
-  cmd->add_option("--out", *out, "output CSV: id,duration,status")->required();
-  cmd->callback([cases, out] { run(*cases, *out); });
+  cmd->add_option("--out", cli->out, "output CSV: id,duration,status")->required();
+  add_quiet_flag(cmd, cli->quiet);
+  add_json_flag(cmd, cli->json)->excludes("--quiet");
+  cmd->callback([cli] { run(*cli); });
 }
 
 }  // namespace sfrida::app

@@ -1,5 +1,6 @@
 // sfrida trajectory --plan plan.json --out traj.json [--csv joints.csv] [--robot xarm7|xarm6]
-//                   [--rate HZ] [--limits-urdf FILE] [--brush FILE] [--scene FILE]: the painting
+//                   [--rate HZ] [--limits-urdf FILE] [--brush FILE] [--models DIR] [--scene FILE]
+//                   [--quiet | --json]: the painting
 // routine of a plan as a sampled joint trajectory (`sfrida.trajectory` v1), checked
 // against a URDF's joint limits, and its joint positions as CSV for a real xArm
 // (docs/trajectory.md#export-for-a-real-xarm).
@@ -8,6 +9,7 @@
 #include <memory>
 #include <string>
 
+#include "common/cli_common.hpp"
 #include "common/commands.hpp"
 #include "sfrida/core/atomic_file.hpp"
 #include "sfrida/core/error.hpp"
@@ -23,7 +25,8 @@ namespace sfrida::app {
 namespace {
 
 struct TrajectoryArgs {
-  std::string plan, out, csv, robot{"xarm7"}, brush, scene, limits_urdf;
+  std::string plan, out, csv, robot{"xarm7"}, brush, models, scene, limits_urdf;
+  bool quiet{false}, json{false};
   double rate{sim::XarmServoLimits::max_rate_hz};
   sim::PaintingRoutineOptions options{};
 };
@@ -60,7 +63,7 @@ void check_servo_limits(const TrajectoryArgs& a, const sim::TrajectoryFile& file
 
 void run(const TrajectoryArgs& a) {
   const planner::Plan plan = planner::read_plan(a.plan);
-  const auto models = sim::find_models_dir();
+  const auto models = a.models.empty() ? sim::find_models_dir() : std::filesystem::path(a.models);
   sim::RobotModel robot = sim::load_robot_model(sim::robot_urdf_path(models, a.robot));
   const sim::RobotModel limits = a.limits_urdf.empty() ? robot : sim::load_robot_model(a.limits_urdf);
   const sim::BrushSpec brush = a.brush.empty() ? sim::load_brush(models, plan.brush) : sim::read_brush_spec(a.brush);
@@ -83,13 +86,26 @@ void run(const TrajectoryArgs& a) {
   if (!a.csv.empty()) check_servo_limits(a, file);
   sim::write_trajectory(a.out, file);
   if (!a.csv.empty()) write_file_atomic(a.csv, sim::joint_positions_csv(file));
+  const double peak_ratio = sim::peak_velocity_ratio(file, limits);
+  const double max_step_mm = sim::largest_tcp_step(file).distance * 1e3;
+  if (a.json) {
+    print_json({{"duration_s", routine.trajectory.duration()},
+                {"strokes", routine.strokes},
+                {"dips", routine.dips},
+                {"cleanings", routine.cleanings},
+                {"samples", file.samples.size()},
+                {"peak_velocity_ratio", peak_ratio},
+                {"max_tcp_step_mm", max_step_mm}});
+    return;
+  }
+  if (a.quiet) return;
   std::printf("duration_s %.3f\n", routine.trajectory.duration());
   std::printf("strokes %d\n", routine.strokes);
   std::printf("dips %d\n", routine.dips);
   std::printf("cleanings %d\n", routine.cleanings);
   std::printf("samples %zu\n", file.samples.size());
-  std::printf("peak_velocity_ratio %.4f\n", sim::peak_velocity_ratio(file, limits));
-  std::printf("max_tcp_step_mm %.3f\n", sim::largest_tcp_step(file).distance * 1e3);
+  std::printf("peak_velocity_ratio %.4f\n", peak_ratio);
+  std::printf("max_tcp_step_mm %.3f\n", max_step_mm);
 }
 
 }  // namespace
@@ -105,18 +121,21 @@ void add_trajectory_command(CLI::App& app) {
   cmd->add_option("--plan", a->plan, "plan.json (sfrida.plan)")->required();
   cmd->add_option("--out", a->out, "output trajectory file (sfrida.trajectory v1)")->required();
   cmd->add_option("--csv", a->csv, "also write the joint positions as CSV (t_s,joint1_rad,...; at most 250 Hz)");
-  cmd->add_option("--robot", a->robot, "robot model")->check(CLI::IsMember({"xarm7", "xarm6"}))->capture_default_str();
+  add_robot_option(cmd, a->robot);
   cmd->add_option("--rate", a->rate, "samples per second [Hz]")->check(CLI::Range(1.0, 10000.0))->capture_default_str();
   cmd->add_option("--limits-urdf", a->limits_urdf,
                   "URDF whose joint limits every sample must hold, e.g. the real arm's (default: the robot model's)");
   cmd->add_option("--brush", a->brush, "brush spec file (default models/brushes/<plan brush>.json)");
-  cmd->add_option("--scene", a->scene, "scene layout file (default models/scene.json)");
+  add_models_option(cmd, a->models);
+  add_scene_option(cmd, a->scene);
   cmd->add_option("--dip-every", a->options.dip_every, "reload paint every N strokes")
       ->check(CLI::Range(1, 1000000))->capture_default_str();
   cmd->add_option("--clean-every", a->options.clean_every, "water and rag every N strokes")
       ->check(CLI::Range(1, 1000000))->capture_default_str();
   cmd->add_option("--brush-speed", a->options.max_brush_speed, "largest TCP speed in contact [m/s]")
       ->check(CLI::Range(1e-4, 1.0))->capture_default_str();
+  add_quiet_flag(cmd, a->quiet);
+  add_json_flag(cmd, a->json)->excludes("--quiet");
   cmd->callback([a] { run(*a); });
 }
 

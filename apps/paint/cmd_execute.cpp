@@ -53,7 +53,7 @@ std::string describe_run(const planner::Plan& plan, const sim::TwinTrajectory& t
 
 // The model files the twin reads that no option names (docs/reliability.md#provenance).
 std::vector<fs::path> model_files_read(const ExecuteCli& cli, const std::string& plan_brush) {
-  const fs::path models = sim::find_models_dir();
+  const fs::path models = models_dir_of(cli);
   std::vector<fs::path> files = {sim::robot_urdf_path(models, cli.robot), models / "scene.json"};
   if (cli.brush.empty()) files.push_back(models / "brushes" / (plan_brush + ".json"));
   return files;
@@ -429,9 +429,12 @@ void add_execute_command(CLI::App& app) {
       "rendering). Writes DIR/painted.png (top-camera photo), canvas.png (the paint buffer),\n"
       "video.mp4, scene.xml, report.json, log.txt and checkpoint/.");
   cmd->add_option("--plan", *plan_file, "plan file (sfrida.plan v1)")->required();
-  cmd->add_option("--out", cli->out, "output folder (created)")->required();
+  cmd->add_option("--out", cli->out, "output folder (created; with --resume DIR and no --out: DIR)");
   add_execute_options(cmd, *cli);
-  cmd->callback([cli, plan_file, cmd] { run_execute(*cli, *plan_file, *cmd); });
+  cmd->callback([cli, plan_file, cmd] {
+    default_out_to_resume(*cli);
+    run_execute(*cli, *plan_file, *cmd);
+  });
 
   auto ecli = std::make_shared<ExecuteCli>();
   auto bcli = std::make_shared<BatchCli>();
@@ -445,7 +448,7 @@ void add_execute_command(CLI::App& app) {
       "each batch from DIR/batchK_trajectory.json and photographs the canvas (photo_00.png blank, then\n"
       "photo_KK.png after batch K, in DIR or --photos); each photo is registered and the rest re-planned on it.\n"
       "Example: sfrida paint --audio assets/sounds/thunder.wav --out runs/thunder --strokes 30 --iters 100");
-  paint->add_option("--out", ecli->out, "output folder (created)")->required();
+  paint->add_option("--out", ecli->out, "output folder (created; with --resume DIR and no --out: DIR)");
   auto pcli = add_plan_options(paint);
   add_execute_options(paint, *ecli);
   paint->add_option("--batches", bcli->batches,
@@ -456,7 +459,10 @@ void add_execute_command(CLI::App& app) {
       ->capture_default_str();
   auto mcli = std::make_shared<ManualCli>();
   add_manual_options(paint, *mcli);
-  paint->callback([pcli, ecli, bcli, mcli, paint] { run_paint(*pcli, *ecli, *bcli, *mcli, *paint); });
+  paint->callback([pcli, ecli, bcli, mcli, paint] {
+    default_out_to_resume(*ecli);
+    run_paint(*pcli, *ecli, *bcli, *mcli, *paint);
+  });
 }
 
 }  // namespace sfrida::app

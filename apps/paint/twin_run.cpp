@@ -55,32 +55,42 @@ nlohmann::json strokes_json(const sim::TwinStats& s) {
 }  // namespace
 
 void add_execute_options(CLI::App* cmd, ExecuteCli& cli) {
-  cmd->add_option("--robot", cli.robot, "xarm7 or xarm6")->capture_default_str();
-  cmd->add_option("--brush", cli.brush, "brush spec file (sfrida.brush v1); default models/brushes/<plan brush>.json");
+  add_robot_option(cmd, cli.robot);
+  add_models_option(cmd, cli.models);
+  cmd->add_option("--brush", cli.brush, "brush spec file (sfrida.brush v1); default MODELS/brushes/<plan brush>.json");
   cmd->add_option("--video-fps", cli.video_fps, "video frame rate, " + ExecuteLimits::video_fps.help())
       ->capture_default_str();
   cmd->add_option("--video-speed", cli.video_speed,
                   "time-lapse factor: sim seconds per video second, " + ExecuteLimits::video_speed.help())
       ->capture_default_str();
   cmd->add_flag("--no-video", cli.no_video, "do not write video.mp4");
-  cmd->add_option("--routine", cli.routine,
-                  "joint trajectory: trajectory (the painting routine of sfrida trajectory) or twin (the twin's own)")
-      ->capture_default_str();
-  cmd->add_option("--resume", cli.resume, "continue the interrupted run whose folder is DIR (its checkpoint/)");
+  cmd->add_option("--resume", cli.resume,
+                  "continue the interrupted run whose folder is DIR (its checkpoint/), into DIR unless --out is given");
   cmd->add_option("--checkpoint-every", cli.checkpoint_every,
                   "write checkpoint/ every N strokes (0: never), " + ExecuteLimits::checkpoint_every.help())
       ->capture_default_str();
-  cmd->add_option("--stop-after", cli.stop_after, "stop after N strokes, as if interrupted (for tests)");
-  cmd->add_flag("--quiet", cli.quiet, "no progress bar and no summary line");
+  add_quiet_flag(cmd, cli.quiet);
+  // For tests, hidden from --help (docs/cli.md#hidden-options): the twin's own
+  // Cartesian routine instead of the trajectory's, and a simulated interruption.
+  cmd->add_option("--routine", cli.routine,
+                  "joint trajectory: trajectory (the painting routine of sfrida trajectory) or twin (the twin's own)")
+      ->capture_default_str()->group("");
+  cmd->add_option("--stop-after", cli.stop_after, "stop after N strokes, as if interrupted (for tests)")->group("");
+}
+
+void default_out_to_resume(ExecuteCli& cli) {
+  if (cli.out.empty()) cli.out = cli.resume;
+}
+
+std::filesystem::path models_dir_of(const ExecuteCli& cli) {
+  return cli.models.empty() ? sim::find_models_dir() : fs::path(cli.models);
 }
 
 void check_execute_options(const ExecuteCli& cli, const std::string& command) {
   const std::string who = "sfrida " + command;
-  if (cli.out.empty()) throw InputError(who, "--out", "must name an output folder");
+  if (cli.out.empty()) throw InputError(who, "--out", "must name an output folder (or --resume DIR: the run continues into DIR)");
   if (cli.routine != "trajectory" && cli.routine != "twin")
     throw InputError(who, "--routine = " + cli.routine, "must be trajectory or twin");
-  if (cli.robot != "xarm7" && cli.robot != "xarm6")
-    throw InputError(who, "--robot = " + cli.robot, "must be xarm7 or xarm6");
   require_in_range(cli.video_fps, ExecuteLimits::video_fps, who, "--video-fps");
   require_in_range(cli.video_speed, ExecuteLimits::video_speed, who, "--video-speed");
   require_integer_in_range(cli.checkpoint_every, ExecuteLimits::checkpoint_every, who, "--checkpoint-every");
@@ -89,7 +99,7 @@ void check_execute_options(const ExecuteCli& cli, const std::string& command) {
 
 sim::TwinConfig twin_config_for(const ExecuteCli& cli, const planner::Plan& plan, const std::string& plan_file) {
   sim::TwinConfig config =
-      sim::make_twin_config(sim::find_models_dir(), cli.robot, cli.brush, plan.brush, sim::plan_well_colors(plan, kPaintWells));
+      sim::make_twin_config(models_dir_of(cli), cli.robot, cli.brush, plan.brush, sim::plan_well_colors(plan, kPaintWells));
   if (!(plan.canvas == config.layout.canvas.size))
     throw InputError(plan_file, "canvas", "the plan's canvas size differs from the scene's (" +
                                               format_number(config.layout.canvas.size.width) + " x " +

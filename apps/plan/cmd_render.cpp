@@ -22,11 +22,13 @@ namespace fs = std::filesystem;
 
 struct RenderCli {
   std::string plan, out, brush_model_file;
-  long long width{256};
+  long long width{256}, threads{0};
+  bool quiet{false};  // render prints nothing; taken so that every command takes --quiet
 };
 
 void run_render(const RenderCli& cli) {
   require_integer_in_range(cli.width, planner::PlanLimits::width_px, "sfrida render", "--width");
+  require_integer_in_range(cli.threads, planner::PlanLimits::threads, "sfrida render", "--threads");
   const fs::path out = cli.out;
   std::string ext = out.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
@@ -42,7 +44,7 @@ void run_render(const RenderCli& cli) {
     throw InputError(out.string(), "", "the output folder " + folder.string() + " does not exist");
   if (fs::is_directory(out, ec)) throw InputError(out.string(), "", "is a folder");
   const auto raster = CanvasRaster::with_width(plan.canvas, static_cast<int>(cli.width));
-  const planner::StrokeRenderer renderer(raster, model);
+  const planner::StrokeRenderer renderer(raster, model, planner::RenderOptions{static_cast<int>(cli.threads)});
   const Image background(raster.width_px, raster.height_px, Rgb{1.0, 1.0, 1.0});
   write_png(out, renderer.render(plan.strokes, background));
 }
@@ -60,6 +62,10 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--width", cli->width, "image width in pixels, " + planner::PlanLimits::width_px.help())->capture_default_str();
   cmd->add_option("--brush-model", cli->brush_model_file,
                   "stroke model (sfrida.brush_model v1); default: the built-in model = models/brush_model.json");
+  cmd->add_option("--threads", cli->threads,
+                  "renderer threads, 0 = all, " + planner::PlanLimits::threads.help() + " (the image does not depend on it)")
+      ->capture_default_str();
+  add_quiet_flag(cmd, cli->quiet);
   cmd->callback([cli] { run_render(*cli); });
 }
 
