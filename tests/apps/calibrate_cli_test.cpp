@@ -22,9 +22,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-TEST(CalibrateCli, WriteSetReproducesTheAsset) {
+TEST(CalibrateCli, CalibrationSetReproducesTheAsset) {
   const fs::path dir = fresh_dir("calib_set");
-  const CliResult r = run_sfrida({"calibrate", "--write-set", (dir / "grid48.json").string()});
+  const CliResult r = run_sfrida({"calibration-set", "--out", (dir / "grid48.json").string()});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(slurp(dir / "grid48.json"), slurp(source_path("assets/calibration/grid48.json")));
   const auto plan = parse_json_file(dir / "grid48.json");
@@ -143,7 +143,7 @@ TEST(CalibrateCli, BadInputsExitWithTwo) {
   CliResult r = run_sfrida({"calibrate", "--out", (dir / "o").string()});
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--brush"), std::string::npos) << r.err;
-  r = run_sfrida({"calibrate", "--grid-size", "4by3", "--write-set", (dir / "x.json").string()});
+  r = run_sfrida({"calibration-set", "--grid-size", "4by3", "--out", (dir / "x.json").string()});
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--grid-size"), std::string::npos) << r.err;
   // The ranges are the library's (CalibrationLimits): an open end is named as such.

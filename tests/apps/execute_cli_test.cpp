@@ -103,7 +103,9 @@ TEST_F(ExecuteRun, StopAfterLeavesALogAndAResumeIsByteIdentical) {
   const fs::path stale_cp = c / "checkpoint" / ("state.bin.tmp-" + std::to_string(dead_pid()));
   write_text(stale, "half");
   write_text(stale_cp, "half");
-  r = run_sfrida(with(args(c), {"--no-video", "--resume", c.string()}));
+  // --resume DIR without --out continues into DIR.
+  r = run_sfrida({"execute", "--plan", plan_->string(), "--quiet", "--video-fps", "10", "--video-speed", "8",
+                  "--no-video", "--resume", c.string()});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_FALSE(fs::exists(stale));
   EXPECT_FALSE(fs::exists(stale_cp));

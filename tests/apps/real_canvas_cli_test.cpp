@@ -74,7 +74,7 @@ std::string brush_spec() { return source_path("models/brushes/round_8mm.json").s
 // photos; against the model painter's calibration of the same set and truth.
 TEST(CalibratePhotos, FitsFromPhotosOfARealCanvasAsTheModelPainterDoes) {
   const fs::path dir = fresh_dir("cal_photos");
-  ASSERT_EQ(run_sfrida({"calibrate", "--write-set", (dir / "set.json").string(), "--grid-size", "3x2x3"}).status, 0);
+  ASSERT_EQ(run_sfrida({"calibration-set", "--out", (dir / "set.json").string(), "--grid-size", "3x2x3"}).status, 0);
   const planner::Plan set = planner::read_plan(dir / "set.json");
   const planner::BrushModel truth = truth_model();
   fs::create_directories(dir / "photos");
@@ -120,7 +120,7 @@ TEST(CalibratePhotos, FitsFromPhotosOfARealCanvasAsTheModelPainterDoes) {
 
 TEST(CalibratePhotos, MissingExtraOrUnregistrablePhotosExitTwoNamingTheFile) {
   const fs::path dir = fresh_dir("cal_photos_bad");
-  ASSERT_EQ(run_sfrida({"calibrate", "--write-set", (dir / "set.json").string(), "--grid-size", "2x1x2"}).status, 0);
+  ASSERT_EQ(run_sfrida({"calibration-set", "--out", (dir / "set.json").string(), "--grid-size", "2x1x2"}).status, 0);
   const planner::Plan set = planner::read_plan(dir / "set.json");
   fs::create_directories(dir / "photos");
   photograph(painted_canvas(set, planner::BrushModel{}, {}), dir / "photos" / "photo_00.png");

@@ -100,6 +100,20 @@ TEST(SweepCli, JobTableHoldsEveryPointAndTheBestIsNamed) {
   const CliResult st = run_sfrida({"sweep", "--status", out.string()});
   ASSERT_EQ(st.status, 0) << st.err;
   EXPECT_NE(st.out.find("4 jobs: 4 done, 0 failed, 0 pending"), std::string::npos) << st.out;
+  // --status --json: the same figures as one JSON document, nothing else on stdout.
+  const CliResult js = run_sfrida({"sweep", "--status", out.string(), "--json"});
+  ASSERT_EQ(js.status, 0) << js.err;
+  nlohmann::json status;
+  ASSERT_NO_THROW(status = nlohmann::json::parse(js.out)) << js.out;
+  EXPECT_EQ(status.at("jobs"), 4);
+  EXPECT_EQ(status.at("done"), 4);
+  EXPECT_EQ(status.at("failed"), 0);
+  EXPECT_EQ(status.at("pending"), 0);
+  EXPECT_TRUE(status.at("failed_jobs").empty());
+  EXPECT_TRUE(status.at("slurm").is_null());  // never submitted to Slurm
+  const CliResult bad = run_sfrida({"sweep", "--collect", out.string(), "--json"});
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--json"), std::string::npos) << bad.err;
 }
 
 TEST(SweepCli, KilledSweepRerunSkipsFinishedJobs) {
