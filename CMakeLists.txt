@@ -12,6 +12,10 @@ endif()
 include(cmake/SfridaOptions.cmake)
 include(cmake/SfridaDependencies.cmake)
 include(cmake/SfridaLibrary.cmake)
+# `cmake --install`: the program in bin/, models/ and assets/ in share/sfrida/
+# (docs/cli.md#install); the program finds its models there.
+include(GNUInstallDirs)
+set(SFRIDA_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/sfrida)
 
 add_subdirectory(planner)
 add_subdirectory(sim)
@@ -20,6 +24,10 @@ add_subdirectory(apps)
 if(SFRIDA_WITH_PYTHON)
   add_subdirectory(python)
 endif()
+
+install(TARGETS sfrida RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY models/ DESTINATION ${SFRIDA_INSTALL_DATADIR}/models)
+install(DIRECTORY assets/ DESTINATION ${SFRIDA_INSTALL_DATADIR}/assets)
 
 if(SFRIDA_BUILD_TESTS)
   enable_testing()

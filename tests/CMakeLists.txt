@@ -80,6 +80,9 @@ sfrida_add_test(plan_e2e_test SOURCES apps/plan_e2e_test.cpp apps/cli_test_util.
 sfrida_add_test(check_cli_test SOURCES apps/check_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::core RUNS_CLI)
 sfrida_add_test(config_cli_test SOURCES apps/config_cli_test.cpp apps/cli_test_util.cpp apps/run_folder_util.cpp LIBS sfrida::core RUNS_CLI)
 sfrida_add_test(options_cli_test SOURCES apps/options_cli_test.cpp apps/cli_test_util.cpp apps/run_folder_util.cpp LIBS sfrida::stroke RUNS_CLI)
+# `cmake --install` into a fresh prefix, then the installed program (docs/cli.md#install).
+sfrida_add_test(install_cli_test SOURCES apps/install_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::core RUNS_CLI)
+target_compile_definitions(install_cli_test PRIVATE SFRIDA_CMAKE="${CMAKE_COMMAND}" SFRIDA_BUILD_DIR="${PROJECT_BINARY_DIR}")
 # README.md's CI step, as examples/ci_check.sh runs it: a small paint on the twin, then sfrida check.
 add_test(NAME readme_ci_example_test COMMAND bash ${PROJECT_SOURCE_DIR}/examples/ci_check.sh
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

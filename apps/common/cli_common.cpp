@@ -33,8 +33,8 @@ CLI::Option* add_robot_option(CLI::App* cmd, std::string& robot) {
 
 CLI::Option* add_models_option(CLI::App* cmd, std::string& models) {
   return cmd->add_option("--models", models,
-                         "models folder: URDFs, scene.json, brushes/ (default: $SFRIDA_MODELS_DIR, else models/ "
-                         "found from the program)");
+                         "models folder: URDFs, scene.json, brushes/ (default: $SFRIDA_MODELS_DIR, else the installed "
+                         "share/sfrida/models, else models/ found from the program)");
 }
 
 CLI::Option* add_scene_option(CLI::App* cmd, std::string& scene) {

@@ -5,4 +5,9 @@ sfrida_add_library(robot
           src/scene_layout.cpp src/reachability.cpp
   PUBLIC sfrida::stroke
   PRIVATE sfrida_urdfdom)
-target_compile_definitions(sfrida_robot PRIVATE SFRIDA_SOURCE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+# The installed models, relative to the installed program's folder (bin/ ->
+# share/sfrida/models), so that an installed tree can be moved as a whole.
+file(RELATIVE_PATH sfrida_installed_models_from_bin "${CMAKE_INSTALL_FULL_BINDIR}"
+     "${CMAKE_INSTALL_PREFIX}/${SFRIDA_INSTALL_DATADIR}/models")
+target_compile_definitions(sfrida_robot PRIVATE SFRIDA_SOURCE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
+                           SFRIDA_INSTALLED_MODELS_FROM_BIN="${sfrida_installed_models_from_bin}")

@@ -153,6 +153,9 @@ std::filesystem::path find_models_dir() {
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
+    // An installed program: PREFIX/bin/sfrida and PREFIX/share/sfrida/models (docs/cli.md#install).
+    if (const fs::path installed = exe.parent_path() / SFRIDA_INSTALLED_MODELS_FROM_BIN; holds(installed))
+      return installed.lexically_normal();
     fs::path dir = exe.parent_path();
     for (int up = 0; up < 5 && !dir.empty(); ++up, dir = dir.parent_path()) {
       if (holds(dir / "models")) return dir / "models";

@@ -70,9 +70,11 @@ RobotModel load_robot_model(const std::filesystem::path& urdf_file, std::string_
 /// brush.tcp_offset() (ferrule + tuft length).
 void attach_brush(RobotModel& robot, const BrushSpec& brush);
 
-/// The models folder: $SFRIDA_MODELS_DIR when set, else `models/` next to the
-/// source tree found from the running executable (../models, ../../models),
-/// else ./models, else the models/ of the source tree it was built from.
+/// The models folder: $SFRIDA_MODELS_DIR when set, else the installed
+/// share/sfrida/models beside the running executable's bin/ (`cmake
+/// --install`), else `models/` next to the source tree found from the running
+/// executable (../models, ../../models), else ./models, else the models/ of
+/// the source tree it was built from.
 /// Throws InputError when none holds xarm7.urdf.
 std::filesystem::path find_models_dir();
 

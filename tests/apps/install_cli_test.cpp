@@ -1,0 +1,47 @@
+// `cmake --install` (docs/cli.md#install): the program, models/ and assets/
+// under a fresh prefix; the installed program plans, and finds its models
+// in PREFIX/share/sfrida/models (not in the source tree it was built from).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "apps/cli_test_util.hpp"
+
+namespace sfrida::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(InstallCli, TheInstalledProgramPlansAndReadsItsInstalledModels) {
+  const fs::path prefix = fresh_dir("install_prefix");
+  const CliResult install = run_program(SFRIDA_CMAKE, {"--install", SFRIDA_BUILD_DIR, "--prefix", prefix.string()});
+  ASSERT_EQ(install.status, 0) << install.out << install.err;
+  const fs::path exe = prefix / "bin" / "sfrida";
+  const fs::path share = prefix / "share" / "sfrida";
+  ASSERT_TRUE(fs::is_regular_file(exe));
+  ASSERT_TRUE(fs::is_regular_file(share / "models" / "xarm7.urdf"));
+  ASSERT_TRUE(fs::is_regular_file(share / "assets" / "targets" / "shapes.png"));
+
+  const fs::path run = fresh_dir("install_run") / "plan";
+  CliResult r = run_program(exe.string(), {"plan", "--target", (share / "assets" / "targets" / "shapes.png").string(),
+                                           "--strokes", "4", "--iters", "2", "--width", "64", "--quiet", "--out",
+                                           run.string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  ASSERT_TRUE(fs::is_regular_file(run / "plan.json"));
+  r = run_program(exe.string(), {"kin", "reach", "--plan", (run / "plan.json").string(), "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out).value("strokes", -1), 4) << r.out;
+
+  // Break the installed scene: the installed program must name it (it read
+  // PREFIX/share/sfrida/models, not the source tree's models/).
+  write_text(share / "models" / "scene.json", "{ not json");
+  r = run_program(exe.string(), {"kin", "reach", "--plan", (run / "plan.json").string()});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find((share / "models" / "scene.json").string()), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace sfrida::test
