@@ -93,7 +93,7 @@ TEST(Cli, BadInputsByKind) {
       {"option out of range",
        {"calibrate", "--heldout", "1", "--brush", source_path("models/brushes/round_8mm.json").string(), "--out", "@OUT"},
        "--heldout = 1"},
-      {"bad option value", {"execute", "--plan", "@DIR/plan.json", "--robot", "ur5", "--out", "@OUT"}, "--robot = ur5"},
+      {"bad option value", {"execute", "--plan", "@DIR/plan.json", "--robot", "ur5", "--out", "@OUT"}, "--robot: ur5 not in {xarm7,xarm6}"},
       {"bad option value", {"sweep", "--grid", "@DIR/grid.json", "--out", "@OUT"}, "brush"},
       {"malformed command line", {"paint-a-masterpiece"}, "subcommand"},
       {"malformed command line", {"plan", "--target", target, "--out", "@OUT", "--no-such-option"}, "no-such-option"},
