@@ -37,7 +37,7 @@ add_library(sfrida_app_commands OBJECT
   calibrate/cmd_calibrate.cpp calibrate/cmd_probe.cpp calibrate/cmd_sweep.cpp
   calibrate/sweep_grid.cpp calibrate/sweep_json.cpp calibrate/sweep_folder.cpp calibrate/sweep_process.cpp
   calibrate/sweep_local.cpp calibrate/sweep_slurm.cpp calibrate/sweep_collect.cpp calibrate/sweep_plot.cpp
-  capture/cmd_markers.cpp
+  capture/cmd_markers.cpp capture/image_pdf.cpp
 )
 target_include_directories(sfrida_app_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sfrida_app_commands PUBLIC sfrida_app_plan sfrida::sim sfrida::planner sfrida::report CLI11::CLI11

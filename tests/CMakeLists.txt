@@ -73,7 +73,7 @@ sfrida_add_test(calibrate_cli_test SOURCES apps/calibrate_cli_test.cpp apps/cli_
 sfrida_add_test(sweep_cli_test SOURCES apps/sweep_cli_test.cpp apps/cli_test_util.cpp apps/run_folder_util.cpp apps/sweep_test_util.cpp LIBS sfrida::stroke RUNS_CLI)
 sfrida_add_test(cli_bad_input_test SOURCES apps/bad_input_test.cpp apps/cli_test_util.cpp LIBS sfrida::core RUNS_CLI LABELS sanitized_ci)
 sfrida_add_test(plan_cli_test SOURCES apps/plan_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::core RUNS_CLI)
-sfrida_add_test(capture_cli_test SOURCES apps/capture_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::core RUNS_CLI)
+sfrida_add_test(capture_cli_test SOURCES apps/capture_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::core ZLIB::ZLIB RUNS_CLI)
 sfrida_add_test(real_canvas_cli_test SOURCES apps/real_canvas_cli_test.cpp apps/cli_test_util.cpp apps/sweep_test_util.cpp
   LIBS sfrida::capture sfrida::stroke RUNS_CLI)
 sfrida_add_test(plan_e2e_test SOURCES apps/plan_e2e_test.cpp apps/cli_test_util.cpp LIBS sfrida::core RUNS_CLI)

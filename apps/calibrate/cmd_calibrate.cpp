@@ -35,7 +35,7 @@ using sim::CalibrationGrid;
 
 struct CalibrateCli {
   std::string brush, out, robot{"xarm7"}, models, set, grid_size{"4x3x4"}, initial_model, painter{"twin"},
-      truth_model, write_set, photos;
+      truth_model, write_set, photos, scene;
   long long batch{16}, width{512}, iterations{30}, photo_width{1000};
   double heldout{0.25};
   std::uint64_t seed{1};
@@ -130,6 +130,7 @@ void run_calibrate(const CalibrateCli& c, const CLI::App& cmd) {
   if (c.brush.empty()) bad("--brush", "\"\"", "must name a brush spec file");
   if (c.out.empty()) bad("--out", "\"\"", "must name an output folder");
   if (c.painter != "photos" && !c.photos.empty()) bad("--photos", c.photos, "goes with --painter photos only");
+  if (c.painter != "twin" && !c.scene.empty()) bad("--scene", c.scene, "goes with --painter twin only");
   const BrushSpec spec = read_brush_spec(c.brush);
   plan.brush = spec.name;
   planner::BrushModel initial;
@@ -143,6 +144,7 @@ void run_calibrate(const CalibrateCli& c, const CLI::App& cmd) {
     TwinPainterOptions o;
     o.robot = c.robot;
     o.models_dir = models;
+    o.scene_file = c.scene;
     o.photo_width = static_cast<int>(c.photo_width);
     o.segment_done = [] { stop_if_asked("in a batch of strokes"); };
     painter = std::make_unique<TwinPainter>(c.brush, plan, o);
@@ -163,7 +165,8 @@ void run_calibrate(const CalibrateCli& c, const CLI::App& cmd) {
     bad("--painter", c.painter, "must be twin, model or photos");
   }
   std::vector<fs::path> read_files;
-  if (c.painter == "twin") read_files = {robot_urdf_path(models, c.robot), models / "scene.json"};
+  if (c.painter == "twin")
+    read_files = {robot_urdf_path(models, c.robot), c.scene.empty() ? models / "scene.json" : fs::path(c.scene)};
   if (c.initial_model.empty()) read_files.push_back(models / "brush_model.json");
   const nlohmann::json provenance = run_provenance(cmd, read_files);
   ensure_output_dir(c.out);
@@ -267,6 +270,7 @@ void add_calibrate_command(CLI::App& app) {
       });
   add_robot_option(cmd, cal->robot);
   add_models_option(cmd, cal->models);
+  add_scene_option(cmd, cal->scene);
   add_set_options(cmd, cal->set, cal->grid_size);
   using L = sim::CalibrationLimits;
   cmd->add_option("--batch", cal->batch, "strokes painted between two photos, " + L::batch_size.help())

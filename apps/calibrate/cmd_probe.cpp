@@ -26,7 +26,7 @@ namespace {
 struct ProbeCli {
   std::string brush{"round_8mm"};
   std::string out;
-  std::string brush_model, robot{"xarm7"}, models;
+  std::string brush_model, robot{"xarm7"}, models, scene;
   int repeats{5};
   bool quiet{false};
 };
@@ -56,6 +56,7 @@ void run_probe(const ProbeCli& c) {
   options.repeats = c.repeats;
   options.painter.robot = c.robot;
   options.painter.models_dir = models;
+  options.painter.scene_file = c.scene;
   if (!c.brush_model.empty()) options.model = planner::read_brush_model(c.brush_model);
   if (!c.quiet) options.progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   const sim::ProbeReport report = sim::probe_brush(options);
@@ -118,6 +119,7 @@ void add_probe_command(CLI::App& app) {
   cmd->add_option("--out", cli->out, "output folder")->required();
   add_robot_option(cmd, cli->robot);
   add_models_option(cmd, cli->models);
+  add_scene_option(cmd, cli->scene);
   cmd->add_option("--brush-model", cli->brush_model,
                   "planner stroke model the crossing strokes are compared with (default: the built-in)");
   cmd->add_option("--repeats", cli->repeats, "paintings of the repeated stroke, 20 mm apart (2-9)")->capture_default_str();

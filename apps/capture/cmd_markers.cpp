@@ -12,6 +12,7 @@
 
 #include <zlib.h>
 
+#include "capture/image_pdf.hpp"
 #include "common/cli_common.hpp"
 #include "common/commands.hpp"
 #include "sfrida/capture/markers.hpp"
@@ -61,7 +62,7 @@ std::vector<unsigned char> with_physical_size(std::vector<unsigned char> png, do
 }
 
 struct MarkersCli {
-  std::string out, models;
+  std::string out, pdf, models;
   double dpi{300.0};
   bool quiet{false};
 };
@@ -83,10 +84,12 @@ void run_markers(const MarkersCli& c) {
       for (int ch = 0; ch < 3; ++ch) sheet.at(u, v, ch) = 0.75;
   const auto png = with_physical_size(encode_png(sheet), raster.width_px / canvas.width);
   write_file_atomic(c.out, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+  constexpr double kPointsPerMetre = 72.0 / kMetresPerInch;
+  if (!c.pdf.empty()) write_file_atomic(c.pdf, image_pdf(sheet, canvas.width * kPointsPerMetre, canvas.height * kPointsPerMetre));
   if (!c.quiet)
     std::cout << "markers: " << raster.width_px << " x " << raster.height_px << " px at " << format_number(c.dpi)
               << " dpi = " << format_number(canvas.width * 1e3) << " x " << format_number(canvas.height * 1e3)
-              << " mm (print at 100%, no scaling); wrote " << c.out << "\n";
+              << " mm (print at 100%, no scaling); wrote " << c.out << (c.pdf.empty() ? "" : " and " + c.pdf) << "\n";
 }
 
 struct RegisterCli {
@@ -116,8 +119,9 @@ void add_capture_commands(CLI::App& app) {
       "markers",
       "The canvas's ArUco marker sheet at true size (a PNG carrying its resolution): print it at 100% and\n"
       "tape it onto a real canvas, so photos of that canvas register (sfrida register, --init).\n"
-      "Example: sfrida markers --out sheet.png --dpi 300");
+      "Example: sfrida markers --out sheet.png --dpi 300 --pdf sheet.pdf");
   mc->add_option("--out", m->out, "PNG file to write")->required();
+  mc->add_option("--pdf", m->pdf, "also write the sheet as a one-page PDF of the canvas's size (print at 100%)");
   mc->add_option("--dpi", m->dpi, "printer resolution, " + kDpi.help())->capture_default_str();
   mc->add_option("--models", m->models, "models folder with scene.json (the canvas size; default: found from the program)");
   mc->add_flag("--quiet", m->quiet, "no summary line");

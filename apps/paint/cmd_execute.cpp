@@ -54,7 +54,7 @@ std::string describe_run(const planner::Plan& plan, const sim::TwinTrajectory& t
 // The model files the twin reads that no option names (docs/reliability.md#provenance).
 std::vector<fs::path> model_files_read(const ExecuteCli& cli, const std::string& plan_brush) {
   const fs::path models = models_dir_of(cli);
-  std::vector<fs::path> files = {sim::robot_urdf_path(models, cli.robot), models / "scene.json"};
+  std::vector<fs::path> files = {sim::robot_urdf_path(models, cli.robot), scene_file_of(cli)};
   if (cli.brush.empty()) files.push_back(models / "brushes" / (plan_brush + ".json"));
   return files;
 }

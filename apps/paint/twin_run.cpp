@@ -57,6 +57,7 @@ nlohmann::json strokes_json(const sim::TwinStats& s) {
 void add_execute_options(CLI::App* cmd, ExecuteCli& cli) {
   add_robot_option(cmd, cli.robot);
   add_models_option(cmd, cli.models);
+  add_scene_option(cmd, cli.scene);
   cmd->add_option("--brush", cli.brush, "brush spec file (sfrida.brush v1); default MODELS/brushes/<plan brush>.json");
   cmd->add_option("--video-fps", cli.video_fps, "video frame rate, " + ExecuteLimits::video_fps.help())
       ->capture_default_str();
@@ -86,6 +87,10 @@ std::filesystem::path models_dir_of(const ExecuteCli& cli) {
   return cli.models.empty() ? sim::find_models_dir() : fs::path(cli.models);
 }
 
+std::filesystem::path scene_file_of(const ExecuteCli& cli) {
+  return cli.scene.empty() ? models_dir_of(cli) / "scene.json" : fs::path(cli.scene);
+}
+
 void check_execute_options(const ExecuteCli& cli, const std::string& command) {
   const std::string who = "sfrida " + command;
   if (cli.out.empty()) throw InputError(who, "--out", "must name an output folder (or --resume DIR: the run continues into DIR)");
@@ -99,7 +104,8 @@ void check_execute_options(const ExecuteCli& cli, const std::string& command) {
 
 sim::TwinConfig twin_config_for(const ExecuteCli& cli, const planner::Plan& plan, const std::string& plan_file) {
   sim::TwinConfig config =
-      sim::make_twin_config(models_dir_of(cli), cli.robot, cli.brush, plan.brush, sim::plan_well_colors(plan, kPaintWells));
+      sim::make_twin_config(models_dir_of(cli), cli.robot, cli.brush, plan.brush, sim::plan_well_colors(plan, kPaintWells),
+                            cli.scene);
   if (!(plan.canvas == config.layout.canvas.size))
     throw InputError(plan_file, "canvas", "the plan's canvas size differs from the scene's (" +
                                               format_number(config.layout.canvas.size.width) + " x " +

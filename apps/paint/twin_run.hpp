@@ -34,7 +34,7 @@ struct ExecuteLimits {
 
 /// Option values of the execution (shared by execute and paint).
 struct ExecuteCli {
-  std::string out, robot{"xarm7"}, models, brush, resume, routine{"trajectory"};
+  std::string out, robot{"xarm7"}, models, scene, brush, resume, routine{"trajectory"};
   double video_fps{30.0}, video_speed{4.0};
   bool no_video{false}, quiet{false};
   long long checkpoint_every{10}, stop_after{0};
@@ -48,6 +48,8 @@ void default_out_to_resume(ExecuteCli& cli);
 
 /// --models DIR, or the models folder found from the program.
 std::filesystem::path models_dir_of(const ExecuteCli& cli);
+/// --scene, or models/scene.json.
+std::filesystem::path scene_file_of(const ExecuteCli& cli);
 
 /// Checks the option values (InputError naming the option).
 void check_execute_options(const ExecuteCli& cli, const std::string& command);

@@ -11,6 +11,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <zlib.h>
 
 #include "apps/cli_test_util.hpp"
 #include "sfrida/core/image.hpp"
@@ -51,6 +52,46 @@ TEST(MarkersCli, SheetHasTheCanvasSizeAtTheGivenResolution) {
                                     (dir / "registered.png").string(), "--width", "200"});
   ASSERT_EQ(reg.status, 0) << reg.err;
   EXPECT_NE(reg.out.find("4 markers"), std::string::npos) << reg.out;
+}
+
+// --pdf: one page of the canvas's size in points holding the sheet's pixels.
+TEST(MarkersCli, PdfIsOnePageOfTheCanvasSizeHoldingTheSheet) {
+  const fs::path dir = fresh_dir("markers_pdf");
+  const CliResult r = run_sfrida({"markers", "--out", (dir / "sheet.png").string(), "--dpi", "50", "--pdf",
+                                  (dir / "sheet.pdf").string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string pdf = slurp(dir / "sheet.pdf");
+  ASSERT_EQ(pdf.rfind("%PDF-1.4\n", 0), 0u);
+  EXPECT_EQ(pdf.substr(pdf.size() - 6), "%%EOF\n");
+  // 254 x 203.2 mm = 10 x 8 in = 720 x 576 pt.
+  EXPECT_NE(pdf.find("/MediaBox [0 0 720 576]"), std::string::npos);
+  EXPECT_NE(pdf.find("/Count 1"), std::string::npos);
+  // Every xref entry points at its object, and startxref at the table.
+  const std::size_t start = std::stoul(pdf.substr(pdf.rfind("startxref\n") + 10));
+  ASSERT_EQ(pdf.compare(start, 5, "xref\n"), 0);
+  for (int k = 1; k <= 5; ++k) {
+    const std::size_t at = std::stoul(pdf.substr(start + 9 + 20 * static_cast<std::size_t>(k), 10));
+    EXPECT_EQ(pdf.compare(at, 8, std::to_string(k) + " 0 obj\n"), 0) << "object " << k;
+  }
+  // The image stream inflates to the PNG's pixels (500 x 400 at 50 dpi).
+  const std::size_t length_at = pdf.find("/FlateDecode /Length ") + 21;
+  const std::size_t length = std::stoul(pdf.substr(length_at));
+  const std::size_t data = pdf.find("stream\n", length_at) + 7;
+  const Image sheet = read_image(dir / "sheet.png");
+  ASSERT_EQ(sheet.width, 500);
+  std::vector<unsigned char> pixels(static_cast<std::size_t>(sheet.width) * sheet.height * 3);
+  uLongf size = static_cast<uLongf>(pixels.size());
+  ASSERT_EQ(uncompress(pixels.data(), &size, reinterpret_cast<const Bytef*>(pdf.data() + data), static_cast<uLong>(length)),
+            Z_OK);
+  ASSERT_EQ(size, pixels.size());
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < pixels.size(); ++i)
+    differ += pixels[i] != static_cast<unsigned char>(std::lround(sheet.rgb[i] * 255.0));
+  EXPECT_EQ(differ, 0u);
+  // Same command, same bytes.
+  ASSERT_EQ(run_sfrida({"markers", "--out", (dir / "again.png").string(), "--dpi", "50", "--pdf",
+                        (dir / "again.pdf").string()}).status, 0);
+  EXPECT_EQ(slurp(dir / "again.pdf"), pdf);
 }
 
 TEST(RegisterCli, AWarpedPhotoOfAPaintedCanvasComesBackSquareOn) {

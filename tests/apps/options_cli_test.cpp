@@ -157,6 +157,42 @@ TEST(OptionsCli, ModelsFolderIsReadOnEveryCommandThatLoadsTheRobot) {
   }
 }
 
+// --scene: every command that builds the scene reads the file it names, not
+// MODELS/scene.json. A broken one is named (exit 2, nothing written); one
+// whose canvas is 1 cm wider is read, and the plan then does not fit it.
+TEST(OptionsCli, SceneFileIsReadOnEveryCommandThatBuildsTheScene) {
+  const fs::path dir = fresh_dir("options_scene");
+  const std::string plan = small_plan(dir).string(), out = (dir / "out").string();
+  write_text(dir / "broken_scene.json", "broken");
+  std::string scene = slurp(source_path("models/scene.json"));
+  const std::size_t at = scene.find("0.254");
+  ASSERT_NE(at, std::string::npos) << "the scene's canvas width";
+  scene.replace(at, 5, "0.264");
+  write_text(dir / "wide_scene.json", scene);
+  const std::vector<std::vector<std::string>> commands = {
+      {"trajectory", "--plan", plan, "--out", out},
+      {"execute", "--plan", plan, "--out", out},
+      {"paint", "--target", source_path("assets/targets/shapes.png").string(), "--strokes", "2", "--iters", "1",
+       "--out", out},
+      {"probe", "--out", out},
+      {"calibrate", "--brush", source_path("models/brushes/round_8mm.json").string(), "--out", out}};
+  for (const auto& command : commands) {
+    const CliResult r = run_sfrida(with(command, {"--scene", (dir / "broken_scene.json").string()}));
+    EXPECT_EQ(r.status, 2) << command[0] << ": " << r.err;
+    EXPECT_NE(r.err.find("broken_scene.json"), std::string::npos) << command[0] << ": " << r.err;
+    EXPECT_FALSE(fs::exists(out)) << command[0];
+  }
+  const CliResult wide = run_sfrida({"execute", "--plan", plan, "--out", out, "--scene", (dir / "wide_scene.json").string()});
+  EXPECT_EQ(wide.status, 2) << wide.err;
+  EXPECT_NE(wide.err.find("canvas size differs"), std::string::npos) << wide.err;
+  const CliResult other = run_sfrida({"calibrate", "--painter", "model", "--truth-model",
+                                      source_path("models/brush_model.json").string(), "--brush",
+                                      source_path("models/brushes/round_8mm.json").string(), "--out", out, "--scene",
+                                      (dir / "wide_scene.json").string()});
+  EXPECT_EQ(other.status, 2) << other.err;
+  EXPECT_NE(other.err.find("--painter twin only"), std::string::npos) << other.err;
+}
+
 TEST(OptionsCli, OtgQuietPrintsNothingAndJsonPrintsTheFigures) {
   const fs::path dir = fresh_dir("options_otg");
   write_text(dir / "in.csv",

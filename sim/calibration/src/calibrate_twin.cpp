@@ -23,7 +23,8 @@ TwinPainter::TwinPainter(const std::filesystem::path& brush_file, const planner:
   require_integer_in_range(options.photo_width, CalibrationLimits::photo_width_px, "twin painter options", "photo_width",
                            " px");
   const auto models = options.models_dir.empty() ? find_models_dir() : options.models_dir;
-  TwinConfig cfg = make_twin_config(models, options.robot, brush_file, plan.brush, plan_well_colors(plan, 12));
+  TwinConfig cfg =
+      make_twin_config(models, options.robot, brush_file, plan.brush, plan_well_colors(plan, 12), options.scene_file);
   if (!(plan.canvas == cfg.layout.canvas.size))
     throw InputError("calibration plan", "canvas", "differs from the scene's canvas");
   cfg.photo_width = options.photo_width;

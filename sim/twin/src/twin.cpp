@@ -553,13 +553,13 @@ namespace sfrida::sim {
 
 TwinConfig make_twin_config(const std::filesystem::path& models_dir, const std::string& robot,
                             const std::filesystem::path& brush_file, const std::string& brush_name,
-                            const std::vector<Rgb>& well_colors) {
+                            const std::vector<Rgb>& well_colors, const std::filesystem::path& scene_file) {
   TwinConfig c;
   c.robot = load_robot_model(robot_urdf_path(models_dir, robot));
   c.brush = brush_file.empty() ? load_brush(models_dir, brush_name) : read_brush_spec(brush_file);
   attach_brush(c.robot, c.brush);
-  const std::filesystem::path scene = models_dir / "scene.json";
-  if (std::filesystem::exists(scene)) {
+  const std::filesystem::path scene = scene_file.empty() ? models_dir / "scene.json" : scene_file;
+  if (!scene_file.empty() || std::filesystem::exists(scene)) {
     c.layout = read_scene_layout(scene);
   } else {
     // No scene file: a row of 12 wells and the cleaning station beside the canvas.

@@ -24,6 +24,7 @@ Image to_image(const RgbFrame& frame);
 struct TwinPainterOptions {
   std::string robot{"xarm7"};           ///< "xarm7" or "xarm6"
   std::filesystem::path models_dir{};   ///< empty: find_models_dir()
+  std::filesystem::path scene_file{};   ///< empty: models_dir/scene.json
   PaintingRoutineOptions routine{.motion = Motion::cartesian_min_jerk};
   MarkerLayout markers{};
   int photo_width{1000};                ///< top camera photo width [px]

@@ -253,10 +253,11 @@ namespace sfrida::sim {
 
 /// The standard twin set-up from the models folder: models/<robot>.urdf with
 /// the brush attached, the brush spec (`brush_file` or models/brushes/<plan
-/// brush>.json), models/scene.json (the built-in SceneLayout defaults when
-/// absent), and the plan's palette in the wells.
+/// brush>.json), the scene (`scene_file`, or models/scene.json and the
+/// built-in SceneLayout defaults when that is absent), and the plan's
+/// palette in the wells.
 TwinConfig make_twin_config(const std::filesystem::path& models_dir, const std::string& robot,
                             const std::filesystem::path& brush_file, const std::string& brush_name,
-                            const std::vector<Rgb>& well_colors);
+                            const std::vector<Rgb>& well_colors, const std::filesystem::path& scene_file = {});
 
 }  // namespace sfrida::sim
