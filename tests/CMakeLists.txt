@@ -79,7 +79,7 @@ sfrida_add_test(real_canvas_cli_test SOURCES apps/real_canvas_cli_test.cpp apps/
 sfrida_add_test(plan_e2e_test SOURCES apps/plan_e2e_test.cpp apps/cli_test_util.cpp LIBS sfrida::core RUNS_CLI)
 sfrida_add_test(check_cli_test SOURCES apps/check_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::core RUNS_CLI)
 sfrida_add_test(config_cli_test SOURCES apps/config_cli_test.cpp apps/cli_test_util.cpp apps/run_folder_util.cpp LIBS sfrida::core RUNS_CLI)
-sfrida_add_test(options_cli_test SOURCES apps/options_cli_test.cpp apps/cli_test_util.cpp apps/run_folder_util.cpp LIBS sfrida::stroke RUNS_CLI)
+sfrida_add_test(options_cli_test SOURCES apps/options_cli_test.cpp apps/cli_test_util.cpp apps/run_folder_util.cpp apps/plan_fixture.cpp LIBS sfrida::stroke RUNS_CLI)
 # `cmake --install` into a fresh prefix, then the installed program (docs/cli.md#install).
 sfrida_add_test(install_cli_test SOURCES apps/install_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::core RUNS_CLI)
 target_compile_definitions(install_cli_test PRIVATE SFRIDA_CMAKE="${CMAKE_COMMAND}" SFRIDA_BUILD_DIR="${PROJECT_BINARY_DIR}")
@@ -88,7 +88,7 @@ add_test(NAME readme_ci_example_test COMMAND bash ${PROJECT_SOURCE_DIR}/examples
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(readme_ci_example_test PROPERTIES TIMEOUT 600 LABELS twin
   ENVIRONMENT "SFRIDA=$<TARGET_FILE:sfrida>;OUT=${CMAKE_CURRENT_BINARY_DIR}/readme_ci_example")
-sfrida_add_test(trajectory_cli_test SOURCES apps/trajectory_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::motion
+sfrida_add_test(trajectory_cli_test SOURCES apps/trajectory_cli_test.cpp apps/cli_test_util.cpp apps/plan_fixture.cpp LIBS sfrida::motion
   LABELS trajectory RUNS_CLI)
 # report: the pictures and the page (tests/report/), and the page in a real browser
 sfrida_add_test(report_test SOURCES report/report_test.cpp LIBS sfrida::report)

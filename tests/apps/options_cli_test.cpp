@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/cli_test_util.hpp"
+#include "apps/plan_fixture.hpp"
 #include "apps/run_folder_util.hpp"
 #include "sfrida/stroke/plan.hpp"
 
@@ -36,20 +37,7 @@ std::string help_of(const std::vector<std::string>& command) {
 
 // A reachable three-stroke plan on the default canvas.
 fs::path small_plan(const fs::path& dir) {
-  planner::Plan plan;
-  plan.palette = {{0.9, 0.1, 0.1}, {0.1, 0.1, 0.9}};
-  for (int k = 0; k < 3; ++k) {
-    planner::Stroke s;
-    s.x = 0.06 + 0.05 * k;
-    s.y = 0.08 + 0.02 * k;
-    s.length = 0.03;
-    s.angle = 0.5 * k;
-    s.palette_index = k < 2 ? 0 : 1;
-    s.color = plan.palette[*s.palette_index];
-    plan.strokes.push_back(s);
-  }
-  planner::write_plan(dir / "plan.json", plan);
-  return dir / "plan.json";
+  return write_three_stroke_plan(dir / "plan.json");
 }
 
 // brush_model.json but the run folder it names.

@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/cli_test_util.hpp"
+#include "apps/plan_fixture.hpp"
 #include "sfrida/motion/trajectory_file.hpp"
 #include "sfrida/robot/robot_model.hpp"
 #include "sfrida/stroke/plan.hpp"
@@ -57,19 +58,7 @@ class TrajectoryExport : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new fs::path(fresh_dir("trajectory_export"));
-    planner::Plan plan;
-    plan.palette = {{0.9, 0.1, 0.1}, {0.1, 0.1, 0.9}};
-    for (int k = 0; k < 3; ++k) {
-      planner::Stroke s;
-      s.x = 0.06 + 0.05 * k;
-      s.y = 0.08 + 0.02 * k;
-      s.length = 0.03;
-      s.angle = 0.5 * k;
-      s.palette_index = k < 2 ? 0 : 1;
-      s.color = plan.palette[*s.palette_index];
-      plan.strokes.push_back(s);
-    }
-    planner::write_plan(*dir_ / "plan.json", plan);
+    write_three_stroke_plan(*dir_ / "plan.json");
     const auto r = run_sfrida({"trajectory", "--plan", plan_file(), "--out", (*dir_ / "traj.json").string(), "--csv",
                                (*dir_ / "joints.csv").string()});
     ASSERT_EQ(r.status, 0) << r.err;
