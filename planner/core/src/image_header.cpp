@@ -25,7 +25,7 @@ std::optional<ImageHeaderSize> from(std::optional<std::uint32_t> w, std::optiona
 
 // PNG: the IHDR chunk comes first (PNG spec, 5.2 and 11.2.2).
 std::optional<ImageHeaderSize> png_size(std::string_view b) {
-  if (b.substr(12, 4) != "IHDR") return std::nullopt;
+  if (b.size() < 16 || b.substr(12, 4) != "IHDR") return std::nullopt;  // a file cut inside the signature or chunk header
   return from(uint_at(b, 16, 4, true), uint_at(b, 20, 4, true));
 }
 

@@ -82,6 +82,11 @@ TEST(Image, RefusesAnAbsurdSizeFromTheHeaderBeforeDecoding) {
   const auto zero = temp_file("zero.ppm");
   write_bytes(zero, "P6 0 4 255\n");
   EXPECT_NE(input_error_of(zero).find("image of 0 x 4 px"), std::string::npos) << input_error_of(zero);
+  // Cut inside the first chunk's header (fuzz_image found this one: the
+  // header parser read past the end and threw std::out_of_range).
+  const auto cut = temp_file("cut.png");
+  write_bytes(cut, std::string("\x89PNG\r\n\x1a\n\0\0;", 11));
+  EXPECT_NE(input_error_of(cut).find("cut.png"), std::string::npos) << input_error_of(cut);
   const auto other = temp_file("other.gif");
   write_bytes(other, "GIF89a");
   EXPECT_NE(input_error_of(other).find("not a readable image"), std::string::npos) << input_error_of(other);
