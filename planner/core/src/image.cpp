@@ -56,6 +56,10 @@ void check_header_size(const std::filesystem::path& path, std::string_view bytes
     throw InputError(path.string(), "", "image of " + std::to_string(size->width) + " x " + std::to_string(size->height) +
                                             " px: must be at least 1 x 1, at most " + std::to_string(kMaxImageSide) +
                                             " px a side and " + std::to_string(kMaxImagePixels) + " px in all");
+  if (size->decode_buffer_px > kMaxImagePixels)
+    throw InputError(path.string(), "", "TIFF strips or tiles of " + std::to_string(size->decode_buffer_px) +
+                                            " px (RowsPerStrip or the tile size): at most " +
+                                            std::to_string(kMaxImagePixels) + " px each");
 }
 
 }  // namespace

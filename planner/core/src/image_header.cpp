@@ -93,25 +93,38 @@ std::optional<ImageHeaderSize> pnm_size(std::string_view b) {
 }
 
 // TIFF: tags 256 (ImageWidth) and 257 (ImageLength), SHORT or LONG, in the
-// first IFD (TIFF 6.0, section 2), which is the page OpenCV decodes.
+// first IFD (TIFF 6.0, section 2), which is the page OpenCV decodes; and the
+// strip (278 RowsPerStrip) or tile (322 TileWidth, 323 TileLength) the
+// decoder buffers, which a header may make far larger than the image.
 std::optional<ImageHeaderSize> tiff_size(std::string_view b) {
   const bool big = b[0] == 'M';
   const auto ifd = uint_at(b, 4, 4, big);
   if (!ifd) return std::nullopt;
   const auto count = uint_at(b, *ifd, 2, big);
   if (!count) return std::nullopt;
-  std::optional<std::uint32_t> w, h;
+  std::optional<std::uint32_t> w, h, rows_per_strip, tile_w, tile_h;
   for (std::uint32_t i = 0; i < *count; ++i) {
     const std::size_t entry = *ifd + 2 + 12 * static_cast<std::size_t>(i);
     const auto tag = uint_at(b, entry, 2, big), type = uint_at(b, entry + 2, 2, big);
     if (!tag || !type) return std::nullopt;
-    if (*tag != 256 && *tag != 257) continue;
-    std::optional<std::uint32_t> value;
-    if (*type == 3) value = uint_at(b, entry + 8, 2, big);
-    if (*type == 4) value = uint_at(b, entry + 8, 4, big);
-    (*tag == 256 ? w : h) = value;
+    std::optional<std::uint32_t>* field = *tag == 256   ? &w
+                                          : *tag == 257 ? &h
+                                          : *tag == 278 ? &rows_per_strip
+                                          : *tag == 322 ? &tile_w
+                                          : *tag == 323 ? &tile_h
+                                                        : nullptr;
+    if (field == nullptr) continue;
+    if (*type == 3) *field = uint_at(b, entry + 8, 2, big);
+    if (*type == 4) *field = uint_at(b, entry + 8, 4, big);
   }
-  return from(w, h);
+  auto size = from(w, h);
+  if (!size) return std::nullopt;
+  constexpr std::uint32_t kOneStrip = 0xFFFFFFFF;  // RowsPerStrip's default: the whole image
+  std::int64_t buffer = 0;
+  if (tile_w && tile_h) buffer = std::int64_t{*tile_w} * *tile_h;
+  else if (rows_per_strip && *rows_per_strip != kOneStrip) buffer = size->width * std::int64_t{*rows_per_strip};
+  if (buffer > size->width * size->height) size->decode_buffer_px = buffer;
+  return size;
 }
 
 }  // namespace

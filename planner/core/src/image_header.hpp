@@ -17,6 +17,10 @@ inline constexpr std::int64_t kMaxImagePixels = std::int64_t{1} << 25;
 
 struct ImageHeaderSize {
   std::int64_t width{}, height{};
+  /// Pixels of the buffer the decoder allocates per strip or tile, where the
+  /// header makes it larger than the image (a TIFF whose RowsPerStrip or tile
+  /// exceeds it: OpenCV 4.6 allocates RowsPerStrip x width); 0 otherwise.
+  std::int64_t decode_buffer_px{0};
 };
 
 /// Width and height from the header of a PNG, JPEG, BMP, PNM (P1-P6) or TIFF

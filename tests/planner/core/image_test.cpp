@@ -87,6 +87,16 @@ TEST(Image, RefusesAnAbsurdSizeFromTheHeaderBeforeDecoding) {
   const auto cut = temp_file("cut.png");
   write_bytes(cut, std::string("\x89PNG\r\n\x1a\n\0\0;", 11));
   EXPECT_NE(input_error_of(cut).find("cut.png"), std::string::npos) << input_error_of(cut);
+  // A 189 x 4 TIFF whose RowsPerStrip (1507759) makes OpenCV 4.6 allocate a
+  // 1.1 GB strip buffer (fuzz_image found it).
+  const auto le16 = [](std::uint32_t v) { return std::string{static_cast<char>(v), static_cast<char>(v >> 8)}; };
+  const auto le32 = [&](std::uint32_t v) { return le16(v & 0xFFFF) + le16(v >> 16); };
+  const auto entry = [&](std::uint32_t tag, std::uint32_t value) { return le16(tag) + le16(4) + le32(1) + le32(value); };
+  const auto strips = temp_file("strips.tiff");
+  write_bytes(strips, std::string("II*\0", 4) + le32(8) + le16(3) + entry(256, 189) + entry(257, 4) +
+                          entry(278, 1507759) + le32(0));
+  EXPECT_NE(input_error_of(strips).find("TIFF strips or tiles of 284966451 px"), std::string::npos)
+      << input_error_of(strips);
   const auto other = temp_file("other.gif");
   write_bytes(other, "GIF89a");
   EXPECT_NE(input_error_of(other).find("not a readable image"), std::string::npos) << input_error_of(other);
