@@ -75,20 +75,24 @@ Image from_numpy(const py::array& array, const char* what) {
   return image;
 }
 
-// kwargs -> the command line of `sfrida plan` (without --out), so Python and
-// the CLI read their options through the same code.
-std::vector<std::string> plan_arguments(const py::kwargs& kwargs) {
+// Keywords -> the command's long options, so Python and the CLI read them
+// through the same code: "--name value", underscores become dashes, True is
+// a flag where the command has flags (`takes_flags`; sfrida plan's options
+// all take values), and `iterations` is `--iters` (calibrate's old spelling).
+std::vector<std::string> command_options(const std::string& who, const py::kwargs& kwargs, bool takes_flags = true) {
   std::vector<std::string> args;
   for (const auto& [key, value] : kwargs) {
     std::string name = py::str(key);
-    for (char& c : name)
-      if (c == '_') c = '-';
+    std::replace(name.begin(), name.end(), '_', '-');
     if (name == "iterations") name = "iters";
+    if (py::isinstance<py::bool_>(value)) {
+      if (!takes_flags) throw InputError(who, std::string(py::str(key)), "takes a value, not a boolean");
+      if (!value.cast<bool>()) throw InputError(who, std::string(py::str(key)), "is a flag: pass True or leave it out");
+      args.push_back("--" + name);
+      continue;
+    }
     args.push_back("--" + name);
-    if (py::isinstance<py::bool_>(value))
-      throw InputError("sfrida.plan", std::string(py::str(key)), "takes a value, not a boolean");
-    args.push_back(py::isinstance<py::float_>(value) ? format_number(value.cast<double>())
-                                                     : std::string(py::str(value)));
+    args.push_back(py::isinstance<py::float_>(value) ? format_number(value.cast<double>()) : std::string(py::str(value)));
   }
   return args;
 }
@@ -100,7 +104,7 @@ struct PlanOutput {
 };
 
 PlanOutput run_plan(py::object target, const py::kwargs& kwargs, const py::object& progress) {
-  std::vector<std::string> args = plan_arguments(kwargs);
+  std::vector<std::string> args = command_options("sfrida.plan", kwargs, false);
   fs::path scratch;
   if (!target.is_none()) {
     args.push_back("--target");
@@ -238,23 +242,6 @@ void run_command(const std::string& who, std::vector<std::string> args) {
     throw;
   }
   restore();
-}
-
-// Keywords -> "--name value" (underscores become dashes; True -> a flag).
-std::vector<std::string> command_options(const std::string& who, const py::kwargs& kwargs) {
-  std::vector<std::string> args;
-  for (const auto& [key, value] : kwargs) {
-    std::string name = py::str(key);
-    std::replace(name.begin(), name.end(), '_', '-');
-    if (py::isinstance<py::bool_>(value)) {
-      if (!value.cast<bool>()) throw InputError(who, std::string(py::str(key)), "is a flag: pass True or leave it out");
-      args.push_back("--" + name);
-      continue;
-    }
-    args.push_back("--" + name);
-    args.push_back(py::isinstance<py::float_>(value) ? format_number(value.cast<double>()) : std::string(py::str(value)));
-  }
-  return args;
 }
 
 py::object read_json_file(const fs::path& file) {

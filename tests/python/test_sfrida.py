@@ -235,6 +235,7 @@ def test_calibrate_from_python_fits_the_stroke_model(tmp_path):
     assert (tmp_path / "cal" / "brush_model.json").exists()
     assert report["strokes"] == 8
     held = report["heldout"]
-    # The fit beats the default model on strokes it did not see (the CLI's own
-    # calibration test measures 0.57 -> 0.83 on the 48-stroke grid).
-    assert held["mean_soft_iou_after"] > held["mean_soft_iou_before"] + 0.05, held
+    # The fit beats the default model on strokes it did not see: measured
+    # 0.552 -> 0.769 with seed 1 (0.773, 0.797 with seeds 2, 3); bounded with margin.
+    assert held["mean_soft_iou_after"] > held["mean_soft_iou_before"] + 0.1, held
+    assert held["mean_soft_iou_after"] > 0.70, held
