@@ -24,7 +24,7 @@ namespace sfrida::app {
 struct GuidanceCli {
   std::string audio, speech, emotion, emotion_weights, text, sketch, style, init, transcriber;
   std::string asr{"grammar"};
-  PluginPaths plugins;
+  PluginOptions plugins;
   double w_audio{1.0}, w_speech{1.0}, w_emotion{1.0}, w_text{1.0}, w_sketch{20.0}, w_style{1.0};
 };
 
@@ -70,8 +70,8 @@ bool has_guidance(const GuidanceCli& cli) {
 }
 
 
-GuidanceRecord add_guidance_terms(const GuidanceCli& cli, const CanvasRaster& raster, planner::Objective& objective,
-                                  const std::string& who) {
+GuidanceRecord add_guidance_terms(const GuidanceCli& cli, const CanvasRaster& raster, std::uint64_t seed,
+                                  planner::Objective& objective, const std::string& who) {
   // Check every option before reading any file.
   const std::pair<double, const char*> weights[] = {{cli.w_audio, "--w-audio"}, {cli.w_speech, "--w-speech"},
                                                     {cli.w_emotion, "--w-emotion"}, {cli.w_text, "--w-text"},
@@ -92,7 +92,8 @@ GuidanceRecord add_guidance_terms(const GuidanceCli& cli, const CanvasRaster& ra
   count(cli.emotion + cli.emotion_weights, cli.w_emotion);
   count(cli.text + cli.plugins.text_embedding, cli.w_text);
   count(cli.sketch, cli.w_sketch);
-  count(cli.style, cli.w_style);
+  const bool style_embedding = !cli.style.empty() && !cli.plugins.image_encoder.empty() && cli.plugins.w_style_embedding > 0.0;
+  count(cli.style, cli.w_style + (style_embedding ? cli.plugins.w_style_embedding : 0.0));
   if (any && given <= 0.0) throw InputError("--w-*", "", "the weights of the guidance inputs given are all zero");
   planner::EmotionVector emotion{};
   if (!cli.emotion.empty()) emotion = planner::parse_emotion_name(cli.emotion);
@@ -104,8 +105,8 @@ GuidanceRecord add_guidance_terms(const GuidanceCli& cli, const CanvasRaster& ra
   record.sketch = cli.sketch;
   record.style = cli.style;
   record.init = cli.init;
-  check_plugin_combination(cli.plugins, !cli.audio.empty());
-  const PluginModels models = load_plugin_models(cli.plugins);
+  check_plugin_combination(cli.plugins, !cli.audio.empty(), who);
+  const PluginModels models = load_plugin_models(cli.plugins, seed);
   const auto emotion_model = models.emotion ? models.emotion : std::make_shared<planner::ColorEmotionModel>();
   const auto image_encoder =
       models.image_encoder ? models.image_encoder : std::make_shared<planner::CrossModalImageEncoder>();
@@ -159,9 +160,16 @@ GuidanceRecord add_guidance_terms(const GuidanceCli& cli, const CanvasRaster& ra
   if (!cli.sketch.empty())
     objective.add(std::make_shared<planner::SketchTerm>(read_image(cli.sketch, raster.width_px, raster.height_px)),
                   cli.w_sketch, cli.sketch);
-  if (!cli.style.empty())
-    objective.add(std::make_shared<planner::StyleTerm>(read_image(cli.style, raster.width_px, raster.height_px)), cli.w_style,
-                  cli.style);
+  if (!cli.style.empty()) {
+    const Image style = read_image(cli.style, raster.width_px, raster.height_px);
+    // The filter-bank term, unless a plug-in encoder's term replaces it
+    // (--w-style 0); docs/plugins.md#style-through-the-image-encoder.
+    if (!style_embedding || cli.w_style > 0.0)
+      objective.add(std::make_shared<planner::StyleTerm>(style), cli.w_style, cli.style);
+    if (style_embedding)
+      objective.add(std::make_shared<planner::EmbeddingTerm>("style_embedding", image_encoder->encode(style), image_encoder),
+                    cli.plugins.w_style_embedding, cli.style);
+  }
   return record;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 /// The guidance options shared by `sfrida plan` and `sfrida paint`
 /// (--audio, --speech, --emotion, --text, --sketch, --style, --init and weights).
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -34,8 +35,8 @@ struct GuidanceRecord {
 /// Adds a weighted term for every guidance input given (reads and checks the
 /// files; throws InputError naming a bad one, or the option, with `who` = the
 /// command, e.g. "sfrida plan"); returns what was read.
-GuidanceRecord add_guidance_terms(const GuidanceCli& cli, const CanvasRaster& raster, planner::Objective& objective,
-                                  const std::string& who);
+GuidanceRecord add_guidance_terms(const GuidanceCli& cli, const CanvasRaster& raster, std::uint64_t seed,
+                                  planner::Objective& objective, const std::string& who);
 
 /// The --init image at the raster size, or a white canvas when not given.
 /// A photo that shows the canvas markers is registered (and white-balanced)

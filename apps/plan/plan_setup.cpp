@@ -112,7 +112,7 @@ PlanSetup prepare_plan(const PlanCli& cli, const std::string& command) {
     if (cli.w_structure > 0.0)
       s.objective.add(std::make_shared<planner::TargetStructureTerm>(*s.target), cli.w_structure, cli.target);
   }
-  s.guidance = add_guidance_terms(*cli.guidance, s.raster, s.objective, who);
+  s.guidance = add_guidance_terms(*cli.guidance, s.raster, s.options.seed, s.objective, who);
   if (s.objective.empty())
     throw InputError(who, "--w-target = 0", "every objective weight is 0: nothing to optimize");
   s.background = initial_canvas(*cli.guidance, s.raster, s.guidance);

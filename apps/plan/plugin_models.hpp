@@ -1,8 +1,9 @@
 #pragma once
 /// The TorchScript plug-in options of `sfrida plan` and `sfrida paint`
 /// (--image-encoder, --audio-encoder, --emotion-model, --audio-embedding,
-/// --text-embedding; docs/plugins.md). In a build without libtorch the
+/// --text-embedding, --augs, --w-style-embedding; docs/plugins.md). In a build without libtorch the
 /// options exist and say so (exit 2) when given.
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -13,8 +14,10 @@
 
 namespace sfrida::app {
 
-struct PluginPaths {
+struct PluginOptions {
   std::string image_encoder, audio_encoder, emotion_model, audio_embedding, text_embedding;
+  long long augs{0};               ///< --augs: augmented views of the image encoder's input (0: none)
+  double w_style_embedding{1.0};   ///< --w-style-embedding: weight of --style through the image encoder
 };
 
 /// The loaded models; a null pointer where none was given.
@@ -24,13 +27,15 @@ struct PluginModels {
   std::shared_ptr<const planner::ImageEmotionModel> emotion;
 };
 
-void add_plugin_options(CLI::App* cmd, PluginPaths& paths);
+void add_plugin_options(CLI::App* cmd, PluginOptions& options);
 
-/// Checks the options go together (before any file is read); throws InputError.
-void check_plugin_combination(const PluginPaths& paths, bool has_audio);
+/// Checks the values and that the options go together (before any file is
+/// read); throws InputError. `who` names the command in range messages.
+void check_plugin_combination(const PluginOptions& options, bool has_audio, const std::string& who);
 
 /// Loads and checks every model given; throws InputError naming a bad one.
-PluginModels load_plugin_models(const PluginPaths& paths);
+/// `seed` (the run's) draws the image encoder's --augs views.
+PluginModels load_plugin_models(const PluginOptions& options, std::uint64_t seed);
 
 /// An embedding read from `source` must have the image encoder's size.
 void check_embedding_size(const std::string& source, const std::string& field, std::size_t size,

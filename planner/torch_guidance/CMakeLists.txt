@@ -2,6 +2,6 @@
 # encoders behind the guidance interfaces. Only built with libtorch
 # (-DSFRIDA_WITH_TORCH); src/torch_models.cpp is the one source that includes it.
 sfrida_add_library(torch
-  SOURCES src/model_sidecar.cpp src/log_mel.cpp src/torch_models.cpp
+  SOURCES src/model_sidecar.cpp src/log_mel.cpp src/image_augmentation.cpp src/torch_models.cpp
   PUBLIC sfrida::guidance
   PRIVATE sfrida_libtorch PkgConfig::FFTW3)

@@ -6,6 +6,7 @@ program), SFRIDA_SOURCE_DIR, SFRIDA_TORCH_MODELS (the tiny TorchScript models
 tests/planner/torch_guidance/make_models.py scripted at build time; empty
 when built without libtorch).
 """
+import json
 import os
 import pathlib
 import subprocess
@@ -172,6 +173,85 @@ def test_cli_embedding_of_the_wrong_size_exit_2(tmp_path):
             "--width", 64, "--out", tmp_path / "out", "--quiet")
     assert r.returncode == 2
     assert "text_embedding.json: vector: has 8 entries; the image encoder gives 7" in r.stderr
+
+
+def plugin_plan(tmp_path, name, *extra):
+    r = cli("plan", "--image-encoder", f"{MODELS}/image_encoder.pt", *extra,
+            "--strokes", 24, "--iters", 6, "--width", 64, "--quiet", "--out", tmp_path / name)
+    assert r.returncode == 0, r.stderr
+    return tmp_path / name
+
+
+@needs_torch
+def test_cli_augs_byte_identical_run_to_run_and_drawn_from_the_seed(tmp_path):
+    text = ["--text-embedding", f"{MODELS}/text_embedding.json"]
+    a = plugin_plan(tmp_path, "run", *text, "--augs", 3)
+    a = a.rename(tmp_path / "a")
+    b = plugin_plan(tmp_path, "run", *text, "--augs", 3)
+    for f in ("plan.json", "planned.png", "report.json", "config.toml"):
+        assert (a / f).read_bytes() == (b / f).read_bytes(), f
+    # The views change the plan, and another seed draws other views.
+    plain = plugin_plan(tmp_path, "plain", *text)
+    assert (plain / "plan.json").read_bytes() != (a / "plan.json").read_bytes()
+    assert "\naugs=3\n" in (a / "config.toml").read_text()
+    # From Python the same plan, byte for byte.
+    out = sfrida.plan(image_encoder=f"{MODELS}/image_encoder.pt", text_embedding=f"{MODELS}/text_embedding.json",
+                      augs=3, strokes=24, iters=6, width=64)
+    out["plan"].save(str(tmp_path / "py.json"))
+    assert (tmp_path / "py.json").read_bytes() == (a / "plan.json").read_bytes()
+    # Another --seed: other initial strokes and other views (torch_plugins_test varies the views' seed alone).
+    other = plugin_plan(tmp_path, "seed1", *text, "--augs", 3, "--seed", 1)
+    assert (other / "plan.json").read_bytes() != (a / "plan.json").read_bytes()
+
+
+@needs_torch
+@pytest.mark.parametrize("value,with_encoder,message", [
+    ("-1", True, "--augs = -1: must be in [0, 64]"),
+    ("65", True, "--augs = 65: must be in [0, 64]"),
+    ("abc", True, "--augs"),
+    ("2.5", True, "--augs"),
+    ("3", False, "--augs: augments the input of the plug-in image encoder: needs --image-encoder"),
+])
+def test_cli_bad_augs_exit_2(tmp_path, value, with_encoder, message):
+    encoder = ["--image-encoder", f"{MODELS}/image_encoder.pt", "--text-embedding", f"{MODELS}/text_embedding.json"]
+    r = cli("plan", *(encoder if with_encoder else ["--emotion", "awe"]), "--augs", value,
+            "--strokes", 8, "--iters", 2, "--width", 64, "--out", tmp_path / "out", "--quiet")
+    assert r.returncode == 2, r.stderr
+    assert message in r.stderr
+    assert not (tmp_path / "out").exists()
+
+
+@needs_torch
+def test_cli_bad_model_for_augs_exit_2(tmp_path):
+    r = cli("plan", "--image-encoder", f"{MODELS}/batch_of_one.pt", "--text-embedding", f"{MODELS}/text_embedding.json",
+            "--augs", 4, "--strokes", 8, "--iters", 2, "--width", 64, "--out", tmp_path / "out", "--quiet")
+    assert r.returncode == 2, r.stderr
+    assert "batch_of_one.pt: output: shape [1, 8] for a batch of 4 --augs views" in r.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def objective_terms(run):
+    report = json.loads((run / "report.json").read_text())
+    return [o["term"] for o in report["objective"]], report["loss"]
+
+
+@needs_torch
+def test_cli_style_through_the_image_encoder(tmp_path):
+    style = SRC / "assets" / "targets" / "landscape.png"
+    both, loss = objective_terms(plugin_plan(tmp_path, "both", "--style", style))
+    assert both == ["style", "style_embedding"]
+    assert loss["final"]["terms"]["style_embedding"] < loss["initial"]["terms"]["style_embedding"]
+    only, _ = objective_terms(plugin_plan(tmp_path, "only", "--style", style, "--w-style", 0))
+    assert only == ["style_embedding"]
+    analytic, _ = objective_terms(plugin_plan(tmp_path, "analytic", "--style", style, "--w-style-embedding", 0,
+                                              "--text-embedding", f"{MODELS}/text_embedding.json"))
+    assert analytic == ["text_embedding", "style"]
+    r = cli("plan", "--image-encoder", f"{MODELS}/image_encoder.pt", "--style", style, "--w-style", 0,
+            "--w-style-embedding", 0, "--out", tmp_path / "zero", "--quiet")
+    assert r.returncode == 2 and "weights of the guidance inputs given are all zero" in r.stderr
+    r = cli("plan", "--image-encoder", f"{MODELS}/image_encoder.pt", "--style", style, "--w-style-embedding", -1,
+            "--out", tmp_path / "neg", "--quiet")
+    assert r.returncode == 2 and "--w-style-embedding = -1: must be in" in r.stderr
 
 
 BRUSH = str(SRC / "models" / "brushes" / "round_8mm.json")

@@ -39,7 +39,7 @@ double SoundTerm::image_loss(const Image& painting, double scale, std::span<doub
   double loss = 0.0;
   encoder_->encode_backward(painting, cosine_loss_grad(target_, loss), scale, grad_image,
                             workspace_as<GuidanceWorkspace>(workspace, "audio"));
-  return loss;
+  return loss / encoder_->loss_views();  // the mean over the encoder's views (1 without augmentations)
 }
 
 EmbeddingTerm::EmbeddingTerm(std::string name, std::vector<double> target, std::shared_ptr<const ImageEncoder> encoder)
@@ -52,7 +52,7 @@ double EmbeddingTerm::image_loss(const Image& painting, double scale, std::span<
   double loss = 0.0;
   encoder_->encode_backward(painting, cosine_loss_grad(target_, loss), scale, grad_image,
                             workspace_as<GuidanceWorkspace>(workspace, name_));
-  return loss;
+  return loss / encoder_->loss_views();
 }
 
 EmotionTerm::EmotionTerm(const EmotionVector& target, std::shared_ptr<const ImageEmotionModel> model)

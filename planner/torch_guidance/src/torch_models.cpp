@@ -2,8 +2,10 @@
 // checking and running TorchScript plug-ins, forward and through autograd.
 #include "sfrida/torch_guidance/torch_models.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <mutex>
+#include <optional>
 #include <sstream>
 
 #include <torch/script.h>
@@ -70,8 +72,9 @@ std::shared_ptr<TorchModel> load_model(const std::filesystem::path& file, ModelK
   return m;
 }
 
-// Runs the module on `input`; checks that it returns a finite 1 x output_dim tensor.
-torch::Tensor run(TorchModel& m, const torch::Tensor& input, const char* input_meaning) {
+// Runs the module on `input` (a batch of n); checks that it returns a finite
+// n x output_dim tensor.
+torch::Tensor run(TorchModel& m, const torch::Tensor& input, const std::string& input_meaning) {
   torch::IValue out;
   try {
     out = m.module.forward({input});
@@ -83,9 +86,13 @@ torch::Tensor run(TorchModel& m, const torch::Tensor& input, const char* input_m
   if (!out.isTensor()) throw InputError(m.file.string(), "output", "the model must return one tensor");
   torch::Tensor y = out.toTensor();
   const int dim = m.sidecar.output_dim;
-  if (y.dim() != 2 || y.size(0) != 1 || y.size(1) != dim)
+  const std::int64_t n = input.size(0);
+  if (y.dim() != 2 || y.size(0) != n || y.size(1) != dim)
     throw InputError(m.file.string(), "output",
-                     "shape " + shape_text(y) + ", the sidecar's output_dim says [1, " + std::to_string(dim) + "]");
+                     n == 1 ? "shape " + shape_text(y) + ", the sidecar's output_dim says [1, " + std::to_string(dim) + "]"
+                            : "shape " + shape_text(y) + " for a batch of " + std::to_string(n) +
+                                  " --augs views, not [" + std::to_string(n) + ", " + std::to_string(dim) +
+                                  "] (export the model with a free batch dimension)");
   if (!torch::isfinite(y).all().item<bool>())
     throw InputError(m.file.string(), "output", "not finite (NaN or infinity) for this input");
   return y;
@@ -96,10 +103,10 @@ std::vector<double> to_vector(const torch::Tensor& t) {
   return {d.data_ptr<double>(), d.data_ptr<double>() + d.numel()};
 }
 
-// Painting (H x W x 3 doubles) -> the model's input 1 x 3 x h x w: bilinear
-// resize with antialiasing (a box-like low-pass when shrinking), then
-// (x - mean) / std. `leaf` receives the tensor the gradient lands on.
-torch::Tensor image_input(const TorchModel& m, const Image& image, bool grad, torch::Tensor* leaf) {
+// Painting (H x W x 3 doubles) -> 1 x 3 x h x w in [0, 1] at the model's
+// input size: bilinear resize with antialiasing (a box-like low-pass when
+// shrinking). `leaf` receives the tensor the gradient lands on.
+torch::Tensor model_pixels(const TorchModel& m, const Image& image, bool grad, torch::Tensor* leaf) {
   if (image.width < 1 || image.height < 1 || image.size() != 3u * image.width * image.height)
     throw std::invalid_argument("torch plug-in: image of inconsistent size");
   torch::Tensor pixels = torch::from_blob(const_cast<double*>(image.rgb.data()), {image.height, image.width, 3},
@@ -115,6 +122,30 @@ torch::Tensor image_input(const TorchModel& m, const Image& image, bool grad, to
                                                   .mode(torch::kBilinear)
                                                   .align_corners(false)
                                                   .antialias(true));
+  return x;
+}
+
+// The views of x (1 x 3 x h x w) -> N x 3 x h x w, bilinear, white outside
+// the painting (FRIDA's fill=1): sampling x - 1 with zero padding, plus 1.
+torch::Tensor augmented_views(const TorchModel& m, const torch::Tensor& x, const std::vector<AugmentedView>& views) {
+  const auto& in = m.sidecar.image;
+  const auto n = static_cast<std::int64_t>(views.size());
+  std::vector<double> grids;
+  grids.reserve(views.size() * 2u * static_cast<std::size_t>(in.width) * in.height);
+  for (const AugmentedView& v : views) {
+    const std::vector<double> g = sampling_grid(v, in.width, in.height);
+    grids.insert(grids.end(), g.begin(), g.end());
+  }
+  const torch::Tensor grid =
+      torch::from_blob(grids.data(), {n, in.height, in.width, 2}, torch::kFloat64).to(m.dtype).clone();
+  namespace F = torch::nn::functional;
+  return F::grid_sample(x.expand({n, -1, -1, -1}) - 1.0, grid,
+                        F::GridSampleFuncOptions().mode(torch::kBilinear).padding_mode(torch::kZeros).align_corners(false)) +
+         1.0;
+}
+
+torch::Tensor normalised(const TorchModel& m, const torch::Tensor& x) {
+  const auto& in = m.sidecar.image;
   const auto opts = torch::TensorOptions().dtype(m.dtype);
   const torch::Tensor mean = torch::tensor({in.mean[0], in.mean[1], in.mean[2]}, opts).reshape({1, 3, 1, 1});
   const torch::Tensor std = torch::tensor({in.std[0], in.std[1], in.std[2]}, opts).reshape({1, 3, 1, 1});
@@ -123,32 +154,52 @@ torch::Tensor image_input(const TorchModel& m, const Image& image, bool grad, to
 
 // Forward, then (when loss_grad is given) the loss's gradient through
 // autograd into grad_image. `softmax`: the values are softmax(output).
+// With `views`, the model scores the batch of views: loss_grad is called
+// once per view and the mean of their gradients goes back; the values
+// returned are the mean over the views.
 std::vector<double> image_pass(TorchModel& m, const Image& image, bool softmax, const EmbeddingLossGrad* loss_grad,
-                               double scale, std::span<double> grad_image) {
+                               double scale, std::span<double> grad_image, const std::vector<AugmentedView>& views = {}) {
   std::lock_guard lock(m.mutex);
   const bool grad = loss_grad != nullptr;
   std::optional<torch::NoGradGuard> no_grad;
   if (!grad) no_grad.emplace();
   torch::Tensor leaf;
-  const torch::Tensor input = image_input(m, image, grad, &leaf);
-  torch::Tensor y = run(m, input, "1 x 3 x input.height x input.width").to(torch::kFloat64);
+  torch::Tensor x = model_pixels(m, image, grad, &leaf);
+  std::string meaning = "1 x 3 x input.height x input.width";
+  if (!views.empty()) {
+    x = augmented_views(m, x, views);
+    meaning = std::to_string(views.size()) + " x 3 x input.height x input.width: a batch of --augs views";
+  }
+  torch::Tensor y = run(m, normalised(m, x), meaning).to(torch::kFloat64);
   if (softmax) y = torch::softmax(y, 1);
-  std::vector<double> values = to_vector(y);
-  if (!grad) return values;
+  const std::vector<double> rows = to_vector(y);
+  const std::size_t n = static_cast<std::size_t>(y.size(0)), dim = static_cast<std::size_t>(y.size(1));
+  std::vector<double> mean(dim, 0.0);
+  for (std::size_t k = 0; k < n; ++k)
+    for (std::size_t j = 0; j < dim; ++j) mean[j] += rows[k * dim + j] / static_cast<double>(n);
+  if (!grad) return mean;
   if (grad_image.size() != image.size()) throw std::invalid_argument("torch plug-in: grad_image size");
-  std::vector<double> dvalues = (*loss_grad)(values);
-  if (dvalues.size() != values.size()) throw std::invalid_argument("torch plug-in: loss gradient size");
-  y.backward(torch::from_blob(dvalues.data(), y.sizes(), torch::kFloat64).clone());
+  std::vector<double> drows(rows.size());
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::vector<double> row(rows.begin() + static_cast<std::ptrdiff_t>(k * dim),
+                                  rows.begin() + static_cast<std::ptrdiff_t>((k + 1) * dim));
+    const std::vector<double> d = (*loss_grad)(row);
+    if (d.size() != dim) throw std::invalid_argument("torch plug-in: loss gradient size");
+    for (std::size_t j = 0; j < dim; ++j) drows[k * dim + j] = d[j] / static_cast<double>(n);
+  }
+  y.backward(torch::from_blob(drows.data(), y.sizes(), torch::kFloat64).clone());
   const torch::Tensor g = leaf.grad().contiguous();
   const double* gp = g.data_ptr<double>();
   for (std::size_t i = 0; i < grad_image.size(); ++i) grad_image[i] += scale * gp[i];
-  return values;
+  return mean;
 }
 
-// A probe forward on a mid-grey image at the model's own input size.
-void probe_image_model(TorchModel& m) {
+// A probe forward on a mid-grey image at the model's own input size (and,
+// with `views`, on a batch of that many views of it).
+void probe_image_model(TorchModel& m, int views = 0) {
   const Image grey(m.sidecar.image.width, m.sidecar.image.height, Rgb{0.5, 0.5, 0.5});
   image_pass(m, grey, false, nullptr, 0.0, {});
+  if (views > 0) image_pass(m, grey, false, nullptr, 0.0, {}, draw_views(views, 0, grey.width, grey.height));
 }
 
 std::vector<std::string> axis_names(const TorchModel& m) {
@@ -169,9 +220,11 @@ void make_torch_deterministic() {
   });
 }
 
-TorchImageEncoder::TorchImageEncoder(const std::filesystem::path& model)
-    : model_(load_model(model, ModelKind::image_encoder)) {
-  probe_image_model(*model_);
+TorchImageEncoder::TorchImageEncoder(const std::filesystem::path& model, const ImageAugmentation& augmentation)
+    : model_(load_model(model, ModelKind::image_encoder)), augmentation_(augmentation) {
+  if (!AugmentationLimits::views.contains(augmentation.views))
+    throw std::invalid_argument("TorchImageEncoder: augmentation views outside AugmentationLimits::views");
+  probe_image_model(*model_, augmentation.views);
 }
 
 std::vector<std::string> TorchImageEncoder::axes() const { return axis_names(*model_); }
@@ -183,8 +236,13 @@ std::vector<double> TorchImageEncoder::encode(const Image& image) const {
 std::vector<double> TorchImageEncoder::encode_backward(const Image& image, const EmbeddingLossGrad& loss_grad,
                                                        double scale, std::span<double> grad_image,
                                                        GuidanceWorkspace& /*workspace*/) const {
-  return image_pass(*model_, image, false, &loss_grad, scale, grad_image);
+  if (augmentation_.views == 0) return image_pass(*model_, image, false, &loss_grad, scale, grad_image);
+  const auto& in = model_->sidecar.image;
+  return image_pass(*model_, image, false, &loss_grad, scale, grad_image,
+                    draw_views(augmentation_.views, augmentation_key(image, augmentation_), in.width, in.height));
 }
+
+int TorchImageEncoder::loss_views() const { return std::max(1, augmentation_.views); }
 
 const ModelSidecar& TorchImageEncoder::sidecar() const { return model_->sidecar; }
 

@@ -44,6 +44,17 @@ class TinyAudioEncoder(torch.nn.Module):
         return self.head(x)
 
 
+class BatchOfOneEncoder(torch.nn.Module):
+    """Takes a batch of one only (returns the first row): fine without --augs, wrong with it."""
+
+    def __init__(self, dim: int):
+        super().__init__()
+        self.inner = TinyImageEncoder(dim)
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return self.inner(x)[0:1]
+
+
 class NanEncoder(torch.nn.Module):
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         return x.mean(dim=(2, 3)) * float("nan")
@@ -76,6 +87,7 @@ def main():
     save(out, "wrong_output", TinyImageEncoder(7), image_sidecar("image_encoder", "says-8-gives-7", 8))
     save(out, "wrong_input", TinyImageEncoder(8, channels=1), image_sidecar("image_encoder", "one-channel", 8))
     save(out, "nan_output", NanEncoder(), image_sidecar("image_encoder", "nan", 3))
+    save(out, "batch_of_one", BatchOfOneEncoder(8), image_sidecar("image_encoder", "batch-of-one", 8))
     save(out, "emotion_not_9", TinyImageEncoder(8), image_sidecar("emotion", "eight-logits", 8))
     save(out, "missing_field", TinyImageEncoder(8),
          {k: v for k, v in image_sidecar("image_encoder", "no-output-dim", 8).items() if k != "output_dim"})

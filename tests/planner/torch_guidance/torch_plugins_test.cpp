@@ -18,6 +18,7 @@
 #include "sfrida/guidance/guidance_terms.hpp"
 #include "sfrida/optimize/optimize.hpp"
 #include "sfrida/stroke/render.hpp"
+#include "sfrida/torch_guidance/image_augmentation.hpp"
 #include "sfrida/torch_guidance/log_mel.hpp"
 #include "sfrida/torch_guidance/torch_models.hpp"
 
@@ -103,44 +104,58 @@ TEST(TorchPlugins, EmbeddingFilesAreChecked) {
 
 // d(loss)/d(image) of a plug-in term against central differences, in
 // float64 so the differences are not lost in float32 rounding.
+void check_image_gradient(const ObjectiveTerm& t) {
+  const Image x0 = smooth_image(70, 45, 4);  // not the model's 32 x 32: the resize is in the chain
+  std::vector<double> grad(x0.size(), 0.0), sink(x0.size());
+  const double scale = 1.7;
+  t.image_loss_once(x0, scale, grad);
+  std::mt19937_64 rng(8);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int trial = 0; trial < 3; ++trial) {
+    std::vector<double> dir(x0.size());
+    for (double& d : dir) d = n(rng);
+    const double h = 1e-6;
+    Image xp = x0, xm = x0;
+    for (std::size_t i = 0; i < dir.size(); ++i) {
+      xp.rgb[i] += h * dir[i];
+      xm.rgb[i] -= h * dir[i];
+    }
+    const double fd = (t.image_loss_once(xp, 0.0, sink) - t.image_loss_once(xm, 0.0, sink)) / (2.0 * h);
+    double an = 0.0;
+    for (std::size_t i = 0; i < dir.size(); ++i) an += grad[i] * dir[i] / scale;
+    std::printf("%s: directional derivative analytic %.9e, central difference %.9e\n", t.name().c_str(), an, fd);
+    EXPECT_NEAR(an, fd, 1e-6 * std::max(1.0, std::abs(fd))) << t.name();
+    EXPECT_GT(std::abs(an), 1e-6) << "a gradient this small checks nothing";
+  }
+}
+
 TEST(TorchPlugins, ImageGradientMatchesFiniteDifferences) {
   const auto enc = std::make_shared<TorchImageEncoder>(model("image_encoder_f64"));
   const auto target = read_embedding_file(std::filesystem::path(SFRIDA_TORCH_MODELS) / "text_embedding.json").vector;
-  const EmbeddingTerm term("text_embedding", target, enc);
+  check_image_gradient(EmbeddingTerm("text_embedding", target, enc));
   const auto emo = std::make_shared<TorchEmotionModel>(model("emotion_f64"));
   EmotionVector sad{};
   sad[7] = 1.0;
-  const EmotionTerm eterm(sad, emo);
-  for (const ObjectiveTerm* t : {static_cast<const ObjectiveTerm*>(&term), static_cast<const ObjectiveTerm*>(&eterm)}) {
-    const Image x0 = smooth_image(70, 45, 4);  // not the model's 32 x 32: the resize is in the chain
-    std::vector<double> grad(x0.size(), 0.0), sink(x0.size());
-    const double scale = 1.7;
-    t->image_loss_once(x0, scale, grad);
-    std::mt19937_64 rng(8);
-    std::normal_distribution<double> n(0.0, 1.0);
-    for (int trial = 0; trial < 3; ++trial) {
-      std::vector<double> dir(x0.size());
-      for (double& d : dir) d = n(rng);
-      const double h = 1e-6;
-      Image xp = x0, xm = x0;
-      for (std::size_t i = 0; i < dir.size(); ++i) {
-        xp.rgb[i] += h * dir[i];
-        xm.rgb[i] -= h * dir[i];
-      }
-      const double fd = (t->image_loss_once(xp, 0.0, sink) - t->image_loss_once(xm, 0.0, sink)) / (2.0 * h);
-      double an = 0.0;
-      for (std::size_t i = 0; i < dir.size(); ++i) an += grad[i] * dir[i] / scale;
-      std::printf("%s: directional derivative analytic %.9e, central difference %.9e\n", t->name().c_str(), an, fd);
-      EXPECT_NEAR(an, fd, 1e-6 * std::max(1.0, std::abs(fd))) << t->name();
-      EXPECT_GT(std::abs(an), 1e-6) << "a gradient this small checks nothing";
-    }
-  }
+  check_image_gradient(EmotionTerm(sad, emo));
+}
+
+// The views of a gradient check must not change with the painting (a
+// central difference across two draws measures the draw, not the slope).
+ImageAugmentation fixed_views(int views) {
+  return {.views = views, .seed = 11, .draw = AugmentationDraw::fixed};
+}
+
+TEST(TorchAugmentation, ImageGradientThroughTheViewsMatchesFiniteDifferences) {
+  const auto enc = std::make_shared<TorchImageEncoder>(model("image_encoder_f64"), fixed_views(4));
+  EXPECT_EQ(enc->loss_views(), 4);
+  const auto target = read_embedding_file(std::filesystem::path(SFRIDA_TORCH_MODELS) / "text_embedding.json").vector;
+  check_image_gradient(EmbeddingTerm("text_embedding", target, enc));
 }
 
 // Stroke parameters -> render -> model -> loss: the renderer's backward pass
 // fed by the plug-in's gradient image, against differences of the whole chain.
-TEST(TorchPlugins, StrokeGradientThroughRendererAndModel) {
-  const auto enc = std::make_shared<TorchImageEncoder>(model("image_encoder_f64"));
+void check_stroke_gradient(const ImageAugmentation& augmentation) {
+  const auto enc = std::make_shared<TorchImageEncoder>(model("image_encoder_f64"), augmentation);
   const auto target = read_embedding_file(std::filesystem::path(SFRIDA_TORCH_MODELS) / "audio_embedding.json").vector;
   const SoundTerm term(target, enc);
   const CanvasRaster raster = CanvasRaster::with_width(CanvasSize{}, 64);
@@ -193,6 +208,10 @@ TEST(TorchPlugins, StrokeGradientThroughRendererAndModel) {
   }
 }
 
+TEST(TorchPlugins, StrokeGradientThroughRendererAndModel) { check_stroke_gradient({}); }
+
+TEST(TorchAugmentation, StrokeGradientThroughRendererViewsAndModel) { check_stroke_gradient(fixed_views(3)); }
+
 PlanOptions tiny_plan(std::uint64_t seed) {
   PlanOptions o;
   o.strokes = 40;
@@ -217,22 +236,158 @@ TEST(TorchPlugins, PlanningMovesThePaintingTowardTheTargetEmbedding) {
   EXPECT_GT(c1, c0 + 0.05);
 }
 
-TEST(TorchPlugins, PlanningIsByteIdenticalRunToRun) {
-  const auto plan_once = [] {
-    const auto enc = std::make_shared<TorchImageEncoder>(model("image_encoder"));
-    const auto target = read_embedding_file(std::filesystem::path(SFRIDA_TORCH_MODELS) / "audio_embedding.json").vector;
-    Objective objective;
-    objective.add(std::make_shared<SoundTerm>(target, enc), 1.0, "audio_embedding.json");
-    objective.add(std::make_shared<EmotionTerm>(parse_emotion_name("awe"), std::make_shared<TorchEmotionModel>(model("emotion"))), 0.5,
-                  "awe");
-    const CanvasRaster raster = CanvasRaster::with_width(CanvasSize{}, 64);
-    return optimize_plan(objective, tiny_plan(9), BrushModel{}, Image(raster.width_px, raster.height_px));
-  };
-  const PlanResult a = plan_once(), b = plan_once();
+PlanResult plan_sound_and_emotion(const ImageAugmentation& augmentation) {
+  const auto enc = std::make_shared<TorchImageEncoder>(model("image_encoder"), augmentation);
+  const auto target = read_embedding_file(std::filesystem::path(SFRIDA_TORCH_MODELS) / "audio_embedding.json").vector;
+  Objective objective;
+  objective.add(std::make_shared<SoundTerm>(target, enc), 1.0, "audio_embedding.json");
+  objective.add(std::make_shared<EmotionTerm>(parse_emotion_name("awe"), std::make_shared<TorchEmotionModel>(model("emotion"))), 0.5,
+                "awe");
+  const CanvasRaster raster = CanvasRaster::with_width(CanvasSize{}, 64);
+  return optimize_plan(objective, tiny_plan(9), BrushModel{}, Image(raster.width_px, raster.height_px));
+}
+
+void expect_identical(const PlanResult& a, const PlanResult& b) {
   EXPECT_TRUE(a.plan.strokes == b.plan.strokes);
   EXPECT_TRUE(a.planned == b.planned);
   ASSERT_EQ(a.curve.size(), b.curve.size());
   for (std::size_t i = 0; i < a.curve.size(); ++i) EXPECT_EQ(a.curve[i].total, b.curve[i].total);
+}
+
+TEST(TorchPlugins, PlanningIsByteIdenticalRunToRun) {
+  expect_identical(plan_sound_and_emotion({}), plan_sound_and_emotion({}));
+}
+
+TEST(TorchAugmentation, PlanningWithViewsIsByteIdenticalRunToRun) {
+  const ImageAugmentation views{.views = 3, .seed = 9};
+  const PlanResult a = plan_sound_and_emotion(views);
+  expect_identical(a, plan_sound_and_emotion(views));
+  // ... and the views do something, drawn from the seed.
+  EXPECT_FALSE(a.plan.strokes == plan_sound_and_emotion({}).plan.strokes);
+  EXPECT_FALSE(a.plan.strokes == plan_sound_and_emotion({.views = 3, .seed = 10}).plan.strokes);
+}
+
+TEST(TorchAugmentation, ViewsComeFromTheSeedAndThePainting) {
+  const Image a = smooth_image(64, 52, 1), b = smooth_image(64, 52, 2);
+  const ImageAugmentation per{.views = 3, .seed = 7};
+  EXPECT_EQ(augmentation_key(a, per), augmentation_key(a, per));
+  EXPECT_NE(augmentation_key(a, per), augmentation_key(b, per));  // a new painting, new views
+  EXPECT_NE(augmentation_key(a, per), augmentation_key(a, {.views = 3, .seed = 8}));
+  const ImageAugmentation fixed{.views = 3, .seed = 7, .draw = AugmentationDraw::fixed};
+  EXPECT_EQ(augmentation_key(a, fixed), augmentation_key(b, fixed));
+  const auto v1 = draw_views(5, 42, 32, 32), v2 = draw_views(5, 42, 32, 32), v3 = draw_views(5, 43, 32, 32);
+  ASSERT_EQ(v1.size(), 5u);
+  for (std::size_t k = 0; k < v1.size(); ++k) {
+    EXPECT_EQ(v1[k].to_source, v2[k].to_source);
+    EXPECT_NE(v1[k].to_source, v3[k].to_source);
+  }
+  EXPECT_NE(v1[0].to_source, v1[1].to_source);  // each view its own draw
+}
+
+// Maps view position (u, v) to the source through the view's homography.
+std::array<double, 2> to_source(const AugmentedView& view, double u, double v) {
+  const auto& h = view.to_source;
+  const double w = h[6] * u + h[7] * v + h[8];
+  return {(h[0] * u + h[1] * v + h[2]) / w, (h[3] * u + h[4] * v + h[5]) / w};
+}
+
+// FRIDA's ranges, and the composition: the point of the view that the crop
+// takes to a warped corner shows the source's corner.
+TEST(TorchAugmentation, ViewsAreAPerspectiveWarpThenACrop) {
+  const auto views = draw_views(200, 3, 32, 32);
+  const std::array<std::array<double, 2>, 4> corners{{{0, 0}, {1, 0}, {1, 1}, {0, 1}}};
+  double largest_shift = 0.0, smallest_area = 1.0, largest_area = 0.0;
+  for (const AugmentedView& view : views) {
+    for (std::size_t i = 0; i < 4; ++i) {
+      for (std::size_t k = 0; k < 2; ++k) {
+        const double shift = std::abs(view.corners[i][k] - corners[i][k]);
+        EXPECT_LE(shift, 0.25);
+        largest_shift = std::max(largest_shift, shift);
+      }
+      const double u = (view.corners[i][0] - view.crop_x) / view.crop_w, v = (view.corners[i][1] - view.crop_y) / view.crop_h;
+      const auto q = to_source(view, u, v);
+      EXPECT_NEAR(q[0], corners[i][0], 1e-12);
+      EXPECT_NEAR(q[1], corners[i][1], 1e-12);
+    }
+    const double area = view.crop_w * view.crop_h, ratio = view.crop_w / view.crop_h;
+    EXPECT_GE(area, 0.7);
+    EXPECT_LE(area, 0.9);
+    EXPECT_GE(ratio, 0.75 - 1e-12);
+    EXPECT_LE(ratio, 4.0 / 3.0 + 1e-12);
+    EXPECT_GE(view.crop_x, 0.0);
+    EXPECT_LE(view.crop_x + view.crop_w, 1.0 + 1e-12);
+    EXPECT_GE(view.crop_y, 0.0);
+    EXPECT_LE(view.crop_y + view.crop_h, 1.0 + 1e-12);
+    smallest_area = std::min(smallest_area, area);
+    largest_area = std::max(largest_area, area);
+    // The grid grid_sample reads: pixel centres through the same map, in [-1, 1] units.
+    const auto grid = sampling_grid(view, 32, 32);
+    const auto q = to_source(view, 5.5 / 32, 20.5 / 32);
+    EXPECT_NEAR(grid[2 * (20 * 32 + 5)], 2 * q[0] - 1, 1e-12);
+    EXPECT_NEAR(grid[2 * (20 * 32 + 5) + 1], 2 * q[1] - 1, 1e-12);
+  }
+  // The draws cover their ranges (200 draws: not stuck at one value).
+  EXPECT_GT(largest_shift, 0.24);
+  EXPECT_LT(smallest_area, 0.72);
+  EXPECT_GT(largest_area, 0.88);
+}
+
+// The warp is white outside the painting (FRIDA's fill=1): every view of a
+// white image is white, so the mean over the views is the plain embedding;
+// a painting with content gets other views.
+TEST(TorchAugmentation, ViewsAreFilledWhiteAndSeeTheWarpedPainting) {
+  const auto target = read_embedding_file(std::filesystem::path(SFRIDA_TORCH_MODELS) / "text_embedding.json").vector;
+  const TorchImageEncoder plain(model("image_encoder_f64")), warped(model("image_encoder_f64"), fixed_views(4));
+  GuidanceWorkspace ws;
+  const auto views_of = [&](const Image& img) {
+    std::vector<double> grad(img.size(), 0.0);
+    double loss = 0.0;
+    return warped.encode_backward(img, cosine_loss_grad(target, loss), 1.0, grad, ws);
+  };
+  const Image white(48, 40, Rgb{1.0, 1.0, 1.0});
+  const auto e_white = plain.encode(white), v_white = views_of(white);
+  for (std::size_t j = 0; j < e_white.size(); ++j) EXPECT_NEAR(v_white[j], e_white[j], 1e-10);
+  const Image painting = smooth_image(48, 40, 6);
+  const auto e = plain.encode(painting), v = views_of(painting);
+  double diff = 0.0;
+  for (std::size_t j = 0; j < e.size(); ++j) diff = std::max(diff, std::abs(v[j] - e[j]));
+  std::printf("largest |mean view embedding - plain embedding|: %.4f\n", diff);
+  EXPECT_GT(diff, 1e-3);
+  EXPECT_EQ(warped.encode(painting), e);  // encode() sees the painting as it is
+}
+
+TEST(TorchAugmentation, BadViewsAreRefused) {
+  // A model that takes a batch of one only: fine plain, an InputError with views.
+  EXPECT_NO_THROW(TorchImageEncoder(model("batch_of_one")));
+  expect_input_error([] { TorchImageEncoder e(model("batch_of_one"), {.views = 4}); },
+                     {"batch_of_one.pt", "output", "for a batch of 4 --augs views", "free batch dimension"});
+  // The CLI checks --augs against AugmentationLimits; a caller that does not broke a precondition.
+  EXPECT_THROW(TorchImageEncoder(model("image_encoder"), {.views = -1}), std::logic_error);
+  EXPECT_THROW(TorchImageEncoder(model("image_encoder"), {.views = 65}), std::logic_error);
+  EXPECT_THROW(draw_views(-1, 0, 32, 32), std::logic_error);
+}
+
+// Style through the encoder (docs/plugins.md#style-through-the-image-encoder):
+// 1 - cos(E(painting), E(style image)) moves the painting's embedding toward the style's.
+TEST(TorchPlugins, StyleThroughTheEncoderMovesTheEmbeddingTowardTheStyleImage) {
+  const CanvasRaster raster = CanvasRaster::with_width(CanvasSize{}, 64);
+  const Image style = read_image(std::filesystem::path(SFRIDA_SOURCE_DIR) / "assets" / "targets" / "sunset.png",
+                                 raster.width_px, raster.height_px);
+  // Measured gains of the cosine: +0.150 plain, +0.052 with three views (the
+  // cosine is read on the plain painting, the loss on the views); asserted at about half.
+  const std::pair<ImageAugmentation, double> cases[] = {{ImageAugmentation{}, 0.07},
+                                                        {ImageAugmentation{.views = 3, .seed = 5}, 0.025}};
+  for (const auto& [augmentation, gain] : cases) {
+    const auto enc = std::make_shared<TorchImageEncoder>(model("image_encoder"), augmentation);
+    const std::vector<double> target = enc->encode(style);
+    Objective objective;
+    objective.add(std::make_shared<EmbeddingTerm>("style_embedding", target, enc), 1.0, "sunset.png");
+    const PlanResult r = optimize_plan(objective, tiny_plan(5), BrushModel{}, Image(raster.width_px, raster.height_px));
+    const double c0 = cosine_similarity(enc->encode(r.initial), target);
+    const double c1 = cosine_similarity(enc->encode(r.planned), target);
+    std::printf("--augs %d: cos(E(painting), E(style)): initial grid %+.4f -> planned %+.4f\n", augmentation.views, c0, c1);
+    EXPECT_GT(c1, c0 + gain) << "--augs " << augmentation.views;
+  }
 }
 
 TEST(TorchPlugins, LogMelOfAToneHasItsEnergyInTheRightBand) {

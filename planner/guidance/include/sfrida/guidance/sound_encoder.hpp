@@ -40,8 +40,14 @@ class ImageEncoder {
   /// Encodes `image`, asks `loss_grad` for d(loss)/d(encoding) and adds
   /// `scale` * d(loss)/d(image) into `grad_image`, working in `workspace`
   /// (the caller's, reused between calls). Returns the encoding.
+  /// An encoder with augmentations scores several views of the image
+  /// (docs/plugins.md#augmentations): it calls `loss_grad` once per view and
+  /// adds the mean of their gradients, and returns the mean encoding.
   virtual std::vector<double> encode_backward(const Image& image, const EmbeddingLossGrad& loss_grad, double scale,
                                               std::span<double> grad_image, GuidanceWorkspace& workspace) const = 0;
+  /// How many times encode_backward calls `loss_grad`: a term's loss is the
+  /// mean of those calls' losses. 1 but for an encoder with augmentations.
+  virtual int loss_views() const { return 1; }
 };
 
 /// The analytic audio encoder: features -> cross-modal axes.

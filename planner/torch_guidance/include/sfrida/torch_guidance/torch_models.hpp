@@ -14,6 +14,7 @@
 
 #include "sfrida/guidance/emotion_model.hpp"
 #include "sfrida/guidance/sound_encoder.hpp"
+#include "sfrida/torch_guidance/image_augmentation.hpp"
 #include "sfrida/torch_guidance/model_sidecar.hpp"
 
 namespace sfrida::planner {
@@ -30,21 +31,28 @@ void make_torch_deterministic();
 
 /// Image -> embedding, differentiable. Input: 1x3xHxW (H, W from the
 /// sidecar), float32 or float64 as the model's parameters are; output 1xD.
+/// With augmentations (N views), encode_backward scores a batch of N warped
+/// views (N x 3 x H x W -> N x D; image_augmentation.hpp), while encode()
+/// sees the image as it is.
 class TorchImageEncoder final : public ImageEncoder {
  public:
   /// Loads and checks `model` (a probe forward on a grey image checks the
-  /// input and output shapes and that the outputs are finite). Throws
-  /// InputError naming the file and what is wrong.
-  explicit TorchImageEncoder(const std::filesystem::path& model);
+  /// input and output shapes and that the outputs are finite; with
+  /// augmentations, a batch of N views too). Throws InputError naming the
+  /// file and what is wrong.
+  explicit TorchImageEncoder(const std::filesystem::path& model, const ImageAugmentation& augmentation = {});
   std::vector<std::string> axes() const override;
   std::vector<double> encode(const Image& image) const override;
   /// (libtorch keeps its own buffers: `workspace` is not used.)
   std::vector<double> encode_backward(const Image& image, const EmbeddingLossGrad& loss_grad, double scale,
                                       std::span<double> grad_image, GuidanceWorkspace& workspace) const override;
+  int loss_views() const override;
   const ModelSidecar& sidecar() const;
+  const ImageAugmentation& augmentation() const { return augmentation_; }
 
  private:
   std::shared_ptr<detail::TorchModel> model_;
+  ImageAugmentation augmentation_;
 };
 
 /// Image -> 9 ArtEmis logits; the scores are their softmax (computed in torch).
