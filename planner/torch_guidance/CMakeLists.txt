@@ -4,4 +4,4 @@
 sfrida_add_library(torch
   SOURCES src/model_sidecar.cpp src/log_mel.cpp src/image_augmentation.cpp src/torch_models.cpp
   PUBLIC sfrida::guidance
-  PRIVATE sfrida_libtorch PkgConfig::FFTW3)
+  PRIVATE sfrida_libtorch PkgConfig::FFTW3 ${CMAKE_DL_LIBS})

@@ -29,3 +29,14 @@ sfrida_add_bench(twin_bench SOURCES twin_bench.cpp LIBS sfrida::twin)
 add_executable(sound_survey sound_survey.cpp)
 target_link_libraries(sound_survey PRIVATE sfrida::guidance sfrida::optimize sfrida_warnings)
 target_include_directories(sound_survey PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+# TorchScript plug-ins: one planner iteration with a ViT-B/32-sized image
+# encoder (made at run time by make_vit_b32.py, ~350 MB, into the build
+# folder; never by ctest) and the analytic encoder's.
+if(SFRIDA_WITH_TORCH)
+  add_executable(torch_bench torch_bench.cpp)
+  target_link_libraries(torch_bench PRIVATE sfrida::torch sfrida::optimize benchmark::benchmark sfrida_warnings)
+  target_compile_definitions(torch_bench PRIVATE
+    SFRIDA_BENCH_MODELS="${CMAKE_CURRENT_BINARY_DIR}/torch_bench_models"
+    SFRIDA_BENCH_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/make_vit_b32.py"
+    SFRIDA_SYSTEM_PYTHON="${SFRIDA_SYSTEM_PYTHON}")
+endif()

@@ -8,6 +8,8 @@
 #include <optional>
 #include <sstream>
 
+#include <dlfcn.h>
+
 #include <torch/script.h>
 #include <torch/torch.h>
 
@@ -66,6 +68,10 @@ std::shared_ptr<TorchModel> load_model(const std::filesystem::path& file, ModelK
     throw InputError(file.string(), "", "not a loadable TorchScript model (" + first_line(e.what()) + ")");
   }
   m->module.eval();
+  // The planner needs d(loss)/d(painting) only: without this, every backward
+  // pass would also compute (and accumulate) a gradient for every weight,
+  // about as much work again for a large model.
+  for (torch::Tensor p : m->module.parameters()) p.requires_grad_(false);
   m->dtype = parameter_dtype(m->module);
   if (m->dtype != torch::kFloat32 && m->dtype != torch::kFloat64)
     throw InputError(file.string(), "", "parameters must be float32 or float64");
@@ -210,11 +216,26 @@ std::vector<std::string> axis_names(const TorchModel& m) {
 
 }  // namespace
 
+namespace {
+
+// libtorch from Debian calls whichever BLAS libblas.so.3 is (the reference
+// BLAS, or OpenBLAS / BLIS when installed: docs/plugins.md#speed); an
+// optimised one keeps a thread pool of its own that torch's setting does
+// not reach. Pin it to one thread too, when it is one of these.
+void pin_blas_threads() {
+  using SetThreads = void (*)(int);
+  for (const char* name : {"openblas_set_num_threads", "bli_thread_set_num_threads"})
+    if (void* f = dlsym(RTLD_DEFAULT, name)) reinterpret_cast<SetThreads>(f)(1);
+}
+
+}  // namespace
+
 void make_torch_deterministic() {
   static std::once_flag once;
   std::call_once(once, [] {
     torch::set_num_threads(1);
     torch::set_num_interop_threads(1);
+    pin_blas_threads();
     at::globalContext().setDeterministicAlgorithms(true, false);
     torch::jit::setGraphExecutorOptimize(false);
   });
