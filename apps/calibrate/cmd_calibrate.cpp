@@ -35,7 +35,7 @@ using sim::CalibrationGrid;
 
 struct CalibrateCli {
   std::string brush, out, robot{"xarm7"}, models, set, grid_size{"4x3x4"}, initial_model, painter{"twin"},
-      truth_model, write_set, photos, scene;
+      truth_model, write_set, photos, scene, fit_loss{"robust"};
   long long batch{16}, width{512}, iterations{30}, photo_width{1000};
   double heldout{0.25};
   std::uint64_t seed{1};
@@ -176,6 +176,7 @@ void run_calibrate(const CalibrateCli& c, const CLI::App& cmd) {
   opt.batch_size = static_cast<int>(c.batch);
   opt.fit.max_iterations = static_cast<int>(c.iterations);
   opt.fit.heldout_fraction = c.heldout;
+  opt.fit.loss = c.fit_loss == "l2" ? sim::FitLoss::l2 : sim::FitLoss::robust;
   opt.fit.seed = c.seed;
   opt.failed_photo = fs::path(c.out) / "unregistered_photo.png";
   ProgressBar paint_bar("paint", static_cast<long>(plan.strokes.size()), progress_wanted(c.quiet));
@@ -283,6 +284,11 @@ void add_calibrate_command(CLI::App& app) {
                     ->capture_default_str();
   add_deprecated_alias(cmd, "--iterations", iters, cal->iterations);
   cmd->add_option("--heldout", cal->heldout, "share of strokes held out of the fit, " + L::heldout_fraction.help())
+      ->capture_default_str();
+  cmd->add_option("--fit-loss", cal->fit_loss,
+                  "what the fit minimises over the RGB differences: robust (smooth L1, sharp edges) or l2 "
+                  "(squares, as earlier builds fitted)")
+      ->check(CLI::IsMember({"robust", "l2"}))
       ->capture_default_str();
   cmd->add_option("--seed", cal->seed, "picks the held-out strokes")->capture_default_str();
   cmd->add_option("--initial-model", cal->initial_model, "model before the fit (default: MODELS/brush_model.json)");

@@ -73,8 +73,18 @@ Image render_with(const CalibrationData& data, const planner::BrushModel& model,
   return renderer.render(strokes, data.before);
 }
 
+/// The Charbonnier residual: e(r)^2 = 2 s^2 (sqrt(1 + (r/s)^2) - 1), which is
+/// r^2 for |r| << s and 2 s |r| for |r| >> s; e(r) keeps r's sign and is
+/// smooth, so Levenberg-Marquardt on e minimises the smooth L1 loss.
+double robust_residual(double r) {
+  constexpr double s = kRobustLossScale;
+  const double q = r / s;
+  return std::copysign(s * std::sqrt(2.0 * q * q / (std::sqrt(1.0 + q * q) + 1.0)), r);
+}
+
 /// Residuals (rendered - painted) over the regions of `which`, in a fixed order.
-Eigen::VectorXd residuals(const CalibrationData& data, const Image& rendered, const std::vector<std::size_t>& which) {
+Eigen::VectorXd residuals(const CalibrationData& data, const Image& rendered, const std::vector<std::size_t>& which,
+                          FitLoss loss = FitLoss::l2) {
   std::size_t n = 0;
   for (std::size_t i : which) n += 3 * static_cast<std::size_t>(data.cutouts[i].region.count());
   Eigen::VectorXd r(static_cast<Eigen::Index>(n));
@@ -85,6 +95,7 @@ Eigen::VectorXd residuals(const CalibrationData& data, const Image& rendered, co
       for (int u = g.u0; u < g.u1; ++u)
         for (int c = 0; c < 3; ++c) r[k++] = rendered.at(u, v, c) - data.after.at(u, v, c);
   }
+  if (loss == FitLoss::robust) r = r.unaryExpr(&robust_residual);
   return r;
 }
 
@@ -149,6 +160,7 @@ BrushFitResult fit_brush_model(const CalibrationData& data, const planner::Brush
   check_data(data);
   validate(initial, "initial brush model");
   BrushFitResult res;
+  res.loss = options.loss;
   res.heldout = heldout_indices(data.strokes.size(), options.heldout_fraction, options.seed);
   for (std::size_t i = 0; i < data.strokes.size(); ++i)
     if (!std::binary_search(res.heldout.begin(), res.heldout.end(), i)) res.fit.push_back(i);
@@ -156,7 +168,7 @@ BrushFitResult fit_brush_model(const CalibrationData& data, const planner::Brush
 
   auto eval = [&](const Vec& p) {
     ++res.renders;
-    return residuals(data, render_with(data, model_of(initial, p), fit, options.threads), fit);
+    return residuals(data, render_with(data, model_of(initial, p), fit, options.threads), fit, options.loss);
   };
   Vec p = project(params_of(initial));
   Eigen::VectorXd r = eval(p);

@@ -184,6 +184,8 @@ nlohmann::json calibration_report(const CalibrationRun& run) {
                    {"z", s.z},
                    {"iou_before", f.heldout_before[k].iou},
                    {"iou_after", f.heldout_after[k].iou},
+                   {"soft_iou_before", f.heldout_before[k].soft_iou},
+                   {"soft_iou_after", f.heldout_after[k].soft_iou},
                    {"ssim_before", f.heldout_before[k].ssim},
                    {"ssim_after", f.heldout_after[k].ssim},
                    {"l1_before", f.heldout_before[k].l1},
@@ -200,7 +202,9 @@ nlohmann::json calibration_report(const CalibrationRun& run) {
                     {"color", {c.color.r, c.color.g, c.color.b}}});
   j["cutouts"] = cuts;
   j["fit"] = {{"loss_before", f.loss_before}, {"loss_after", f.loss_after}, {"iterations", f.iterations},
-              {"renders", f.renders}, {"method", "Levenberg-Marquardt, central-difference Jacobian over 9 parameters"}};
+              {"renders", f.renders},
+              {"loss", f.loss == FitLoss::robust ? "robust" : "l2"},
+              {"method", "Levenberg-Marquardt, central-difference Jacobian over 13 parameters"}};
   j["model_before"] = model_json(run.initial);
   j["model_after"] = model_json(f.model);
   j["registration_rms_m"] = run.registration_rms;

@@ -25,7 +25,20 @@ struct CalibrationData {
   std::vector<StrokeCutout> cutouts{}; ///< one per stroke, same order
 };
 
+/// What the fit minimises over the cut-outs' RGB differences
+/// (docs/calibration.md#the-fit).
+enum class FitLoss {
+  l2,      ///< sum of squares: blurs edges where they are uncertain
+  robust,  ///< Charbonnier (smooth L1) at kRobustLossScale: the held-out soft IoU's own measure
+};
+
+/// Where the Charbonnier loss turns from square to absolute value: about the
+/// photo's noise per channel, so noise is fitted in squares and misplaced
+/// edges count by their area, as the soft IoU counts them.
+inline constexpr double kRobustLossScale = 0.02;
+
 struct BrushFitOptions {
+  FitLoss loss{FitLoss::robust};  ///< what the fit minimises
   int max_iterations{30};         ///< Levenberg-Marquardt iterations
   double heldout_fraction{0.25};  ///< share of the strokes kept out of the fit
   std::uint64_t seed{1};          ///< picks the held-out strokes
@@ -45,7 +58,8 @@ struct BrushFitResult {
   planner::BrushModel model{};                    ///< fitted (calibration record filled)
   std::vector<std::size_t> fit{}, heldout{};  ///< stroke indices
   std::vector<StrokeScore> heldout_before{}, heldout_after{};  ///< initial vs fitted model
-  double loss_before{}, loss_after{};   ///< mean squared residual over the fit regions
+  double loss_before{}, loss_after{};   ///< mean loss per residual over the fit regions (FitLoss)
+  FitLoss loss{};   ///< what was minimised
   int iterations{};
   int renders{};
   double mean_iou_before{}, mean_iou_after{}, mean_ssim_before{}, mean_ssim_after{};
