@@ -28,6 +28,23 @@ bool rect_near_marker(const CanvasRect& r, const CanvasSize& canvas, const Marke
   return false;
 }
 
+/// Paints the strokes of one checkerboard colour first (row + place in the
+/// row even), then the others: a stroke's neighbours along its row are then
+/// in other photo batches than itself, unless a batch holds the end of one
+/// colour and the start of the other (far apart on the canvas). A tuft that
+/// lands or lifts off past its region (the soft tuft does, by millimetres)
+/// then lays its spill on a neighbour's region only after that neighbour's
+/// photo, or before it, where the "before" photo holds it
+/// (docs/calibration.md#the-calibration-stroke-set).
+void paint_in_checkerboard_order(std::vector<planner::Stroke>& strokes, const std::vector<int>& parity) {
+  std::vector<planner::Stroke> ordered;
+  ordered.reserve(strokes.size());
+  for (int p : {0, 1})
+    for (std::size_t k = 0; k < strokes.size(); ++k)
+      if (parity[k] == p) ordered.push_back(strokes[k]);
+  strokes = std::move(ordered);
+}
+
 }  // namespace
 
 CanvasRect stroke_region(const planner::Stroke& stroke, const CanvasSize& canvas, double margin) {
@@ -98,6 +115,8 @@ planner::Plan make_calibration_plan(const CalibrationGrid& grid) {
                           std::to_string(grid.depths.size())}};
   double row_top = cv.height;
   std::size_t i = 0;
+  std::vector<int> parity;  // (row + column) % 2 of each placed stroke
+  int row = 0;
   while (i < items.size()) {
     const double bend = items[i].bend;
     const double h = items[i].box.y1 - items[i].box.y0 + 2.0 * m;
@@ -107,6 +126,7 @@ planner::Plan make_calibration_plan(const CalibrationGrid& grid) {
                                      std::to_string(i) + " placed); use fewer or shorter strokes");
     double x = 0.0;
     bool placed_any = false;
+    const std::size_t row_start = plan.strokes.size();
     while (i < items.size() && items[i].bend == bend) {
       const Item& it = items[i];
       const double w = it.box.x1 - it.box.x0 + 2.0 * m;
@@ -126,6 +146,7 @@ planner::Plan make_calibration_plan(const CalibrationGrid& grid) {
       s.z = it.z;
       s.color = grid.color;
       s.palette_index = 0;
+      parity.push_back((row + static_cast<int>(plan.strokes.size() - row_start)) % 2);
       plan.strokes.push_back(s);
       x = r.x1 + kGap;
       placed_any = true;
@@ -134,7 +155,9 @@ planner::Plan make_calibration_plan(const CalibrationGrid& grid) {
     if (!placed_any)
       throw InputError(file, "", "a stroke of length " + format_number(items[i].length) + " m does not fit a row");
     row_top = y_bottom - kGap;
+    ++row;
   }
+  paint_in_checkerboard_order(plan.strokes, parity);
   check_calibration_layout(plan, m, grid.markers, file);
   return plan;
 }
