@@ -127,8 +127,15 @@ void run_execute(const ExecuteCli& cli, const std::string& plan_file, const CLI:
   print_summary("execute", run, cli, plan.strokes.size());
 }
 
+/// --replan-iters' default: each re-plan takes the first plan's --iters. A
+/// re-plan starts from the strokes planned so far, but it must undo what the
+/// painting got wrong: 150 (FRIDA's figure after its 1500-iteration plan)
+/// gave a 400-stroke batched sunset no gain over the open loop
+/// (docs/calibration.md#batch-painting-re-planning).
+constexpr long long kReplanAsPlanned = -1;
+
 struct BatchCli {
-  long long batches{1}, replan_iterations{150};
+  long long batches{1}, replan_iterations{kReplanAsPlanned};
 };
 
 // The twin run as the painter of FRIDA's batch loop: each batch is its own
@@ -298,9 +305,11 @@ nlohmann::json stroke_model_record(const planner::BrushModel& model, const std::
           {"note", note}};
 }
 
-void run_paint(const PlanCli& pcli, const ExecuteCli& cli, const BatchCli& bcli, const ManualCli& mcli,
+void run_paint(const PlanCli& pcli, const ExecuteCli& cli, const BatchCli& given, const ManualCli& mcli,
                const CLI::App& cmd) {
   install_stop_handlers();
+  BatchCli bcli = given;
+  if (bcli.replan_iterations == kReplanAsPlanned) bcli.replan_iterations = pcli.iterations;
   // 1. Every option and input, before any output.
   check_execute_options(cli, "paint");
   check_manual_options(mcli, bcli.batches);
@@ -455,7 +464,8 @@ void add_execute_command(CLI::App& app) {
                     "execute in B batches, re-planning the rest after each, " + sim::BatchPaintingLimits::batches.help())
       ->capture_default_str();
   paint->add_option("--replan-iters", bcli->replan_iterations,
-                    "optimization iterations of each re-plan, " + sim::BatchPaintingLimits::replan_iterations.help())
+                    "optimization iterations of each re-plan, " + sim::BatchPaintingLimits::replan_iterations.help() +
+                        " (default -1: as many as --iters)")
       ->capture_default_str();
   auto mcli = std::make_shared<ManualCli>();
   add_manual_options(paint, *mcli);

@@ -25,7 +25,7 @@ nlohmann::json read_json(const fs::path& p) {
   return nlohmann::json::parse(in);
 }
 
-// Re-plans run FRIDA's default 150 iterations.
+// Re-plans run as many iterations as the plan (--iters 80).
 std::vector<std::string> paint_args(const fs::path& out, const std::string& strokes, const std::string& batches) {
   return {"paint",     "--target",   source_path("assets/targets/shapes.png").string(),
           "--out",     out.string(), "--strokes", strokes, "--iters", "80", "--seed", "3",

@@ -30,7 +30,7 @@ struct BatchPaintingLimits {
 
 struct BatchPaintingOptions {
   int batches{3};               ///< B, BatchPaintingLimits::batches; 1 executes the plan as it is
-  int replan_iterations{150};   ///< FRIDA's default per re-plan, BatchPaintingLimits::replan_iterations
+  int replan_iterations{150};   ///< per re-plan (FRIDA: 150 after a 1500-iteration plan; sfrida paint: its --iters), BatchPaintingLimits::replan_iterations
   RegistrationOptions registration{};
   bool white_balance{true};     ///< scale the registered photo so the canvas white reads 1
   /// Photograph and register the canvas after the last batch too (no
