@@ -251,7 +251,11 @@ TEST_F(SweepRerun, SigkillAtSeededMomentsThenTheRerunFinishesEachJobOnce) {
     // Its running jobs die with it (PR_SET_PDEATHSIG): none is left to write into the folder.
     for (int i = 0; i < 100 && processes_naming(out) > 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
     EXPECT_EQ(processes_naming(out), 0) << "a job outlived the SIGKILLed sweep";
-    EXPECT_FALSE(fs::exists(out / "sweep.csv"));
+    // sweep.csv is written once every job has ended: a kill may land while
+    // the sweep collects (the machine's load differs from the reference run's).
+    int done = 0;
+    for (int k = 0; k < 4; ++k) done += fs::exists(out / ("job_00" + std::to_string(k)) / "done.json") ? 1 : 0;
+    EXPECT_TRUE(!fs::exists(out / "sweep.csv") || done == 4) << "sweep.csv with " << done << " of 4 jobs done";
     expect_finished_like_the_reference(out, "SIGKILL at " + std::to_string(at) + " s");
   }
 }
