@@ -73,19 +73,26 @@ if bad or tmp:
 PY
 }
 RANDOM=$seed
-survived=0
+survived=0; tried=0
 for k in $(seq 1 "$kills"); do
   out="$work/kill$k"
   # 10..89 % of the run, in shell arithmetic (bc's % with a scale is not a remainder)
   percent=$((10 + RANDOM % 80))
   at=$(echo "scale=3; $wall * $percent / 100" | bc)
   "$sfrida" "$@" --out "$out" --quiet >/dev/null 2>&1 & pid=$!
-  sleep "$at"; kill -KILL $pid 2>/dev/null || true; wait $pid 2>/dev/null || true
+  sleep "$at"
+  # A child that has ended is a zombie until waited for: kill would still succeed.
+  state=$(awk '{print $3}' "/proc/$pid/stat" 2>/dev/null || echo gone)
+  kill -KILL $pid 2>/dev/null || true; wait $pid 2>/dev/null || true
+  if [ "$state" = Z ] || [ "$state" = gone ]; then
+    echo "kill $k at ${at} s: the run had ended before the kill, not counted"; continue
+  fi
   how=rerun
   if [ -f "$out/checkpoint/state.bin" ]; then how=resume; "$sfrida" "$@" --out "$out" --quiet --resume "$out" >/dev/null
   else "$sfrida" "$@" --out "$out" --quiet >/dev/null; fi
+  tried=$((tried + 1))
   if same "$work/ref" "$out"; then survived=$((survived + 1)); echo "kill $k at ${at} s: $how, identical"
   else echo "kill $k at ${at} s: $how, DIFFERS"; fi
 done
-echo "kill_resume: $survived of $kills kills survived (uninterrupted run ${wall} s)"
-[ "$survived" -eq "$kills" ]
+echo "kill_resume: $survived of $tried kills survived (uninterrupted run ${wall} s)"
+[ "$survived" -eq "$tried" ]
