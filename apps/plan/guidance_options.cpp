@@ -77,6 +77,7 @@ GuidanceRecord add_guidance_terms(const GuidanceCli& cli, const CanvasRaster& ra
                                                     {cli.w_emotion, "--w-emotion"}, {cli.w_text, "--w-text"},
                                                     {cli.w_sketch, "--w-sketch"}, {cli.w_style, "--w-style"}};
   for (const auto& [w, name] : weights) require_in_range(w, planner::ObjectiveLimits::weight, who, name);
+  check_plugin_combination(cli.plugins, !cli.audio.empty(), who);
   if (!cli.emotion.empty() && !cli.emotion_weights.empty())
     throw InputError("--emotion", "", "give --emotion or --emotion-weights, not both");
   double given = 0.0;
@@ -105,7 +106,6 @@ GuidanceRecord add_guidance_terms(const GuidanceCli& cli, const CanvasRaster& ra
   record.sketch = cli.sketch;
   record.style = cli.style;
   record.init = cli.init;
-  check_plugin_combination(cli.plugins, !cli.audio.empty(), who);
   const PluginModels models = load_plugin_models(cli.plugins, seed);
   const auto emotion_model = models.emotion ? models.emotion : std::make_shared<planner::ColorEmotionModel>();
   const auto image_encoder =
