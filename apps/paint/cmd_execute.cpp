@@ -320,7 +320,8 @@ void run_paint(const PlanCli& pcli, const ExecuteCli& cli, const BatchCli& given
                      "from the photos already taken)");
   require_integer_in_range(bcli.batches, sim::BatchPaintingLimits::batches, "sfrida paint", "--batches");
   require_integer_in_range(bcli.replan_iterations, sim::BatchPaintingLimits::replan_iterations, "sfrida paint",
-                           "--replan-iters");
+                           "--replan-iters",
+                           " (or -1: as many as --iters)");
   const PlanSetup setup = prepare_plan(pcli, "paint");
   // The robot, brush and scene files are read now, not after planning; only
   // the wells wait for the planned palette.

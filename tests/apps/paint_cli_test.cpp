@@ -199,7 +199,7 @@ TEST(PaintCli, BadInputExitsTwoAndWritesNothing) {
   const std::vector<std::vector<std::string>> cases = {
       {"--target", target, "--batches", "0"},
       {"--target", target, "--batches", "2", "--resume", base.string()},
-      {"--target", target, "--replan-iters", "-1"},
+      {"--target", target, "--replan-iters", "-2"},
       {"--target", (base / "missing.png").string()},
       {"--target", target, "--brush", (base / "missing_brush.json").string()},
       {"--target", target, "--robot", "ur5"},
