@@ -81,8 +81,17 @@ sfrida_add_test(check_cli_test SOURCES apps/check_cli_test.cpp apps/cli_test_uti
 sfrida_add_test(config_cli_test SOURCES apps/config_cli_test.cpp apps/cli_test_util.cpp apps/run_folder_util.cpp LIBS sfrida::core RUNS_CLI)
 sfrida_add_test(options_cli_test SOURCES apps/options_cli_test.cpp apps/cli_test_util.cpp apps/run_folder_util.cpp apps/plan_fixture.cpp LIBS sfrida::stroke RUNS_CLI)
 # `cmake --install` into a fresh prefix, then the installed program (docs/cli.md#install).
-sfrida_add_test(install_cli_test SOURCES apps/install_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::core RUNS_CLI)
+sfrida_add_test(install_cli_test SOURCES apps/install_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::core RUNS_CLI
+  LABELS install)
 target_compile_definitions(install_cli_test PRIVATE SFRIDA_CMAKE="${CMAKE_COMMAND}" SFRIDA_BUILD_DIR="${PROJECT_BINARY_DIR}")
+# The CMake package: install, then a consumer project (tests/package/consumer)
+# built with find_package(sfrida) runs (docs/architecture.md#using-sfrida-from-cmake).
+sfrida_add_test(package_test SOURCES package/package_test.cpp apps/cli_test_util.cpp LIBS sfrida::core RUNS_CLI
+  LABELS install)
+target_compile_definitions(package_test PRIVATE SFRIDA_CMAKE="${CMAKE_COMMAND}" SFRIDA_BUILD_DIR="${PROJECT_BINARY_DIR}"
+  SFRIDA_CMAKE_GENERATOR="${CMAKE_GENERATOR}" SFRIDA_CXX_COMPILER="${CMAKE_CXX_COMPILER}"
+  SFRIDA_CXX_COMPILER_LAUNCHER="${CMAKE_CXX_COMPILER_LAUNCHER}" SFRIDA_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}"
+  SFRIDA_WITH_TORCH_BUILT=$<BOOL:${SFRIDA_WITH_TORCH}>)
 # README.md's CI step, as examples/ci_check.sh runs it: a small paint on the twin, then sfrida check.
 add_test(NAME readme_ci_example_test COMMAND bash ${PROJECT_SOURCE_DIR}/examples/ci_check.sh
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
