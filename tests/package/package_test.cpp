@@ -2,8 +2,9 @@
 // --install` into a fresh prefix, then a project outside sfrida
 // (tests/package/consumer/) finds it with find_package(sfrida 0.1 REQUIRED),
 // builds against the installed libraries and headers, plans, renders and
-// paints on the twin from the installed models; and requests the package
-// cannot meet (tests/package/request/) fail the configure saying why.
+// paints on the twin from the installed models; requests the package cannot
+// meet (tests/package/request/) fail the configure saying why; and the torch
+// component (tests/package/torch_consumer/) is there exactly when built.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -136,17 +137,36 @@ TEST(Package, ARequestTheInstalledPackageCannotMeetFailsTheConfigure) {
     ::unsetenv("PKG_CONFIG_LIBDIR");
   EXPECT_NE(missing.status, 0) << missing.out;
   EXPECT_NE(missing.err.find("pkg-config module sndfile"), std::string::npos) << missing.err;
+}
 
-  // The installed version itself, with the optional plug-ins: found when they were built.
-  const CliResult torch = configure("request", fresh_dir("package_request_torch"),
-                                    {"-DREQUEST_VERSION=" + version, "-DREQUEST_COMPONENTS=torch"});
-  if (SFRIDA_WITH_TORCH_BUILT != 0) {
-    EXPECT_EQ(torch.status, 0) << torch.out << torch.err;
-    EXPECT_NE(torch.out.find("sfrida " + version + " found"), std::string::npos) << torch.out;
-  } else {
+// The optional part: from a build without the plug-ins, COMPONENTS torch is
+// refused saying so; from one with them, it gives sfrida::torch, and a
+// program on it reaches libtorch's loader (a file that is no TorchScript
+// archive is refused by libtorch, and the plug-in names it).
+TEST(Package, TheTorchComponentGivesThePlugInsExactlyWhenTheyWereBuilt) {
+  if (SFRIDA_WITH_TORCH_BUILT == 0) {
+    const CliResult torch = configure("request", fresh_dir("package_request_torch"), {"-DREQUEST_COMPONENTS=torch"});
     EXPECT_NE(torch.status, 0) << torch.out;
     EXPECT_NE(torch.err.find("built without the TorchScript plug-ins"), std::string::npos) << torch.err;
+    return;
   }
+  const fs::path build = fresh_dir("package_torch_consumer");
+  const CliResult configured = configure("torch_consumer", build);
+  ASSERT_EQ(configured.status, 0) << configured.out << configured.err;
+  const CliResult built = run_program(SFRIDA_CMAKE, {"--build", build.string()});
+  ASSERT_EQ(built.status, 0) << built.out << built.err;
+
+  const fs::path models = fresh_dir("package_torch_model");
+  write_text(models / "encoder.pt", "not a TorchScript archive");
+  write_text(models / "encoder.json",
+             R"({"format": "sfrida.model", "version": 1, "kind": "image_encoder", "name": "not-a-model",
+                 "input": {"width": 8, "height": 8, "mean": [0.5, 0.5, 0.5], "std": [0.25, 0.25, 0.25]},
+                 "output_dim": 4})");
+  const CliResult r = run_program((build / "sfrida_torch_consumer").string(), {(models / "encoder.pt").string()});
+  EXPECT_EQ(r.status, 2) << r.out << r.err;
+  EXPECT_NE(r.out.find("libtorch set up"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find((models / "encoder.pt").string() + ": not a loadable TorchScript model"), std::string::npos)
+      << r.err;
 }
 
 }  // namespace
