@@ -25,7 +25,7 @@ nlohmann::json read_json(const fs::path& p) {
   return nlohmann::json::parse(in);
 }
 
-// Re-plans run FRIDA's default 150 iterations.
+// Re-plans run as many iterations as the plan (--iters 80).
 std::vector<std::string> paint_args(const fs::path& out, const std::string& strokes, const std::string& batches) {
   return {"paint",     "--target",   source_path("assets/targets/shapes.png").string(),
           "--out",     out.string(), "--strokes", strokes, "--iters", "80", "--seed", "3",
@@ -199,7 +199,7 @@ TEST(PaintCli, BadInputExitsTwoAndWritesNothing) {
   const std::vector<std::vector<std::string>> cases = {
       {"--target", target, "--batches", "0"},
       {"--target", target, "--batches", "2", "--resume", base.string()},
-      {"--target", target, "--replan-iters", "-1"},
+      {"--target", target, "--replan-iters", "-2"},
       {"--target", (base / "missing.png").string()},
       {"--target", target, "--brush", (base / "missing_brush.json").string()},
       {"--target", target, "--robot", "ur5"},
