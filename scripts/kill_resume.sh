@@ -7,8 +7,8 @@
 # file is left. What may differ is left out: timings.json, log.txt,
 # checkpoint/, config.toml, video.mp4 (a resumed video covers the resumed
 # part), report.json's video/outputs entries, every JSON file's provenance,
-# seconds and started_at, brush_model.json's calibration.run and sweep.csv's
-# seconds column.
+# seconds, started_at and times, the run folder's own path in JSON files,
+# brush_model.json's calibration.run and sweep.csv's seconds column.
 #   scripts/kill_resume.sh [KILLS] [SEED] -- sfrida-args-without---out
 # e.g. scripts/kill_resume.sh 10 14 -- execute --plan runs/sunset/plan.json --checkpoint-every 1
 #      scripts/kill_resume.sh 10 14 -- sweep --grid assets/calibration/sweep_2x2.json --jobs 2
@@ -49,7 +49,10 @@ def content(path):
     data = open(path, "rb").read()
     if name.endswith(".json"):
         # Times and each run's own command line (provenance) differ run to run.
-        j = strip(json.loads(data), {"provenance", "seconds", "started_at"})
+        # A sweep's done.json carries its job's times; its job table names
+        # the sweep folder, which is each run's own.
+        text = data.decode().replace(os.path.abspath(root_of[path]), "DIR")
+        j = strip(json.loads(text), {"provenance", "seconds", "started_at", "times"})
         if name == "report.json":
             j.pop("video", None)
             j.pop("outputs", None)
@@ -64,7 +67,10 @@ def content(path):
                 r[c] = ""
         return rows
     return data
+root_of = {}
 a, b = files(ref), files(out)
+for f in a: root_of[os.path.join(ref, f)] = ref
+for f in b: root_of[os.path.join(out, f)] = out
 bad = sorted(a ^ b) + sorted(f for f in a & b if content(os.path.join(ref, f)) != content(os.path.join(out, f)))
 tmp = [f for f in b if ".tmp-" in f]
 if bad or tmp:

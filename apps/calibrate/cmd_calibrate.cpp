@@ -35,7 +35,7 @@ using sim::CalibrationGrid;
 
 struct CalibrateCli {
   std::string brush, out, robot{"xarm7"}, models, set, grid_size{"4x3x4"}, initial_model, painter{"twin"},
-      truth_model, write_set, photos, scene, fit_loss{"robust"};
+      truth_model, write_set, photos, scene, fit_loss{"l2"};
   long long batch{16}, width{512}, iterations{30}, photo_width{1000};
   double heldout{0.25};
   std::uint64_t seed{1};
@@ -286,8 +286,8 @@ void add_calibrate_command(CLI::App& app) {
   cmd->add_option("--heldout", cal->heldout, "share of strokes held out of the fit, " + L::heldout_fraction.help())
       ->capture_default_str();
   cmd->add_option("--fit-loss", cal->fit_loss,
-                  "what the fit minimises over the RGB differences: robust (smooth L1, sharp edges) or l2 "
-                  "(squares, as earlier builds fitted)")
+                  "what the fit minimises over the RGB differences: l2 (squares: the model that paints "
+                  "best) or robust (smooth L1: sharper edges, higher held-out soft IoU)")
       ->check(CLI::IsMember({"robust", "l2"}))
       ->capture_default_str();
   cmd->add_option("--seed", cal->seed, "picks the held-out strokes")->capture_default_str();

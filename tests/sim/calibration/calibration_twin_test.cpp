@@ -61,22 +61,21 @@ TEST_P(CalibrationTwinBrush, FittedModelBeatsTheDefaultOnHeldOutStrokes) {
               f.mean_ssim_before, f.mean_ssim_after, f.model.width_at(0.2) * 1e3, f.model.width_at(0.8) * 1e3);
   EXPECT_GT(f.mean_iou_after, f.mean_iou_before);
   // The planner's model can represent the twin's strokes (docs/calibration.md#measured-on-the-twin):
-  // measured 0.860 (soft tuft, whose touch-down splays) and 0.890 (stiff) on this set
-  // with the robust fit loss and the checkerboard order (0.803 / 0.896 in row order;
-  // 0.768 / 0.889 with the squares and row order; 0.688 / 0.880 while the servos
-  // rang; 0.700 / 0.876 with version 1's nine parameters).
-  EXPECT_GE(f.mean_soft_iou_after, spec.name == "round_8mm_stiff" ? 0.86 : 0.82);
+  // measured 0.807 (soft tuft, whose touch-down splays) and 0.887 (stiff) on this set
+  // with the squares and the checkerboard order (0.768 / 0.889 in row order; 0.688 /
+  // 0.880 while the servos rang; 0.700 / 0.876 with version 1's nine parameters).
+  EXPECT_GE(f.mean_soft_iou_after, spec.name == "round_8mm_stiff" ? 0.85 : 0.77);
   EXPECT_LT(f.loss_after, f.loss_before);
 
-  // The same photos fitted with squares (docs/calibration.md#the-fit): the
-  // robust loss sharpens the edges that the squares blur; measured 0.807 ->
-  // 0.860 (soft) and 0.887 -> 0.890 (stiff).
-  BrushFitOptions squares = opt.fit;
-  squares.loss = FitLoss::l2;
-  const BrushFitResult l2 = fit_brush_model(run.data, initial, squares);
-  std::printf("%s: held-out soft IoU with the squares %.3f, robust %.3f\n", GetParam(), l2.mean_soft_iou_after,
-              f.mean_soft_iou_after);
-  EXPECT_GE(f.mean_soft_iou_after, l2.mean_soft_iou_after + (spec.name == "round_8mm_soft" ? 0.02 : 0.0));
+  // The same photos fitted with the robust loss (docs/calibration.md#the-fit),
+  // which sharpens the edges that the squares blur: measured 0.860 (soft)
+  // and 0.890 (stiff).
+  BrushFitOptions robust = opt.fit;
+  robust.loss = FitLoss::robust;
+  const BrushFitResult r = fit_brush_model(run.data, initial, robust);
+  std::printf("%s: held-out soft IoU with the squares %.3f, robust %.3f\n", GetParam(), f.mean_soft_iou_after,
+              r.mean_soft_iou_after);
+  EXPECT_GE(r.mean_soft_iou_after, f.mean_soft_iou_after + (spec.name == "round_8mm_soft" ? 0.02 : 0.0));
   int painted = 0;
   for (const auto& c : run.data.cutouts) painted += c.area > 0.0 ? 1 : 0;
   EXPECT_EQ(painted, static_cast<int>(plan.strokes.size())) << "every stroke must leave paint";

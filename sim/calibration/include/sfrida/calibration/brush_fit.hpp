@@ -28,8 +28,8 @@ struct CalibrationData {
 /// What the fit minimises over the cut-outs' RGB differences
 /// (docs/calibration.md#the-fit).
 enum class FitLoss {
-  l2,      ///< sum of squares: blurs edges where they are uncertain
-  robust,  ///< Charbonnier (smooth L1) at kRobustLossScale: the held-out soft IoU's own measure
+  l2,      ///< sum of squares: the expected coverage where edges are uncertain; paints best
+  robust,  ///< Charbonnier (smooth L1) at kRobustLossScale: sharp edges, the held-out soft IoU's own measure
 };
 
 /// Where the Charbonnier loss turns from square to absolute value: about the
@@ -38,7 +38,7 @@ enum class FitLoss {
 inline constexpr double kRobustLossScale = 0.02;
 
 struct BrushFitOptions {
-  FitLoss loss{FitLoss::robust};  ///< what the fit minimises
+  FitLoss loss{FitLoss::l2};  ///< what the fit minimises (docs/calibration.md#the-fit)
   int max_iterations{30};         ///< Levenberg-Marquardt iterations
   double heldout_fraction{0.25};  ///< share of the strokes kept out of the fit
   std::uint64_t seed{1};          ///< picks the held-out strokes
