@@ -3,14 +3,13 @@
 // term against an image-only objective.
 #include <benchmark/benchmark.h>
 
-#include <random>
-
 #include "sfrida/guidance/audio_clip.hpp"
 #include "sfrida/guidance/audio_features.hpp"
 #include "sfrida/guidance/emotion_model.hpp"
 #include "sfrida/guidance/guidance_terms.hpp"
 #include "sfrida/objective/image_losses.hpp"
 #include "sfrida/stroke/render.hpp"
+#include "bench_strokes.hpp"
 #include "sfrida/guidance/sketch_term.hpp"
 #include "sfrida/guidance/sound_encoder.hpp"
 #include "sfrida/guidance/style_term.hpp"
@@ -37,19 +36,7 @@ struct IterationSetup {
   Image background{raster.width_px, raster.height_px};
   Image target{raster.width_px, raster.height_px};
   explicit IterationSetup(int count = 100) {
-    std::mt19937_64 rng(5);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    for (int i = 0; i < count; ++i) {
-      planner::Stroke s;
-      s.x = u(rng) * raster.canvas.width;
-      s.y = u(rng) * raster.canvas.height;
-      s.angle = u(rng) * 6.28;
-      s.length = 0.01 + 0.04 * u(rng);
-      s.bend = 0.004 * (u(rng) - 0.5);
-      s.z = 0.3 + 0.6 * u(rng);
-      s.color = {u(rng), u(rng), u(rng)};
-      strokes.push_back(s);
-    }
+    strokes = test::random_bench_strokes(raster, count);
     for (int v = 0; v < target.height; ++v)
       for (int x = 0; x < target.width; ++x) target.at(x, v, 0) = static_cast<double>(v) / target.height;
   }

@@ -17,6 +17,7 @@
 #include "sfrida/guidance/sound_encoder.hpp"
 #include "sfrida/objective/image_losses.hpp"
 #include "sfrida/stroke/render.hpp"
+#include "bench_strokes.hpp"
 #include "sfrida/torch_guidance/torch_models.hpp"
 
 namespace sfrida {
@@ -28,23 +29,8 @@ std::filesystem::path vit_model() { return std::filesystem::path(SFRIDA_BENCH_MO
 // Random strokes on the default raster: a plan's state mid-optimization.
 struct IterationSetup {
   CanvasRaster raster = CanvasRaster::with_width(CanvasSize{}, 256);
-  std::vector<planner::Stroke> strokes;
+  std::vector<planner::Stroke> strokes = test::random_bench_strokes(raster, 100);
   Image background{raster.width_px, raster.height_px, Rgb{1.0, 1.0, 1.0}};
-  IterationSetup() {
-    std::mt19937_64 rng(5);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    for (int i = 0; i < 100; ++i) {
-      planner::Stroke s;
-      s.x = u(rng) * raster.canvas.width;
-      s.y = u(rng) * raster.canvas.height;
-      s.angle = u(rng) * 6.28;
-      s.length = 0.01 + 0.04 * u(rng);
-      s.bend = 0.004 * (u(rng) - 0.5);
-      s.z = 0.3 + 0.6 * u(rng);
-      s.color = {u(rng), u(rng), u(rng)};
-      strokes.push_back(s);
-    }
-  }
 };
 
 std::vector<double> random_target(std::size_t dim) {
