@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   const std::unique_ptr<CLI::App> made = sfrida::app::make_sfrida_app();
   CLI::App& app = *made;
   try {
+    if (argc > 1) sfrida::app::check_command_word(app, argv[1]);
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
     return app.exit(e);

@@ -50,4 +50,14 @@ std::unique_ptr<CLI::App> make_sfrida_app() {
   return made;
 }
 
+void check_command_word(const CLI::App& app, const std::string& word) {
+  if (word.empty() || word.front() == '-') return;
+  std::string names;
+  for (const CLI::App* command : app.get_subcommands([](const CLI::App*) { return true; })) {
+    if (command->check_name(word)) return;
+    names += (names.empty() ? "" : ", ") + command->get_name();
+  }
+  throw InputError("sfrida", "command = " + word, "unknown command; the commands are " + names);
+}
+
 }  // namespace sfrida::app

@@ -28,7 +28,10 @@ TEST(Cli, VersionPrintsTheVersion) {
 TEST(Cli, UnknownSubcommandIsExit2) {
   const auto r = run_sfrida({"paint-a-masterpiece"});
   EXPECT_EQ(r.status, 2);
-  EXPECT_FALSE(r.err.empty());
+  // The message names the word and lists the commands.
+  EXPECT_NE(r.err.find("command = paint-a-masterpiece: unknown command; the commands are plan, "), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("calibrate"), std::string::npos) << r.err;
 }
 
 TEST(Cli, UnknownOptionIsExit2) {
@@ -95,7 +98,7 @@ TEST(Cli, BadInputsByKind) {
        "--heldout = 1"},
       {"bad option value", {"execute", "--plan", "@DIR/plan.json", "--robot", "ur5", "--out", "@OUT"}, "--robot: ur5 not in {xarm7,xarm6}"},
       {"bad option value", {"sweep", "--grid", "@DIR/grid.json", "--out", "@OUT"}, "brush"},
-      {"malformed command line", {"paint-a-masterpiece"}, "subcommand"},
+      {"malformed command line", {"paint-a-masterpiece"}, "paint-a-masterpiece: unknown command"},
       {"malformed command line", {"plan", "--target", target, "--out", "@OUT", "--no-such-option"}, "no-such-option"},
       {"malformed command line", {"plan", "--target", target}, "--out"},
       {"malformed command line", {"plan", "--target", target, "--strokes", "many", "--out", "@OUT"}, "many"},
