@@ -101,4 +101,5 @@ for k in $(seq 1 "$kills"); do
   else echo "kill $k at ${at} s: $how, DIFFERS"; fi
 done
 echo "kill_resume: $survived of $tried kills survived (uninterrupted run ${wall} s)"
-[ "$survived" -eq "$tried" ]
+# No kill landed: nothing was tested.
+[ "$tried" -gt 0 ] && [ "$survived" -eq "$tried" ]
