@@ -55,10 +55,11 @@ sfrida_add_test(robot_test SOURCES sim/robot/kinematics_test.cpp sim/robot/ik_te
 sfrida_add_test(trajectory_file_test SOURCES sim/motion/trajectory_file_test.cpp LIBS sfrida::motion LABELS sanitized_ci trajectory)
 sfrida_add_test(painting_routine_test SOURCES sim/motion/painting_routine_test.cpp LIBS sfrida::motion TIMEOUT 300 LABELS trajectory)
 # sim: render, capture, twin, calibration
-sfrida_add_test(sim_runtime_test SOURCES sim/render/mujoco_runtime_test.cpp LIBS sfrida::render)
+sfrida_add_test(sim_runtime_test SOURCES sim/render/mujoco_runtime_test.cpp sim/render/offscreen_renderer_test.cpp LIBS sfrida::render)
 sfrida_add_test(calibration_registration_test SOURCES sim/capture/calibration_registration_test.cpp LIBS sfrida::capture)
 sfrida_add_test(twin_paint_test SOURCES sim/twin/twin_paint_test.cpp LIBS sfrida::twin LABELS sanitized_ci twin)
 sfrida_add_test(twin_control_test SOURCES sim/twin/twin_control_test.cpp LIBS sfrida::twin LABELS twin)
+sfrida_add_test(twin_video_test SOURCES sim/twin/twin_video_test.cpp LIBS sfrida::twin LABELS twin)
 sfrida_add_test(calibration_fit_test SOURCES sim/calibration/calibration_fit_test.cpp LIBS sfrida::calibration)
 sfrida_add_test(stroke_shape_test SOURCES sim/calibration/stroke_shape_test.cpp LIBS sfrida::calibration LABELS twin TIMEOUT 900)
 sfrida_add_test(calibration_twin_test SOURCES sim/calibration/calibration_twin_test.cpp LIBS sfrida::calibration LABELS calibration twin)

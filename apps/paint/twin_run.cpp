@@ -12,6 +12,7 @@
 
 #include "sfrida/core/atomic_file.hpp"
 #include "sfrida/core/error.hpp"
+#include "sfrida/core/stopwatch.hpp"
 #include "sfrida/core/json_io.hpp"
 #include "sfrida/core/range.hpp"
 #include "sfrida/core/report.hpp"
@@ -25,6 +26,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
+
 
 // Paint wells of the scene that the plan's palette fills.
 constexpr std::size_t kPaintWells = 12;
@@ -146,12 +148,19 @@ void TwinRun::open_outputs(bool checkpoints) {
   for (const auto& text : pending_log_) std::fputs((text + "\n").c_str(), log_file_);
   pending_log_.clear();
   std::fflush(log_file_);
-  if (!cli_.no_video)
-    video_ = std::make_unique<sim::VideoWriter>(out_ / "video.mp4", twin_.config().video_width,
-                                                twin_.config().video_height, cli_.video_fps);
+  if (cli_.no_video) return;
+  video_ = std::make_unique<sim::VideoWriter>(out_ / "video.mp4", twin_.config().video_width,
+                                              twin_.config().video_height, cli_.video_fps);
+  // Frames come from the twin's video thread: only that thread writes here.
+  twin_.start_video([this](const sim::RgbFrame& frame) {
+    const auto t = Clock::now();
+    video_->write(frame);
+    encode_seconds_ += seconds_since(t);
+  });
 }
 
 TwinRun::~TwinRun() {
+  twin_.stop_video();  // its thread writes into video_, which goes first
   if (log_file_ != nullptr) std::fclose(log_file_);
 }
 
@@ -167,6 +176,7 @@ void TwinRun::note(const std::string& line) {
 }
 
 void TwinRun::save_checkpoint(std::size_t next_segment) {
+  const auto t = Clock::now();
   nlohmann::json extra = checkpoint_extra_;
   extra["fingerprint"] = fingerprint_;
   extra["next_segment"] = next_segment;
@@ -178,6 +188,7 @@ void TwinRun::save_checkpoint(std::size_t next_segment) {
   extra["joint_rows"] = joint_rows_;
   extra["joints_bytes"] = joints_csv_.size();
   twin_.save_checkpoint(out_ / "checkpoint" / "state.bin", extra.dump());
+  checkpoint_seconds_ += seconds_since(t);
 }
 
 nlohmann::json TwinRun::resume(const std::string& dir) {
@@ -234,14 +245,10 @@ std::vector<std::string> TwinRun::caption() const {
 bool TwinRun::run(const sim::TwinTrajectory& traj, std::size_t first, double t0, bool checkpoints) {
   sim::TwinCallbacks cb;
   cb.video_period = video_ ? cli_.video_speed / cli_.video_fps : 0.0;
-  sim::RgbFrame framed;
-  cb.video_frame = [&](const sim::RgbFrame& f) {
-    framed = f;
-    sim::draw_caption(framed, caption());
-    video_->write(framed);
-  };
+  cb.video_caption = [this] { return caption(); };
   cb.sample_period = kJointSamplePeriod;
   cb.sample = [&](double t) {
+    const auto t_sample = Clock::now();
     char cell[32];
     std::snprintf(cell, sizeof cell, "%.3f", t);
     joints_csv_ += cell;
@@ -252,6 +259,7 @@ bool TwinRun::run(const sim::TwinTrajectory& traj, std::size_t first, double t0,
     }
     joints_csv_ += "\n";
     ++joint_rows_;
+    sample_seconds_ += seconds_since(t_sample);
   };
   bool stop = false;
   cb.segment_done = [&](std::size_t si) {
@@ -282,14 +290,12 @@ bool TwinRun::run(const sim::TwinTrajectory& traj, std::size_t first, double t0,
         where += "; checkpoint written, resume with --resume " + out_.string();
       }
       note("stopped by " + signal_name(signal) + " " + where);
-      progress_.finish();
-      video_.reset();  // stops ffmpeg and removes its temporary video
+      abandon_video();
       throw Interrupted(signal, "stopped by " + signal_name(signal) + " " + where);
     }
     if (stop && si + 1 < traj.segments.size()) {
       note("stopped after stroke " + std::to_string(cli_.stop_after - 1) + " (--stop-after)");
-      progress_.finish();
-      video_.reset();  // abandons the partial video
+      abandon_video();  // the partial video
       return false;
     }
   }
@@ -298,6 +304,7 @@ bool TwinRun::run(const sim::TwinTrajectory& traj, std::size_t first, double t0,
 
 void TwinRun::abandon_video() {
   progress_.finish();
+  twin_.stop_video();
   video_.reset();  // stops ffmpeg and removes its temporary video
 }
 
@@ -305,6 +312,7 @@ nlohmann::json TwinRun::finish(const nlohmann::json& inputs) {
   progress_.finish();
   long frames = 0;
   if (video_) {
+    twin_.finish_video();
     frames = video_->frames();
     video_->close();
   }
@@ -364,7 +372,34 @@ nlohmann::json TwinRun::timings() const {
           {"wall_time_s", wall},
           {"physics_wall_s", st.wall_physics},
           {"real_time_factor", wall > 0 ? st.sim_time / wall : 0.0},
-          {"physics_real_time_factor", st.wall_physics > 0 ? st.sim_time / st.wall_physics : 0.0}};
+          {"physics_real_time_factor", st.wall_physics > 0 ? st.sim_time / st.wall_physics : 0.0},
+          {"breakdown_s", breakdown()}};
+}
+
+nlohmann::json TwinRun::breakdown() const {
+  // docs/performance.md#the-painting-run: where the wall time went, by stage.
+  const sim::TwinStageTimes t = twin_.stage_times();
+  const auto renderer = [](const sim::RenderTimes& r) {
+    return nlohmann::json{{"upload", r.upload}, {"draw", r.draw}, {"readback", r.readback}};
+  };
+  nlohmann::json b = {{"physics", t.physics},
+                      {"control", t.control},
+                      {"contacts", t.contacts},
+                      {"paint", t.paint},
+                      {"texture_copy", t.texture_copy},
+                      {"video_wait", t.video_wait},
+                      {"video_scene", t.video_scene},
+                      {"video_render", renderer(t.video)},
+                      {"photo_render", renderer(t.photo)},
+                      {"encode_write", encode_seconds_},
+                      {"joint_samples", sample_seconds_},
+                      {"checkpoints", checkpoint_seconds_}};
+  // The video thread's stages (video_render, encode_write) overlap the
+  // simulation's: "other" is what the simulation thread spent elsewhere.
+  const double counted = t.physics + t.control + t.contacts + t.paint + t.texture_copy + t.video_wait + t.video_scene +
+                         t.photo.upload + t.photo.draw + t.photo.readback + sample_seconds_ + checkpoint_seconds_;
+  b["other"] = std::max(0.0, wall_seconds_ - counted);
+  return b;
 }
 
 }  // namespace sfrida::app

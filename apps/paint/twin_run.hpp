@@ -125,10 +125,15 @@ class TwinRun {
   nlohmann::json checkpoint_extra_ = nlohmann::json::object();
   std::string resumed_file_;  // the checkpoint resume() restored, for messages
   double wall_seconds_{0.0};
+  // Wall time of the run's own stages (the twin keeps its own): handing
+  // frames to ffmpeg (on the twin's video thread), the joint samples, checkpoints.
+  double encode_seconds_{0.0}, sample_seconds_{0.0}, checkpoint_seconds_{0.0};
   ProgressBar progress_;
   long total_strokes_;
   std::chrono::steady_clock::time_point start_;
   std::vector<std::string> caption() const;
+  /// The wall time of each stage (timings.json "breakdown_s").
+  nlohmann::json breakdown() const;
   /// joints.csv as it was at the checkpoint `where` describes (checkpoint/joints.csv).
   void restore_joints(const std::filesystem::path& file, const nlohmann::json& where);
 };

@@ -1,11 +1,17 @@
 #include "sfrida/render/offscreen_renderer.hpp"
 
+#define GL_GLEXT_PROTOTYPES 1
 #include <GL/osmesa.h>
+#include <GL/gl.h>
+#include <GL/glext.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstring>
 #include <string>
 
 #include "sfrida/core/error.hpp"
+#include "sfrida/core/stopwatch.hpp"
 #include "sfrida/render/mujoco_runtime.hpp"
 
 namespace sfrida::sim {
@@ -19,13 +25,12 @@ namespace sfrida::sim {
 struct OffscreenRenderer::Impl {
   OSMesaContext ctx{nullptr};
   std::vector<unsigned char> os_buffer;  // the OSMesa default framebuffer (small)
-  std::vector<unsigned char> bottom_up;  // read-back scratch
+  std::vector<unsigned char> bottom_up;  // read-back scratch (RGBA or RGB rows, bottom row first)
   mjrContext con{};
   mjvScene scn{};
-  mjvOption opt{};
-  mjvCamera cam{};
   int width{}, height{};
   bool have_con{false}, have_scn{false};
+  RenderTimes times{};
 
   void make_current() {
     if (OSMesaMakeCurrent(ctx, os_buffer.data(), GL_UNSIGNED_BYTE, 16, 16) == 0)
@@ -50,8 +55,6 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* m, int max_geoms) : impl_(st
   mjv_defaultScene(&impl_->scn);
   mjv_makeScene(m, &impl_->scn, max_geoms);
   impl_->have_scn = true;
-  mjv_defaultOption(&impl_->opt);
-  mjv_defaultCamera(&impl_->cam);
 }
 
 OffscreenRenderer::~OffscreenRenderer() {
@@ -65,21 +68,45 @@ int OffscreenRenderer::width() const { return impl_->width; }
 int OffscreenRenderer::height() const { return impl_->height; }
 
 void OffscreenRenderer::render(const mjModel* m, mjData* d, int camera_id, RgbFrame& frame, int width, int height) {
-  if (camera_id < 0 || camera_id >= m->ncam) throw RuntimeFailure("render: no camera " + std::to_string(camera_id));
+  const auto t0 = SteadyClock::now();
+  update_scene(m, d, camera_id, impl_->scn);
+  impl_->times.draw += seconds_since(t0);
+  draw(impl_->scn, frame, width, height);
+}
+
+void OffscreenRenderer::draw(mjvScene& scene, RgbFrame& frame, int width, int height) {
   const int w = width > 0 ? width : impl_->width;
   const int h = height > 0 ? height : impl_->height;
   if (w > impl_->width || h > impl_->height)
     throw RuntimeFailure("render: " + std::to_string(w) + "x" + std::to_string(h) + " exceeds the offscreen buffer " +
                          std::to_string(impl_->width) + "x" + std::to_string(impl_->height));
+  const auto t0 = SteadyClock::now();
   impl_->make_current();
   mjr_setBuffer(mjFB_OFFSCREEN, &impl_->con);
-  impl_->cam.type = mjCAMERA_FIXED;
-  impl_->cam.fixedcamid = camera_id;
-  mjv_updateScene(m, d, &impl_->opt, nullptr, &impl_->cam, mjCAT_ALL, &impl_->scn);
   const mjrRect viewport{0, 0, w, h};
-  mjr_render(viewport, &impl_->scn, &impl_->con);
+  mjr_render(viewport, &scene, &impl_->con);
+  const auto t1 = SteadyClock::now();
+  impl_->times.draw += std::chrono::duration<double>(t1 - t0).count();
   frame.width = w;
   frame.height = h;
+  if (readback_ == Readback::mujoco) read_rgb_through_mujoco(viewport, frame);
+  else read_rgba(viewport, frame);
+  impl_->times.readback += seconds_since(t1);
+}
+
+void update_scene(const mjModel* m, mjData* d, int camera_id, mjvScene& scene) {
+  if (camera_id < 0 || camera_id >= m->ncam) throw RuntimeFailure("render: no camera " + std::to_string(camera_id));
+  mjvOption opt;
+  mjv_defaultOption(&opt);
+  mjvCamera cam;
+  mjv_defaultCamera(&cam);
+  cam.type = mjCAMERA_FIXED;
+  cam.fixedcamid = camera_id;
+  mjv_updateScene(m, d, &opt, nullptr, &cam, mjCAT_ALL, &scene);
+}
+
+void OffscreenRenderer::read_rgb_through_mujoco(const mjrRect& viewport, RgbFrame& frame) {
+  const int w = viewport.width, h = viewport.height;
   const std::size_t row = 3 * static_cast<std::size_t>(w);
   impl_->bottom_up.resize(row * h);
   mjr_readPixels(impl_->bottom_up.data(), nullptr, viewport, &impl_->con);
@@ -89,9 +116,82 @@ void OffscreenRenderer::render(const mjModel* m, mjData* d, int camera_id, RgbFr
     std::memcpy(frame.rgb.data() + row * y, impl_->bottom_up.data() + row * (h - 1 - y), row);
 }
 
+void OffscreenRenderer::read_rgba(const mjrRect& viewport, RgbFrame& frame) {
+  // The same pixels as mjr_readPixels (the multisampled buffer resolved into
+  // the resolve buffer, then read), but read as RGBA: Mesa packs RGBA rows
+  // with a plain copy and GL_RGB texel by texel, which made the read-back the
+  // largest cost of a video frame (docs/performance.md#the-painting-run).
+  const int w = viewport.width, h = viewport.height;
+  const mjrContext& con = impl_->con;
+  if (con.offSamples > 0) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, con.offFBO);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, con.offFBO_r);
+    glBlitFramebuffer(viewport.left, viewport.bottom, viewport.left + w, viewport.bottom + h, viewport.left,
+                      viewport.bottom, viewport.left + w, viewport.bottom + h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, con.offFBO_r);
+  } else {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, con.offFBO);
+  }
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  const std::size_t rgba_row = 4 * static_cast<std::size_t>(w);
+  impl_->bottom_up.resize(rgba_row * h);
+  glReadPixels(viewport.left, viewport.bottom, w, h, GL_RGBA, GL_UNSIGNED_BYTE, impl_->bottom_up.data());
+  mjr_restoreBuffer(&con);  // the offscreen buffer bound again, as MuJoCo left it
+  // Bottom row first in GL: flipped, and RGBA -> RGB.
+  frame.rgb.resize(3 * static_cast<std::size_t>(w) * h);
+  for (int y = 0; y < h; ++y) {
+    const unsigned char* src = impl_->bottom_up.data() + rgba_row * (h - 1 - y);
+    unsigned char* dst = frame.rgb.data() + 3 * static_cast<std::size_t>(w) * y;
+    for (int x = 0; x < w; ++x, src += 4, dst += 3) {
+      dst[0] = src[0];
+      dst[1] = src[1];
+      dst[2] = src[2];
+    }
+  }
+}
+
 void OffscreenRenderer::upload_texture(const mjModel* m, int texid) {
+  const auto t0 = SteadyClock::now();
   impl_->make_current();
   mjr_uploadTexture(m, &impl_->con, texid);
+  impl_->times.upload += seconds_since(t0);
 }
+
+void OffscreenRenderer::upload_texture_region(const mjModel* m, int texid, int x0, int y0, int x1, int y1) {
+  if (texid < 0 || texid >= m->ntex || m->tex_type[texid] != mjTEXTURE_2D)
+    throw RuntimeFailure("upload_texture_region: texture " + std::to_string(texid) + " is not a 2D texture");
+  const int tw = m->tex_width[texid], th = m->tex_height[texid];
+  x0 = std::max(x0, 0);
+  y0 = std::max(y0, 0);
+  x1 = std::min(x1, tw);
+  y1 = std::min(y1, th);
+  if (x1 <= x0 || y1 <= y0) return;
+  upload_texels(texid, x0, y0, x1, y1, m->tex_rgb + m->tex_adr[texid], tw);
+}
+
+void OffscreenRenderer::upload_texels(int texid, int x0, int y0, int x1, int y1, const unsigned char* rgb,
+                                      int row_texels) {
+  const auto t0 = SteadyClock::now();
+  impl_->make_current();
+  // Only the changed rows and columns of level 0; the mipmaps are rebuilt
+  // from it, as mjr_uploadTexture does after its full upload.
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, impl_->con.texture[texid]);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glPixelStorei(GL_UNPACK_ROW_LENGTH, row_texels);
+  glPixelStorei(GL_UNPACK_SKIP_PIXELS, row_texels == x1 - x0 ? 0 : x0);
+  glPixelStorei(GL_UNPACK_SKIP_ROWS, row_texels == x1 - x0 ? 0 : y0);
+  glTexSubImage2D(GL_TEXTURE_2D, 0, x0, y0, x1 - x0, y1 - y0, GL_RGB, GL_UNSIGNED_BYTE, rgb);
+  glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
+  glPixelStorei(GL_UNPACK_SKIP_PIXELS, 0);
+  glPixelStorei(GL_UNPACK_SKIP_ROWS, 0);
+  glGenerateMipmap(GL_TEXTURE_2D);
+  impl_->times.upload += seconds_since(t0);
+}
+
+void OffscreenRenderer::set_readback(Readback r) { readback_ = r; }
+
+const RenderTimes& OffscreenRenderer::times() const { return impl_->times; }
 
 }  // namespace sfrida::sim

@@ -52,9 +52,58 @@ VideoWriter::VideoWriter(const std::filesystem::path& path, int width, int heigh
   pipe_fd_ = fds[1];
   // A dead ffmpeg must give EPIPE, not kill us.
   std::signal(SIGPIPE, SIG_IGN);
+  writer_ = std::thread([this] { pipe_frames(); });
+}
+
+void VideoWriter::pipe_frames() {
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    changed_.wait(lock, [&] { return closing_ || !queued_.empty(); });
+    if (queued_.empty()) return;  // closing, and every frame is written
+    std::vector<unsigned char> frame = std::move(queued_.front());
+    queued_.pop_front();
+    lock.unlock();
+    changed_.notify_all();  // room in the queue
+    const unsigned char* p = frame.data();
+    std::size_t left = frame.size();
+    bool ok = true;
+    while (left > 0) {
+      const ssize_t n = ::write(pipe_fd_, p, left);
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        ok = false;
+        break;
+      }
+      p += n;
+      left -= static_cast<std::size_t>(n);
+    }
+    lock.lock();
+    spare_.push_back(std::move(frame));
+    if (!ok) {
+      failure_ = "video: ffmpeg stopped reading frames";
+      queued_.clear();
+      changed_.notify_all();
+      return;
+    }
+  }
+}
+
+void VideoWriter::stop_writer(bool abandon) {
+  if (!writer_.joinable()) return;
+  {
+    std::lock_guard lock(mutex_);
+    closing_ = true;
+    if (abandon) queued_.clear();
+  }
+  changed_.notify_all();
+  // An abandoned video: ffmpeg is stopped first, so that a write the thread
+  // is blocked in returns (EPIPE).
+  if (abandon && pid_ > 0) ::kill(pid_, SIGTERM);
+  writer_.join();
 }
 
 VideoWriter::~VideoWriter() {
+  stop_writer(true);
   if (pipe_fd_ >= 0) {
     ::close(pipe_fd_);
     pipe_fd_ = -1;
@@ -72,22 +121,29 @@ VideoWriter::~VideoWriter() {
 void VideoWriter::write(const RgbFrame& frame) {
   if (pipe_fd_ < 0) throw RuntimeFailure("video: writer is closed");
   if (frame.width != width_ || frame.height != height_) throw RuntimeFailure("video: frame size changed");
-  const unsigned char* p = frame.rgb.data();
-  std::size_t left = frame.rgb.size();
-  while (left > 0) {
-    const ssize_t n = ::write(pipe_fd_, p, left);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      throw RuntimeFailure("video: ffmpeg stopped reading frames");
-    }
-    p += n;
-    left -= static_cast<std::size_t>(n);
+  std::unique_lock lock(mutex_);
+  changed_.wait(lock, [&] { return !failure_.empty() || queued_.size() < kMaxQueuedFrames; });
+  if (!failure_.empty()) throw RuntimeFailure(failure_);
+  std::vector<unsigned char> copy;
+  if (!spare_.empty()) {
+    copy = std::move(spare_.back());
+    spare_.pop_back();
   }
+  copy.assign(frame.rgb.begin(), frame.rgb.end());
+  queued_.push_back(std::move(copy));
+  lock.unlock();
+  changed_.notify_all();
   ++frames_;
 }
 
 void VideoWriter::close() {
   if (pipe_fd_ < 0) return;
+  stop_writer(false);  // every queued frame written
+  if (!failure_.empty()) {
+    ::close(pipe_fd_);
+    pipe_fd_ = -1;
+    throw RuntimeFailure(failure_);  // the destructor stops ffmpeg and removes the temporary
+  }
   ::close(pipe_fd_);
   pipe_fd_ = -1;
   int status = 0;

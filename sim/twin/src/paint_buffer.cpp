@@ -13,12 +13,6 @@
 namespace sfrida::sim {
 namespace {
 
-TexelRect unite(const TexelRect& a, const TexelRect& b) {
-  if (a.empty()) return b;
-  if (b.empty()) return a;
-  return {std::min(a.u0, b.u0), std::min(a.v0, b.v0), std::max(a.u1, b.u1), std::max(a.v1, b.v1)};
-}
-
 constexpr std::uint32_t kMagic = 0x53465043;  // "SFPC": wet over dry (v2 of the buffer)
 
 /// SplitMix64: a well-mixed 64-bit hash (deterministic grain).

@@ -11,13 +11,16 @@
 
 #include "sfrida/core/atomic_file.hpp"
 #include "sfrida/core/error.hpp"
+#include "sfrida/core/stopwatch.hpp"
 #include "sfrida/robot/ik.hpp"
 #include "sfrida/render/mujoco_runtime.hpp"
 #include "sfrida/render/video_overlay.hpp"
 #include "sfrida/twin/paint_transfer.hpp"
+#include "video_pipeline.hpp"
 
 namespace sfrida::sim {
 namespace {
+using Clock = SteadyClock;
 
 mjModel* compile_xml(const std::string& xml) {
   mjVFS vfs;
@@ -145,6 +148,7 @@ Twin::Twin(TwinConfig config)
 }
 
 Twin::~Twin() {
+  video_pipeline_.reset();
   photo_view_.renderer.reset();
   video_view_.renderer.reset();
   if (d_ != nullptr) mj_deleteData(d_);
@@ -434,15 +438,22 @@ TwinRunResult Twin::run(const TwinTrajectory& traj, std::size_t first, std::size
       return r;
     };
     // Paint left alone for the open time has dried (docs/twin.md#paint-transfer).
+    auto t_dry = Clock::now();
     paint_.dry(d_->time - config_.paint.open_time);
+    lap(t_dry, times_.paint);
     while (d_->time < seg_t1 - 0.5 * h) {
+      auto t = Clock::now();
       desired_state(traj, t0);
       track();
+      lap(t, times_.control);
       if (const auto failure = step_and_check(warn_before)) return fail(failure->first, failure->second);
+      lap(t, times_.physics);
       if (const auto arm = gather_contacts()) return fail(TwinStatus::arm_contact, *arm);
+      lap(t, times_.contacts);
       apply_paint(h, rec);
-      if (cb.video_period > 0 && cb.video_frame && d_->time + 1e-9 >= next_frame) {
-        cb.video_frame(render_overview());
+      lap(t, times_.paint);
+      if (cb.video_period > 0 && video_pipeline_ && d_->time + 1e-9 >= next_frame) {
+        submit_video_frame(cb);
         next_frame += cb.video_period;
       }
       if (cb.sample_period > 0 && cb.sample && d_->time + 1e-9 >= next_sample * cb.sample_period) {
@@ -463,6 +474,7 @@ TwinRunResult Twin::run(const TwinTrajectory& traj, std::size_t first, std::size
 }
 
 void Twin::upload_paint() {
+  auto t = Clock::now();
   const TexelRect dirty = paint_.take_dirty();
   if (dirty.empty()) return;
   const auto& bytes = paint_.shown_rgb8();
@@ -471,8 +483,22 @@ void Twin::upload_paint() {
   // y = height), and so do the texture's rows as MuJoCo maps them onto the
   // canvas face: copied as they are. (Flipping them mirrored the canvas in
   // the renders: a straight-down photo then showed mirrored markers.)
-  std::memcpy(m_->tex_rgb + adr, bytes.data(), bytes.size());
-  for (RenderView* v : {&photo_view_, &video_view_}) v->texture_stale = true;
+  // Only the changed rows' span: most steps touch a few texels.
+  const std::size_t row = 3 * static_cast<std::size_t>(paint_.width());
+  const std::size_t first = row * dirty.v0 + 3 * static_cast<std::size_t>(dirty.u0);
+  const std::size_t span = row * (dirty.v1 - dirty.v0 - 1) + 3 * static_cast<std::size_t>(dirty.u1 - dirty.u0);
+  std::memcpy(m_->tex_rgb + adr + first, bytes.data() + first, span);
+  for (RenderView* v : {&photo_view_, &video_view_}) v->texture_stale = unite(v->texture_stale, dirty);
+  video_stale_ = unite(video_stale_, dirty);
+  lap(t, times_.texture_copy);
+}
+
+TwinStageTimes Twin::stage_times() const {
+  TwinStageTimes t = times_;
+  if (video_view_.renderer) t.video = video_view_.renderer->times();
+  if (photo_view_.renderer) t.photo = photo_view_.renderer->times();
+  if (video_pipeline_) t.video += video_pipeline_->times();
+  return t;
 }
 
 OffscreenRenderer& Twin::renderer(RenderView& view, int width, int height, int samples) {
@@ -486,11 +512,12 @@ OffscreenRenderer& Twin::renderer(RenderView& view, int width, int height, int s
     m_->vis.quality.offsamples = samples;
     view.renderer = std::make_unique<OffscreenRenderer>(m_);
     m_->vis = saved;
-    view.texture_stale = false;  // the context was made from the texture as it is now
+    view.texture_stale = {};  // the context was made from the texture as it is now
   }
-  if (view.texture_stale) {
-    view.renderer->upload_texture(m_, paint_tex_);
-    view.texture_stale = false;
+  if (!view.texture_stale.empty()) {
+    const TexelRect& r = view.texture_stale;
+    view.renderer->upload_texture_region(m_, paint_tex_, r.u0, r.v0, r.u1, r.v1);
+    view.texture_stale = {};
   }
   return *view.renderer;
 }
@@ -527,15 +554,83 @@ std::vector<double> Twin::arm_positions() const {
   return q;
 }
 
-void Twin::render_top(OffscreenRenderer& r, RgbFrame& frame, int width, int height, bool show_brush) {
+template <class Draw>
+void Twin::with_top_view_groups(bool show_brush, Draw&& draw) {
   // Geom group 5 is not drawn: the arm always (it would cover the canvas), the brush in photos.
   const std::vector<unsigned char> saved(m_->geom_group, m_->geom_group + m_->ngeom);
   for (int g = 0; g < m_->ngeom; ++g) {
     const bool brush = geom_bristle_[static_cast<std::size_t>(g)] >= 0 || g == ferrule_geom_;
     if (geom_arm_[static_cast<std::size_t>(g)] || (brush && !show_brush)) m_->geom_group[g] = 5;
   }
-  r.render(m_, d_, top_cam_, frame, width, height);
+  draw();
   for (int g = 0; g < m_->ngeom; ++g) m_->geom_group[g] = static_cast<int>(saved[static_cast<std::size_t>(g)]);
+}
+
+void Twin::render_top(OffscreenRenderer& r, RgbFrame& frame, int width, int height, bool show_brush) {
+  with_top_view_groups(show_brush, [&] { r.render(m_, d_, top_cam_, frame, width, height); });
+}
+
+void Twin::start_video(std::function<void(const RgbFrame& frame)> sink) {
+  video_pipeline_.reset();
+  // The photo context first: contexts are made one at a time, never while
+  // the video thread draws (MuJoCo loads its GL entry points as it makes one).
+  const int photo_h = static_cast<int>(std::lround(config_.photo_width * config_.layout.canvas.size.height /
+                                                   config_.layout.canvas.size.width));
+  renderer(photo_view_, config_.photo_width, photo_h, m_->vis.quality.offsamples);
+  upload_paint();  // the video context is made from the texture as it is now
+  video_stale_ = {};
+  VideoLayout layout;
+  layout.width = config_.video_width;
+  layout.height = config_.video_height;
+  layout.paint_texture = paint_tex_;
+  if (config_.video_inset_width > 0) {
+    const CanvasSize& cs = config_.layout.canvas.size;
+    layout.inset = top_right_inset(layout.width, layout.height, config_.video_inset_width, cs.width / cs.height);
+  }
+  // As renderer(): the video context's buffer and anti-aliasing from <visual>.
+  const mjVisual saved = m_->vis;
+  m_->vis.global.offwidth = config_.video_width;
+  m_->vis.global.offheight = config_.video_height;
+  m_->vis.quality.offsamples = config_.scene.video_multisamples;
+  try {
+    video_pipeline_ = std::make_unique<VideoPipeline>(m_, layout, std::move(sink));
+  } catch (...) {
+    m_->vis = saved;
+    throw;
+  }
+  m_->vis = saved;
+}
+
+void Twin::finish_video() {
+  if (video_pipeline_) video_pipeline_->drain();
+}
+
+void Twin::stop_video() { video_pipeline_.reset(); }
+
+void Twin::submit_video_frame(const TwinCallbacks& cb) {
+  auto t0 = Clock::now();
+  VideoFrameJob& job = video_pipeline_->next_job();
+  lap(t0, times_.video_wait);
+  set_bristle_colors();
+  upload_paint();
+  // The texels changed since the last frame, packed row by row.
+  job.texels = video_stale_;
+  video_stale_ = {};
+  const TexelRect& t = job.texels;
+  if (!t.empty()) {
+    const std::size_t width = static_cast<std::size_t>(t.u1 - t.u0);
+    const unsigned char* tex = m_->tex_rgb + m_->tex_adr[paint_tex_];
+    job.texel_rgb.resize(3 * width * static_cast<std::size_t>(t.v1 - t.v0));
+    for (int v = t.v0; v < t.v1; ++v)
+      std::memcpy(job.texel_rgb.data() + 3 * width * static_cast<std::size_t>(v - t.v0),
+                  tex + 3 * (static_cast<std::size_t>(v) * paint_.width() + t.u0), 3 * width);
+  }
+  update_scene(m_, d_, overview_cam_, job.overview);
+  if (config_.video_inset_width > 0)
+    with_top_view_groups(true, [&] { update_scene(m_, d_, top_cam_, job.inset); });
+  job.caption = cb.video_caption ? cb.video_caption() : std::vector<std::string>{};
+  video_pipeline_->submit();
+  lap(t0, times_.video_scene);
 }
 
 RgbFrame Twin::photograph_top() {

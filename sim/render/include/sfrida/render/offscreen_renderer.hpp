@@ -15,6 +15,27 @@ struct RgbFrame {
   std::vector<unsigned char> rgb{};  ///< size 3 * width * height
 };
 
+/// Wall time spent in each stage of the renderer [s], summed over its calls
+/// (the breakdown of a painting run, docs/performance.md). Wall times vary
+/// run to run: reports keep them out of report.json.
+struct RenderTimes {
+  double upload{};    ///< textures pushed to GL
+  double draw{};      ///< mjv_updateScene + mjr_render
+  double readback{};  ///< mjr_readPixels and the row flip
+  RenderTimes& operator+=(const RenderTimes& o) {
+    upload += o.upload;
+    draw += o.draw;
+    readback += o.readback;
+    return *this;
+  }
+};
+
+/// Fills `scene` (made by mjv_makeScene for `m`) with what fixed camera
+/// `camera_id` sees at the state in `d`, with MuJoCo's default visual options:
+/// the CPU half of render(), which needs no GL context. Throws RuntimeFailure
+/// for a camera the model does not have.
+void update_scene(const mjModel* m, mjData* d, int camera_id, mjvScene& scene);
+
 /// Owns one OSMesa context and MuJoCo's rendering context for one model.
 /// Not thread-safe; the context is made current on the calling thread by
 /// every call. Frames are deterministic for the same model and state.
@@ -35,12 +56,40 @@ class OffscreenRenderer {
   /// width x height pixels (each at most the offscreen size; <= 0: full size).
   void render(const mjModel* m, mjData* d, int camera_id, RgbFrame& frame, int width = 0, int height = 0);
 
+  /// Draws a scene made by update_scene (for any model this renderer's
+  /// context was made from) into `frame`, as render() does. The scene is
+  /// only read; it may have been filled on another thread.
+  void draw(mjvScene& scene, RgbFrame& frame, int width = 0, int height = 0);
+
   /// Pushes texture `texid` of `m` (m->tex_rgb changed) to the GL context.
   void upload_texture(const mjModel* m, int texid);
+  /// Pushes texels [x0, x1) x [y0, y1) of 2D texture `texid` (column x, row y
+  /// of m->tex_rgb) and rebuilds its mipmaps: the same texture as
+  /// upload_texture when only that region changed. The region is clipped to
+  /// the texture. Throws RuntimeFailure when `texid` is not a 2D texture.
+  void upload_texture_region(const mjModel* m, int texid, int x0, int y0, int x1, int y1);
+
+  /// Pushes texels [x0, x1) x [y0, y1) of 2D texture `texid` from `rgb`, whose
+  /// rows are `row_texels` wide: the whole texture's rows (then `rgb` is the
+  /// texture's first texel), or exactly the region's (then `rgb` is the
+  /// region's first texel). The region must lie inside the texture.
+  void upload_texels(int texid, int x0, int y0, int x1, int y1, const unsigned char* rgb, int row_texels);
+
+  /// How frames are read back: as RGBA by our own resolve and read (the
+  /// default, fast), or through mjr_readPixels (the reference the tests
+  /// compare against). Both give the same bytes.
+  enum class Readback { rgba, mujoco };
+  void set_readback(Readback r);
+
+  /// Where this renderer's time went so far.
+  const RenderTimes& times() const;
 
  private:
+  void read_rgb_through_mujoco(const mjrRect& viewport, RgbFrame& frame);
+  void read_rgba(const mjrRect& viewport, RgbFrame& frame);
   struct Impl;
   std::unique_ptr<Impl> impl_;
+  Readback readback_{Readback::rgba};
 };
 
 }  // namespace sfrida::sim

@@ -3,6 +3,7 @@
 /// Kubelka–Munk K/S) over the dry paint (composited color and opacity) over
 /// the ground. It is what the twin paints on and the texture the renderer
 /// shows (docs/twin.md#paint-model).
+#include <algorithm>
 #include <cstdint>
 #include <iosfwd>
 #include <string_view>
@@ -21,6 +22,13 @@ struct TexelRect {
   int u0{}, v0{}, u1{}, v1{};
   bool empty() const { return u1 <= u0 || v1 <= v0; }
 };
+
+/// The smallest rectangle holding both (an empty one adds nothing).
+inline TexelRect unite(const TexelRect& a, const TexelRect& b) {
+  if (a.empty()) return b;
+  if (b.empty()) return a;
+  return {std::min(a.u0, b.u0), std::min(a.v0, b.v0), std::max(a.u1, b.u1), std::max(a.v1, b.v1)};
+}
 
 /// Paint on the canvas. Displayed linear reflectance per channel over a ground
 /// of reflectance g: under = dry + (1 - dry_opacity) g (dry paint premultiplied),

@@ -30,6 +30,8 @@ struct mjData_;
 
 namespace sfrida::sim {
 
+class VideoPipeline;  // src/video_pipeline.hpp
+
 /// Physics budget of the twin's tuft: the spec's chains are replaced by an
 /// equivalent tuft of at most this many chains and segments (same tip
 /// compliance: joint stiffness scaled by segments and chain count).
@@ -104,6 +106,20 @@ struct TwinStats {
   double rms_tracking_error() const;
 };
 
+/// Wall time of each stage of the twin's runs in this process [s]
+/// (docs/performance.md#the-painting-run). Not in checkpoints: a resumed
+/// run counts from its resume.
+struct TwinStageTimes {
+  double physics{};       ///< mj_step
+  double control{};       ///< the desired state and the tracking torques
+  double contacts{};      ///< sorting the contacts, the arm-contact check
+  double paint{};         ///< contact patch, transfer, drying, the dirty texels' colours
+  double texture_copy{};  ///< the paint buffer into the model's texture
+  double video_wait{};    ///< the simulation waiting for the video thread to free a frame
+  double video_scene{};   ///< filling a frame's scenes and texels (simulation thread)
+  RenderTimes video, photo;  ///< the video's and the photos' upload, draw and read-back (video: on its thread)
+};
+
 /// The result of run(): status, and where it stopped.
 struct TwinRunResult {
   TwinStatus status{TwinStatus::ok};
@@ -115,8 +131,11 @@ struct TwinRunResult {
 /// Called after each completed segment (index) and for each video frame due.
 struct TwinCallbacks {
   std::function<void(std::size_t segment)> segment_done;
-  std::function<void(const RgbFrame& frame)> video_frame;
-  double video_period{0.0};  ///< sim seconds between frames (0: no frames)
+  /// Sim seconds between video frames (0: no frames). Frames go to the sink
+  /// given to Twin::start_video; none are made before it.
+  double video_period{0.0};
+  /// The caption of a frame due now (on the simulation thread; empty: none).
+  std::function<std::vector<std::string>()> video_caption;
   /// Called every sample_period sim seconds (at multiples of it), with the
   /// sim time [s], e.g. to record arm_positions() (joints.csv).
   std::function<void(double t)> sample;
@@ -149,6 +168,8 @@ class Twin {
   const BrushLoad& brush_load() const { return load_; }
   BrushLoad& brush_load() { return load_; }
   const TwinStats& stats() const { return stats_; }
+  /// Where the wall time of this process's runs went.
+  TwinStageTimes stage_times() const;
 
   /// The paint buffer as an image (canvas.png): exact texels, no camera.
   Image canvas_image() { return paint_.image(); }
@@ -157,6 +178,16 @@ class Twin {
   /// A frame of the overview camera at video size, with the top view inset
   /// (video_inset_width).
   RgbFrame render_overview();
+  /// Starts the video: from now on run() makes a frame every video_period
+  /// of its callbacks, drawn on a thread of its own while the simulation goes
+  /// on, with the same bytes as render_overview() plus the caption; `sink`
+  /// gets them in order, on that thread.
+  void start_video(std::function<void(const RgbFrame& frame)> sink);
+  /// Waits until every frame made so far reached the sink; rethrows what
+  /// drawing or the sink threw.
+  void finish_video();
+  /// Abandons the frames not yet drawn and stops the video thread.
+  void stop_video();
   /// The arm's joint positions now [rad], in the robot's joint order.
   std::vector<double> arm_positions() const;
 
@@ -173,7 +204,7 @@ class Twin {
  private:
   struct RenderView {
     std::unique_ptr<OffscreenRenderer> renderer;
-    bool texture_stale{false};  // the paint texture changed since its last upload
+    TexelRect texture_stale{};  // the texels of the paint texture changed since its last upload
   };
   /// Buffers of one step, sized once (the contact patch's outline is still
   /// built anew in each step that has contacts).
@@ -211,6 +242,11 @@ class Twin {
   void apply_paint(double h, StrokeRecord& rec);
   void classify_geoms();
   void upload_paint();
+  void submit_video_frame(const TwinCallbacks& cb);
+  /// The top camera's geom groups: the arm hidden, and the brush too unless
+  /// `show_brush`; restored when `draw` returns.
+  template <class Draw>
+  void with_top_view_groups(bool show_brush, Draw&& draw);
   void set_bristle_colors();
   /// `view`'s renderer (made at width x height, `samples` anti-aliasing, on
   /// first use), with the paint texture up to date.
@@ -226,10 +262,13 @@ class Twin {
   PaintBuffer paint_;
   BrushLoad load_;
   TwinStats stats_;
+  TwinStageTimes times_;  // without the renderers' (they keep their own)
   // The photos and the video render through a context each (their buffer
   // sizes and anti-aliasing differ), made on first use.
   RenderView photo_view_, video_view_;
   RgbFrame inset_;  // the top view of the video frames, reused
+  std::unique_ptr<VideoPipeline> video_pipeline_;
+  TexelRect video_stale_{};  // paint texels changed since the last frame handed to the pipeline
   // geom id -> role
   std::vector<int> geom_bristle_;   // bristle index or -1
   std::vector<int> geom_well_;      // well index or -1

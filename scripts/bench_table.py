@@ -1,0 +1,177 @@
+#!/usr/bin/env python3
+"""Collects what scripts/bench.sh ran into one table: figure, value, goal.
+
+    bench_table.py DIR [--strokes N] [--quick 0|1] [--baseline-rev REV]
+
+Reads DIR/*.json (Google Benchmark), DIR/<run>.time (/usr/bin/time -v) and
+DIR/<run>/timings.json; prints the table as Markdown and writes it to
+DIR/bench.md and DIR/bench.json. A goal that needs the baseline is shown as
+"n/a" when bench.sh ran without --baseline-rev.
+"""
+import argparse
+import datetime
+import json
+import os
+import platform
+import re
+import sys
+
+
+def load(path):
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return None
+
+
+def gbench_mean(directory, program, name, field="cpu_time"):
+    """The mean of benchmark `name` in DIR/program.json, in its time unit."""
+    data = load(os.path.join(directory, program + ".json"))
+    if not data:
+        return None
+    for b in data.get("benchmarks", []):
+        if b.get("run_name", b["name"]) == name and b.get("aggregate_name", "mean") == "mean":
+            return b[field], b.get("time_unit", "ns")
+    return None
+
+
+def time_v(directory, run):
+    """Wall seconds, CPU seconds and peak RSS [MB] of a run from /usr/bin/time -v."""
+    try:
+        text = open(os.path.join(directory, run + ".time")).read()
+    except OSError:
+        return None
+    def field(label):
+        m = re.search(re.escape(label) + r":\s*(\S+)", text)
+        return m.group(1) if m else None
+    wall = field("Elapsed (wall clock) time (h:mm:ss or m:ss)")
+    parts = [float(p) for p in wall.split(":")]
+    seconds = 0.0
+    for p in parts:
+        seconds = seconds * 60 + p
+    cpu = float(field("User time (seconds)")) + float(field("System time (seconds)"))
+    rss_mb = int(field("Maximum resident set size (kbytes)")) / 1024.0
+    return {"wall": seconds, "cpu": cpu, "rss_mb": rss_mb}
+
+
+def fmt(x, digits=3):
+    if x is None:
+        return "n/a"
+    if isinstance(x, str):
+        return x
+    return f"{x:.{digits}g}"
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("dir")
+    ap.add_argument("--strokes", type=int, default=400)
+    ap.add_argument("--quick", type=int, default=0)
+    ap.add_argument("--baseline-rev", default="")
+    a = ap.parse_args()
+    d = a.dir
+    rows = []
+
+    def row(figure, value, goal="", met=None, unit=""):
+        rows.append({"figure": figure, "value": value, "unit": unit, "goal": goal,
+                     "met": met})
+
+    # 1. OTG
+    new = gbench_mean(d, "otg_bench", "BM_Otg/7")
+    old = gbench_mean(d, "otg_bench", "BM_OtgBaseline/7")
+    if new and old:
+        r = new[0] / old[0]
+        row("OTG 7-DoF solve, CPU time", f"{fmt(new[0])} {new[1]} (frozen pre-issue-15 copy {fmt(old[0])})")
+        row("OTG 7-DoF solve, current / frozen copy", fmt(r), "<= 0.6", r <= 0.6)
+
+    # 2. Planner
+    fb1 = gbench_mean(d, "render_bench", "BM_RenderForwardBackward400/1/process_time/real_time", "real_time")
+    fb2 = gbench_mean(d, "render_bench", "BM_RenderForwardBackward400/2/process_time/real_time", "real_time")
+    if fb1 and fb2:
+        row("renderer forward+backward, 400 strokes, 256 px, 1 / 2 threads (wall)",
+            f"{fmt(fb1[0])} / {fmt(fb2[0])} {fb1[1]}")
+    for n, goal in ((100, 1.5), (400, 1.3)):
+        img = gbench_mean(d, "guidance_bench", f"BM_PlannerIterationImageOnly/{n}")
+        alls = gbench_mean(d, "guidance_bench", f"BM_PlannerIterationAllGuidance/{n}")
+        if img and alls:
+            r = alls[0] / img[0]
+            row(f"iteration with all guidance / image only, {n} strokes", fmt(r), f"<= {goal}", r <= goal)
+    plan_now, plan_old = time_v(d, "plan_current"), time_v(d, "plan_baseline")
+    if plan_now:
+        row("plan 400 strokes x 400 iterations, 256 px: wall, peak RSS",
+            f"{plan_now['wall']:.1f} s, {plan_now['rss_mb']:.0f} MB")
+    if plan_now and plan_old:
+        r = plan_now["wall"] / plan_old["wall"]
+        row("plan 400 x 400: wall, current / baseline", f"{r:.3f} ({plan_old['wall']:.1f} s before)", "<= 0.4", r <= 0.4)
+
+    # 3. The painting run
+    def paint_figures(who):
+        t = time_v(d, "paint_" + who)
+        tj = load(os.path.join(d, "paint_" + who, "timings.json"))
+        if not t or not tj:
+            return None
+        ex = tj.get("execute", tj)
+        return {"time": t, "timings": tj, "execute": ex}
+    pn, po = paint_figures("current"), paint_figures("baseline")
+    if pn:
+        ex = pn["execute"]
+        row(f"paint {a.strokes} strokes with video: wall, peak RSS",
+            f"{pn['time']['wall']:.0f} s, {pn['time']['rss_mb']:.0f} MB", "peak <= 1024 MB",
+            pn["time"]["rss_mb"] <= 1024)
+        rtf = ex.get("real_time_factor")
+        prtf = ex.get("physics_real_time_factor")
+        row("paint: physics real-time factor", fmt(prtf), ">= 12", prtf is not None and prtf >= 12)
+        row("paint: whole-run real-time factor (execution)", fmt(rtf))
+        b = ex.get("breakdown_s")
+        if b:
+            parts = []
+            for k, v in b.items():
+                if isinstance(v, dict):
+                    v = sum(v.values())
+                parts.append(f"{k} {v:.1f}")
+            row("paint: execution breakdown [s]", ", ".join(parts))
+    if pn and po:
+        r = pn["time"]["wall"] / po["time"]["wall"]
+        row("paint: wall, current / baseline", f"{r:.3f} ({po['time']['wall']:.0f} s before)", "<= 0.5", r <= 0.5)
+        rn, ro = pn["execute"].get("real_time_factor"), po["execute"].get("real_time_factor")
+        if rn and ro:
+            row("paint: whole-run real-time factor, current / baseline", fmt(rn / ro), ">= 2", rn / ro >= 2)
+
+    # 4. Sweep throughput
+    cal_now, cal_old = time_v(d, "calibrate_current"), time_v(d, "calibrate_baseline")
+    if cal_now:
+        row("calibrate (48-stroke default set): wall, CPU",
+            f"{cal_now['wall']:.1f} s, {cal_now['cpu']:.1f} s")
+        row("calibrations per hour per core (3600 / CPU s)", f"{3600 / cal_now['cpu']:.0f}")
+    if cal_now and cal_old:
+        row("calibrate: CPU, current / baseline", f"{cal_now['cpu'] / cal_old['cpu']:.3f}")
+
+    # Context
+    load_avg = os.getloadavg()
+    header = {
+        "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+        "machine": f"{platform.machine()}, {os.cpu_count()} cores, {platform.platform()}",
+        "load_average_at_end": [round(x, 2) for x in load_avg],
+        "baseline_rev": a.baseline_rev,
+        "quick": bool(a.quick),
+    }
+    lines = [f"Measured {header['date']} on {header['machine']}; load average at the end "
+             f"{load_avg[0]:.1f} / {load_avg[1]:.1f} / {load_avg[2]:.1f} (1/5/15 min)"
+             + (f"; baseline {a.baseline_rev}" if a.baseline_rev else "; no baseline")
+             + ("; QUICK run (not the reported figures)" if a.quick else "") + ".", "",
+             "| figure | value | goal | met |", "|---|---|---|---|"]
+    for r in rows:
+        met = "" if r["met"] is None else ("yes" if r["met"] else "no")
+        lines.append(f"| {r['figure']} | {r['value']} | {r['goal']} | {met} |")
+    text = "\n".join(lines) + "\n"
+    sys.stdout.write(text)
+    with open(os.path.join(d, "bench.md"), "w") as f:
+        f.write(text)
+    with open(os.path.join(d, "bench.json"), "w") as f:
+        json.dump({"context": header, "rows": rows}, f, indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
