@@ -1,6 +1,6 @@
 #include "sfrida/render/offscreen_renderer.hpp"
 
-#define GL_GLEXT_PROTOTYPES 1
+#define GL_GLEXT_PROTOTYPES 1  // glGenerateMipmap
 #include <GL/osmesa.h>
 #include <GL/gl.h>
 #include <GL/glext.h>
@@ -25,7 +25,7 @@ namespace sfrida::sim {
 struct OffscreenRenderer::Impl {
   OSMesaContext ctx{nullptr};
   std::vector<unsigned char> os_buffer;  // the OSMesa default framebuffer (small)
-  std::vector<unsigned char> bottom_up;  // read-back scratch (RGBA or RGB rows, bottom row first)
+  std::vector<unsigned char> bottom_up;  // read-back scratch
   mjrContext con{};
   mjvScene scn{};
   int width{}, height{};
@@ -89,8 +89,8 @@ void OffscreenRenderer::draw(mjvScene& scene, RgbFrame& frame, int width, int he
   impl_->times.draw += std::chrono::duration<double>(t1 - t0).count();
   frame.width = w;
   frame.height = h;
-  if (readback_ == Readback::mujoco) read_rgb_through_mujoco(viewport, frame);
-  else read_rgba(viewport, frame);
+  // The time here is mostly llvmpipe finishing the draw: glReadPixels waits for it.
+  read_rgb(viewport, frame);
   impl_->times.readback += seconds_since(t1);
 }
 
@@ -105,7 +105,7 @@ void update_scene(const mjModel* m, mjData* d, int camera_id, mjvScene& scene) {
   mjv_updateScene(m, d, &opt, nullptr, &cam, mjCAT_ALL, &scene);
 }
 
-void OffscreenRenderer::read_rgb_through_mujoco(const mjrRect& viewport, RgbFrame& frame) {
+void OffscreenRenderer::read_rgb(const mjrRect& viewport, RgbFrame& frame) {
   const int w = viewport.width, h = viewport.height;
   const std::size_t row = 3 * static_cast<std::size_t>(w);
   impl_->bottom_up.resize(row * h);
@@ -114,41 +114,6 @@ void OffscreenRenderer::read_rgb_through_mujoco(const mjrRect& viewport, RgbFram
   frame.rgb.resize(impl_->bottom_up.size());
   for (int y = 0; y < h; ++y)
     std::memcpy(frame.rgb.data() + row * y, impl_->bottom_up.data() + row * (h - 1 - y), row);
-}
-
-void OffscreenRenderer::read_rgba(const mjrRect& viewport, RgbFrame& frame) {
-  // The same pixels as mjr_readPixels (the multisampled buffer resolved into
-  // the resolve buffer, then read), but read as RGBA: Mesa packs RGBA rows
-  // with a plain copy and GL_RGB texel by texel, which made the read-back the
-  // largest cost of a video frame (docs/performance.md#the-painting-run).
-  const int w = viewport.width, h = viewport.height;
-  const mjrContext& con = impl_->con;
-  if (con.offSamples > 0) {
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, con.offFBO);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, con.offFBO_r);
-    glBlitFramebuffer(viewport.left, viewport.bottom, viewport.left + w, viewport.bottom + h, viewport.left,
-                      viewport.bottom, viewport.left + w, viewport.bottom + h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, con.offFBO_r);
-  } else {
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, con.offFBO);
-  }
-  glReadBuffer(GL_COLOR_ATTACHMENT0);
-  glPixelStorei(GL_PACK_ALIGNMENT, 4);
-  const std::size_t rgba_row = 4 * static_cast<std::size_t>(w);
-  impl_->bottom_up.resize(rgba_row * h);
-  glReadPixels(viewport.left, viewport.bottom, w, h, GL_RGBA, GL_UNSIGNED_BYTE, impl_->bottom_up.data());
-  mjr_restoreBuffer(&con);  // the offscreen buffer bound again, as MuJoCo left it
-  // Bottom row first in GL: flipped, and RGBA -> RGB.
-  frame.rgb.resize(3 * static_cast<std::size_t>(w) * h);
-  for (int y = 0; y < h; ++y) {
-    const unsigned char* src = impl_->bottom_up.data() + rgba_row * (h - 1 - y);
-    unsigned char* dst = frame.rgb.data() + 3 * static_cast<std::size_t>(w) * y;
-    for (int x = 0; x < w; ++x, src += 4, dst += 3) {
-      dst[0] = src[0];
-      dst[1] = src[1];
-      dst[2] = src[2];
-    }
-  }
 }
 
 void OffscreenRenderer::upload_texture(const mjModel* m, int texid) {
@@ -189,8 +154,6 @@ void OffscreenRenderer::upload_texels(int texid, int x0, int y0, int x1, int y1,
   glGenerateMipmap(GL_TEXTURE_2D);
   impl_->times.upload += seconds_since(t0);
 }
-
-void OffscreenRenderer::set_readback(Readback r) { readback_ = r; }
 
 const RenderTimes& OffscreenRenderer::times() const { return impl_->times; }
 

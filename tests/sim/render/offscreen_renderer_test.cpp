@@ -1,5 +1,4 @@
-// The renderer's fast paths give the bytes of MuJoCo's own: the RGBA
-// read-back against mjr_readPixels, a region upload against a full upload
+// A region upload gives the frame of MuJoCo's full upload
 // (docs/performance.md#the-painting-run).
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
@@ -54,24 +53,6 @@ long differing_bytes(const RgbFrame& a, const RgbFrame& b) {
   long n = 0;
   for (std::size_t i = 0; i < a.rgb.size(); ++i) n += a.rgb[i] != b.rgb[i];
   return n;
-}
-
-TEST(OffscreenRenderer, RgbaReadBackGivesMujocosBytes) {
-  Model s;
-  OffscreenRenderer r(s.m);
-  RgbFrame fast, reference;
-  r.render(s.m, s.d, 0, fast);
-  r.set_readback(OffscreenRenderer::Readback::mujoco);
-  r.render(s.m, s.d, 0, reference);
-  ASSERT_EQ(fast.width, 320);
-  ASSERT_EQ(fast.height, 240);
-  ASSERT_EQ(fast.rgb.size(), reference.rgb.size());
-  EXPECT_EQ(differing_bytes(fast, reference), 0);
-  // A smaller viewport of the same buffer, too.
-  r.render(s.m, s.d, 0, reference, 160, 120);
-  r.set_readback(OffscreenRenderer::Readback::rgba);
-  r.render(s.m, s.d, 0, fast, 160, 120);
-  EXPECT_EQ(differing_bytes(fast, reference), 0);
 }
 
 TEST(OffscreenRenderer, RegionUploadGivesTheFullUploadsFrame) {

@@ -75,21 +75,13 @@ class OffscreenRenderer {
   /// region's first texel). The region must lie inside the texture.
   void upload_texels(int texid, int x0, int y0, int x1, int y1, const unsigned char* rgb, int row_texels);
 
-  /// How frames are read back: as RGBA by our own resolve and read (the
-  /// default, fast), or through mjr_readPixels (the reference the tests
-  /// compare against). Both give the same bytes.
-  enum class Readback { rgba, mujoco };
-  void set_readback(Readback r);
-
   /// Where this renderer's time went so far.
   const RenderTimes& times() const;
 
  private:
-  void read_rgb_through_mujoco(const mjrRect& viewport, RgbFrame& frame);
-  void read_rgba(const mjrRect& viewport, RgbFrame& frame);
+  void read_rgb(const mjrRect& viewport, RgbFrame& frame);
   struct Impl;
   std::unique_ptr<Impl> impl_;
-  Readback readback_{Readback::rgba};
 };
 
 }  // namespace sfrida::sim
