@@ -41,7 +41,8 @@ nlohmann::json features_json(const planner::AudioFeatures& f) {
           {"centroid_hz", f.centroid_hz},     {"bandwidth_hz", f.bandwidth_hz}, {"flatness", f.flatness},
           {"rolloff_hz", f.rolloff_hz},       {"onset_rate", f.onset_rate},     {"tempo_bpm", f.tempo_bpm},
           {"tempo_strength", f.tempo_strength}, {"pitch_hz", f.pitch_hz},       {"pitch_range_st", f.pitch_range_st},
-          {"voiced_fraction", f.voiced_fraction}, {"mfcc", f.mfcc}};
+          {"voiced_fraction", f.voiced_fraction}, {"attack_db", f.attack_db},     {"sustain", f.sustain},
+          {"low_share", f.low_share},         {"mfcc", f.mfcc}};
 }
 
 nlohmann::json encode_audio(const std::string& path, bool speech, const EncodeCli& cli) {

@@ -174,6 +174,30 @@ class YinFft {
   fftw_plan forward_a_{}, forward_b_{}, inverse_{};
 };
 
+// Attack and sustain from the frame levels (dB), floored 50 dB below the
+// loudest frame so that silence before a sound does not count as an
+// infinitely sharp rise.
+void envelope_shape(const std::vector<double>& level_db, double max_db, AudioFeatures& f) {
+  constexpr int kAttackHops = 3;  // 48 ms
+  constexpr double kMaxAttackDb = 40.0;
+  const double floor_db = max_db - 50.0;
+  const auto at = [&](std::size_t t) { return std::max(level_db[t], floor_db); };
+  double attack = 0.0;
+  for (std::size_t t = 1; t < level_db.size(); ++t) {
+    double before = at(t - 1);
+    for (std::size_t j = 2; j <= kAttackHops && j <= t; ++j) before = std::min(before, at(t - j));
+    attack = std::max(attack, at(t) - before);
+  }
+  f.attack_db = std::min(attack, kMaxAttackDb);
+  int sounding = 0, loud = 0;
+  for (double l : level_db) {
+    if (l <= floor_db) continue;
+    ++sounding;
+    loud += l >= f.level_p95_db - 10.0;
+  }
+  f.sustain = sounding > 0 ? static_cast<double>(loud) / sounding : 0.0;
+}
+
 }  // namespace
 
 double yin_pitch(const float* x, int n, int sample_rate, double fmin, double fmax) {
@@ -204,6 +228,8 @@ AudioFeatures extract_audio_features(const AudioClip& clip) {
       rolloff(frames), flux(frames, 0.0);
   std::vector<std::array<double, 13>> mfcc(frames);
   std::vector<double> power(kBins);
+  double low_energy = 0.0, all_energy = 0.0;
+  const int low_bins = static_cast<int>(250.0 * kAudioFrame / sr);  // bins below 250 Hz
   std::vector<std::array<double, kMelBands>> melpow(frames);
   for (int t = 0; t < frames; ++t) {
     const float* frame = padded.data() + static_cast<std::size_t>(t) * kAudioHop;
@@ -222,7 +248,9 @@ AudioFeatures extract_audio_features(const AudioClip& clip) {
       total += p;
       weighted += p * k * sr / kAudioFrame;
       log_sum += std::log(p + 1e-12);
+      if (k > 0 && k <= low_bins) low_energy += p;
     }
+    all_energy += total;
     const double c = total > 0.0 ? weighted / total : 0.0;
     double spread = 0.0, cum = 0.0, roll = 0.0;
     bool roll_set = false;
@@ -269,6 +297,8 @@ AudioFeatures extract_audio_features(const AudioClip& clip) {
   double fluct = 0.0;
   for (int t = 1; t < frames; ++t) fluct += std::min(20.0, std::abs(level_db[t] - level_db[t - 1]));
   f.fluctuation_db = frames > 1 ? fluct / (frames - 1) : 0.0;
+  f.low_share = all_energy > 0.0 ? low_energy / all_energy : 0.0;
+  envelope_shape(level_db, max_db, f);
 
   double wsum = 0.0;
   for (int t : active) {

@@ -44,6 +44,9 @@ struct DescriptorPass {
   std::vector<double> hda, hdb;  // d(hue membership k)/da, /db, k-major (5 n)
   std::vector<double> ex, ey;    // d(edge density)/d(gx), /d(gy)
   std::vector<double> qx, qy;    // d(diagonality)/d(gx), /d(gy)
+  std::vector<double> hx, hy;    // d(horizontality)/d(gx), /d(gy)
+  std::vector<double> cx, cy;    // d(coherence)/d(gx), /d(gy)
+  std::vector<double> tensor;    // per coherence block: dC/dJxx, dC/dJyy, dC/dJxy (3 per block)
   std::vector<double> block_dm;  // d(coarse contrast)/d(block mean), per block
   std::vector<double> block_inv; // 1 / pixels of each block
 };

@@ -28,6 +28,61 @@ const detail::CubicTable<512> kVonMises(-1.0, 1.0, [](double c, double& v, doubl
 
 int block_size(int width) { return std::max(1, static_cast<int>(std::lround(width / 16.0))); }
 
+// Forward differences of L* at pixel (u, v) (zero on the last column / row).
+struct Grad {
+  double gx, gy;
+};
+Grad forward_grad(const LabImage& lab, int u, int v) {
+  const int w = lab.width, h = lab.height;
+  const std::size_t i = static_cast<std::size_t>(v) * w + u;
+  return {u + 1 < w ? lab.L[i + 1] - lab.L[i] : 0.0, v + 1 < h ? lab.L[i + w] - lab.L[i] : 0.0};
+}
+
+// Orientation coherence (structure tensor per block; Bigun & Granlund 1987;
+// Kass & Witkin 1987): C = sum_b sqrt((Jxx - Jyy)^2 + 4 Jxy^2) / sum_b (Jxx + Jyy).
+// Fills p.cx, p.cy with dC/dgx, dC/dgy per pixel; returns C.
+double orientation_coherence(const LabImage& lab, detail::DescriptorPass& p) {
+  constexpr double kTensorEps = 1e-2;  // L*^4 units; keeps sqrt differentiable in flat blocks
+  const int w = lab.width, h = lab.height;
+  const int bs = block_size(w);
+  const int bw = (w + bs - 1) / bs, bh = (h + bs - 1) / bs;
+  const std::size_t nb = static_cast<std::size_t>(bw) * bh;
+  std::vector<double>& t = p.tensor;
+  t.assign(3 * nb, 0.0);
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const auto [gx, gy] = forward_grad(lab, u, v);
+      double* J = t.data() + 3 * (static_cast<std::size_t>(v / bs) * bw + u / bs);
+      J[0] += gx * gx;
+      J[1] += gy * gy;
+      J[2] += gx * gy;
+    }
+  double num = 0.0, den = 0.0;
+  for (std::size_t b = 0; b < nb; ++b) {
+    const double* J = t.data() + 3 * b;
+    num += std::sqrt((J[0] - J[1]) * (J[0] - J[1]) + 4.0 * J[2] * J[2] + kTensorEps);
+    den += J[0] + J[1] + kTensorEps;
+  }
+  const double c = num / den;
+  for (std::size_t b = 0; b < nb; ++b) {
+    double* J = t.data() + 3 * b;
+    const double a = std::sqrt((J[0] - J[1]) * (J[0] - J[1]) + 4.0 * J[2] * J[2] + kTensorEps);
+    const double dxx = ((J[0] - J[1]) / a - c) / den, dyy = (-(J[0] - J[1]) / a - c) / den, dxy = 4.0 * J[2] / a / den;
+    J[0] = dxx;
+    J[1] = dyy;
+    J[2] = dxy;
+  }
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const auto [gx, gy] = forward_grad(lab, u, v);
+      const double* D = t.data() + 3 * (static_cast<std::size_t>(v / bs) * bw + u / bs);
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      p.cx[i] = 2.0 * gx * D[0] + gy * D[2];
+      p.cy[i] = 2.0 * gy * D[1] + gx * D[2];
+    }
+  return c;
+}
+
 
 }  // namespace
 
@@ -47,6 +102,10 @@ void descriptors_forward(const LabImage& lab, DescriptorPass& p) {
   p.ey.resize(n);
   p.qx.resize(n);
   p.qy.resize(n);
+  p.hx.resize(n);
+  p.hy.resize(n);
+  p.cx.resize(n);
+  p.cy.resize(n);
   double sl = 0.0, sll = 0.0, sc = 0.0, sa = 0.0, sb = 0.0;
   std::array<double, 5> hue{};
   std::array<std::array<double, 2>, 5> axis{};
@@ -86,9 +145,9 @@ void descriptors_forward(const LabImage& lab, DescriptorPass& p) {
   d[static_cast<int>(Descriptor::mean_b)] = sb * inv_n;
   for (int k = 0; k < 5; ++k) d[kFirstHue + k] = hue[k] * inv_n;
 
-  // Edge density and diagonality from forward differences of L* (zero on
-  // the last column / row).
-  double tv = 0.0, sp = 0.0, sq = 0.0;
+  // Edge density, diagonality and horizontality from forward differences
+  // of L* (zero on the last column / row).
+  double tv = 0.0, sp = 0.0, sq = 0.0, sh = 0.0;
   const double edge_scale = inv_n * w / 256.0;
   for (int v = 0; v < h; ++v)
     for (int u = 0; u < w; ++u) {
@@ -102,6 +161,7 @@ void descriptors_forward(const LabImage& lab, DescriptorPass& p) {
       const double P = 4.0 * gx * gx * gy * gy * inv_g2;
       sp += P;
       sq += g2;
+      sh += gy * gy - gx * gx;
       p.ex[i] = edge_scale * gx / gm;
       p.ey[i] = edge_scale * gy / gm;
       // dP/dgx and dP/dgy; the quotient rule of sum P / sum Q is applied below.
@@ -110,6 +170,8 @@ void descriptors_forward(const LabImage& lab, DescriptorPass& p) {
     }
   d[static_cast<int>(Descriptor::edge_density)] = tv * edge_scale;
   d[static_cast<int>(Descriptor::diagonality)] = sp / sq;
+  const double horiz = sh / sq;
+  d[static_cast<int>(Descriptor::horizontality)] = horiz;
   for (int v = 0; v < h; ++v)
     for (int u = 0; u < w; ++u) {
       const std::size_t i = static_cast<std::size_t>(v) * w + u;
@@ -117,7 +179,10 @@ void descriptors_forward(const LabImage& lab, DescriptorPass& p) {
       const double gy = v + 1 < h ? lab.L[i + w] - lab.L[i] : 0.0;
       p.qx[i] = p.qx[i] / sq - sp * 2.0 * gx / (sq * sq);
       p.qy[i] = p.qy[i] / sq - sp * 2.0 * gy / (sq * sq);
+      p.hx[i] = (-2.0 * gx - horiz * 2.0 * gx) / sq;
+      p.hy[i] = (2.0 * gy - horiz * 2.0 * gy) / sq;
     }
+  d[static_cast<int>(Descriptor::coherence)] = orientation_coherence(lab, p);
 
   const int bs = block_size(w);
   const int bw = std::max(1, w / bs), bh = std::max(1, h / bs);
@@ -150,7 +215,8 @@ void descriptors_forward(const LabImage& lab, DescriptorPass& p) {
 std::string_view descriptor_name(Descriptor d) {
   static constexpr std::array<std::string_view, kDescriptorCount> names = {
       "mean_lightness", "lightness_std", "mean_chroma", "mean_a",    "mean_b",    "edge_density", "coarse_contrast",
-      "diagonality",    "hue_red",       "hue_yellow",  "hue_green", "hue_blue",  "hue_purple"};
+      "diagonality",    "hue_red",       "hue_yellow",  "hue_green", "hue_blue",  "hue_purple",
+      "horizontality",  "coherence"};
   return names[static_cast<int>(d)];
 }
 
@@ -196,18 +262,19 @@ void descriptors_lab_gradient(const LabImage& lab, const DescriptorPass& p, std:
     }
   }
   const double w_edge = at(Descriptor::edge_density), w_diag = at(Descriptor::diagonality);
-  if (w_edge != 0.0 || w_diag != 0.0) {
+  const double w_horiz = at(Descriptor::horizontality), w_coh = at(Descriptor::coherence);
+  if (w_edge != 0.0 || w_diag != 0.0 || w_horiz != 0.0 || w_coh != 0.0) {
     // Transpose of the forward differences.
     for (int v = 0; v < h; ++v)
       for (int u = 0; u < w; ++u) {
         const std::size_t i = static_cast<std::size_t>(v) * w + u;
         if (u + 1 < w) {
-          const double dgx = w_edge * p.ex[i] + w_diag * p.qx[i];
+          const double dgx = w_edge * p.ex[i] + w_diag * p.qx[i] + w_horiz * p.hx[i] + w_coh * p.cx[i];
           dL[i + 1] += dgx;
           dL[i] -= dgx;
         }
         if (v + 1 < h) {
-          const double dgy = w_edge * p.ey[i] + w_diag * p.qy[i];
+          const double dgy = w_edge * p.ey[i] + w_diag * p.qy[i] + w_horiz * p.hy[i] + w_coh * p.cy[i];
           dL[i + w] += dgy;
           dL[i] -= dgy;
         }

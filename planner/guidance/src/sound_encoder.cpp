@@ -9,8 +9,14 @@
 namespace sfrida::planner {
 namespace {
 
-constexpr std::array<std::string_view, kSharedAxes> kAxes = {"lightness", "saturation", "contrast", "size",
-                                                             "texture",   "energy",     "yellowness"};
+constexpr std::array<std::string_view, kSharedAxes> kAxes = {"lightness", "saturation", "contrast",   "size",
+                                                             "texture",   "energy",     "yellowness", "continuity",
+                                                             "horizontality"};
+
+// Typical orientation coherence and horizontality of a painting (the initial
+// stroke grids of the planner; docs/guidance.md, "Normalisation").
+constexpr double kTypicalCoherence = 0.6;
+constexpr double kTypicalHorizontality = 0.0;
 
 // The image head, templated so that doubles and forward-mode duals share it.
 // Each axis is tanh of a z-score: (descriptor - typical) / spread; the
@@ -21,13 +27,15 @@ std::array<T, kSharedAxes> image_head(const std::array<T, kDescriptorCount>& d) 
   using std::tanh;
   const auto at = [&](Descriptor x) -> const T& { return d[static_cast<int>(x)]; };
   return {
-      tanh((at(Descriptor::mean_lightness) - 55.0) / 20.0),   // pitch/brightness <-> lightness
+      tanh((at(Descriptor::mean_lightness) - 68.0) / 12.0),   // pitch/brightness <-> lightness
       tanh((at(Descriptor::mean_chroma) - 20.0) / 12.0),      // loudness, brightness <-> saturation
       tanh((at(Descriptor::lightness_std) - 20.0) / 10.0),    // loudness, dynamics <-> contrast
       tanh((at(Descriptor::coarse_contrast) - 15.0) / 8.0),   // loudness, low pitch <-> size of shapes
       tanh((at(Descriptor::edge_density) - 2.5) / 1.5),       // noisiness, roughness <-> texture, edge density
       tanh((at(Descriptor::diagonality) - 0.4) / 0.15),       // onset rate <-> dynamic (oblique) strokes
       tanh(at(Descriptor::mean_b) / 15.0),                    // pitch/brightness <-> yellow vs blue
+      tanh((at(Descriptor::coherence) - kTypicalCoherence) / 0.1),        // sustained, tonal <-> long smooth strokes
+      tanh((at(Descriptor::horizontality) - kTypicalHorizontality) / 0.15),  // steady <-> horizontal, percussive <-> vertical
   };
 }
 
@@ -43,23 +51,30 @@ std::vector<double> CrossModalAudioEncoder::encode(const AudioClip& clip) const 
 }
 
 std::vector<double> CrossModalAudioEncoder::encode_features(const AudioFeatures& f) {
-  // Brightness: spectral centroid in octaves about 1 kHz; for tonal sounds
-  // the pitch counts half (pitch and brightness both map to lightness).
-  double bright = std::log2(std::max(f.centroid_hz, 20.0) / 1000.0) / 1.5;
+  // Each cue as a z-score about the median of the design split of the
+  // varied sound set, over about its spread (docs/guidance.md, "Normalisation").
+  // Brightness: spectral centroid in octaves; for tonal sounds the pitch
+  // counts half (pitch and brightness both map to lightness).
+  double bright = (std::log2(std::max(f.centroid_hz, 20.0) / 1000.0) + 0.5) / 2.5;
   if (f.voiced_fraction > 0.5 && f.pitch_hz > 0.0)
-    bright = 0.5 * bright + 0.5 * std::log2(f.pitch_hz / 250.0) / 1.5;
-  const double loud = (f.loudness_db + 22.0) / 8.0;
-  const double dynamics = (f.level_p95_db - f.level_p10_db - 12.0) / 8.0;
-  const double noisy = 0.6 * (std::log10(std::max(f.flatness, 1e-6)) + 1.5) / 0.75 + 0.4 * (f.fluctuation_db - 2.0) / 1.5;
-  const double rate = std::log2((f.onset_rate + 0.25) / 2.0) / 1.5;
-  const double yellow = std::log2(std::max(f.rolloff_hz, 20.0) / 2500.0) / 1.5;
-  return {std::tanh(bright),
-          std::tanh(0.5 * loud + 0.5 * bright),
-          std::tanh(0.5 * loud + 0.5 * dynamics),
-          std::tanh(0.5 * loud - 0.5 * bright),
-          std::tanh(noisy),
-          std::tanh(rate),
-          std::tanh(yellow)};
+    bright = 0.5 * bright + 0.5 * std::log2(f.pitch_hz / 250.0) / 2.5;
+  const double loud = (f.loudness_db + 21.0) / 10.0;
+  const double attack = (f.attack_db - 12.0) / 12.0;
+  const double noisy = (std::log10(std::max(f.flatness, 1e-6)) + 2.1) / 1.6;
+  const double rough = (f.fluctuation_db - 1.4) / 0.9;
+  const double rate = (std::log2(f.onset_rate + 0.25) - 1.6) / 1.8;
+  const double yellow = std::log2(std::max(f.rolloff_hz, 20.0) / 1000.0) / 2.3;
+  const double tonal = (f.voiced_fraction - 0.3) / 0.35;
+  const double sustained = (f.sustain - 0.9) / 0.2;
+  return {std::tanh(bright),                                       // pitch, centroid -> lightness
+          std::tanh(0.5 * loud + 0.5 * bright),                    // loud, bright -> saturated
+          std::tanh(0.4 * loud + 0.8 * attack),                    // loud, sharp attack -> contrast
+          std::tanh(0.5 * loud - 0.5 * bright),                    // loud, low -> large shapes
+          std::tanh((noisy + rough + rate) / 3.0),                 // noisy, rough, dense onsets -> busy, jagged
+          std::tanh(0.5 * rate + 0.5 * attack),                    // fast, percussive -> oblique, angular
+          std::tanh(yellow),                                       // high roll-off -> warm (yellow), low -> blue
+          std::tanh(0.5 * (tonal + sustained - rough - noisy)),    // sustained, tonal -> long smooth strokes
+          std::tanh(0.5 * sustained - 0.8 * attack)};              // steady -> horizontal, percussive -> vertical
 }
 
 std::vector<double> CrossModalImageEncoder::encode_descriptors(const ImageDescriptors& descriptors) {

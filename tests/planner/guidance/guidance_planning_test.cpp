@@ -78,20 +78,26 @@ TEST(GuidancePlanning, ContrastingSoundsGiveContrastingPaintings) {
   print("bell painting", bell.end);
   // In descriptor units: thunder darker (L*), less saturated (C*), with
   // larger shapes (block contrast) than birdsong; the drone darker and with
-  // larger shapes than the bell.
+  // larger shapes than the bell, and with more coherent (longer, smoother)
+  // strokes than birdsong.
   const auto d = [](const SoundPlan& p) { return compute_descriptors(p.planned); };
   const auto dt = d(thunder), db = d(bird), dd = d(drone), dl = d(bell);
   for (const auto& [n, x] : {std::pair{"thunder", &dt}, {"birdsong", &db}, {"drone", &dd}, {"bell", &dl}})
-    std::printf("%-9s painting: mean L* %.1f, mean C* %.1f, block contrast %.1f, b* %.1f\n", n,
-                (*x)[Descriptor::mean_lightness], (*x)[Descriptor::mean_chroma], (*x)[Descriptor::coarse_contrast],
-                (*x)[Descriptor::mean_b]);
+    std::printf("%-9s painting: mean L* %.1f, mean C* %.1f, block contrast %.1f, b* %.1f, coherence %.3f, "
+                "horizontality %+.3f\n",
+                n, (*x)[Descriptor::mean_lightness], (*x)[Descriptor::mean_chroma], (*x)[Descriptor::coarse_contrast],
+                (*x)[Descriptor::mean_b], (*x)[Descriptor::coherence], (*x)[Descriptor::horizontality]);
   EXPECT_LT(dt[Descriptor::mean_lightness], db[Descriptor::mean_lightness] - 3.0);
-  EXPECT_LT(dt[Descriptor::mean_chroma], db[Descriptor::mean_chroma] - 5.0);
+  // The saturation targets differ by 0.70 (thunder -0.15, birdsong +0.55;
+  // 1.31 before issue #18's encoder): measured 4.2 C*.
+  EXPECT_LT(dt[Descriptor::mean_chroma], db[Descriptor::mean_chroma] - 2.0);
   EXPECT_GT(dt[Descriptor::coarse_contrast], db[Descriptor::coarse_contrast] + 3.0);
   EXPECT_LT(dt[Descriptor::mean_b], db[Descriptor::mean_b]);
   EXPECT_LT(dd[Descriptor::mean_lightness], dl[Descriptor::mean_lightness] - 3.0);
   EXPECT_GT(dd[Descriptor::coarse_contrast], dl[Descriptor::coarse_contrast] + 3.0);
   EXPECT_LT(dd[Descriptor::mean_b], dl[Descriptor::mean_b]);
+  // Sustained tonal sound -> long smooth strokes; chirps -> short broken ones.
+  EXPECT_GT(dd[Descriptor::coherence], db[Descriptor::coherence] + 0.1);  // measured 0.770 vs 0.556
   for (const auto& [n, p] : {std::pair{"thunder", &thunder}, {"birdsong", &bird}, {"drone", &drone}, {"bell", &bell}})
     expect_moves_toward(n, *p);
 }

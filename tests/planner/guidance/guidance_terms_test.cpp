@@ -95,7 +95,7 @@ TEST(GuidanceGradient, EveryDescriptor) {
 }
 
 TEST(GuidanceGradient, SoundTerm) {
-  const SoundTerm t({-0.8, -0.5, 0.7, 0.9, -0.6, 0.2, -0.9}, std::make_shared<CrossModalImageEncoder>());
+  const SoundTerm t({-0.8, -0.5, 0.7, 0.9, -0.6, 0.2, -0.9, 0.6, -0.4}, std::make_shared<CrossModalImageEncoder>());
   check_gradient("audio", of(t), random_image(32, 26, 2));
 }
 
@@ -131,7 +131,7 @@ TEST(GuidanceGradient, StyleTerm) {
 TEST(GuidanceGradient, TermsOnTheAnalysisFrame) {
   const int w = 263, h = 17;  // frame 132 x 9, last column and row partial
   const auto model = std::make_shared<ColorEmotionModel>();
-  check_gradient("audio 2x", of(SoundTerm({-0.8, -0.5, 0.7, 0.9, -0.6, 0.2, -0.9}, std::make_shared<CrossModalImageEncoder>())),
+  check_gradient("audio 2x", of(SoundTerm({-0.8, -0.5, 0.7, 0.9, -0.6, 0.2, -0.9, 0.6, -0.4}, std::make_shared<CrossModalImageEncoder>())),
                  random_image(w, h, 12));
   check_gradient("emotion 2x", of(EmotionTerm(parse_emotion_name("fear"), model)), random_image(w, h, 13));
   EmotionVector tone{};
@@ -152,7 +152,7 @@ TEST(GuidanceWorkspace, OneForAllGuidanceTermsAndItsContentsNeverChangeAResult) 
   tone[3] = 1.0;
   Objective o;
   o.add(std::make_shared<TargetL2Term>(random_image(w, h, 20)), 1.0);
-  o.add(std::make_shared<SoundTerm>(std::vector<double>{-0.8, -0.5, 0.7, 0.9, -0.6, 0.2, -0.9},
+  o.add(std::make_shared<SoundTerm>(std::vector<double>{-0.8, -0.5, 0.7, 0.9, -0.6, 0.2, -0.9, 0.6, -0.4},
                                     std::make_shared<CrossModalImageEncoder>()),
         1.0);
   o.add(std::make_shared<TargetStructureTerm>(random_image(w, h, 21)), 0.5);

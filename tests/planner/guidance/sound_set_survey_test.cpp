@@ -56,10 +56,12 @@ TEST(SoundSet, HeldOutSurveyClassesSeparate) {
   const double worst = survey::max_mean_cosine(survey::class_means(heldout, survey::kSurveyClasses));
   std::printf("held-out 6-way nearest design centroid: %d/30 recordings, %d/6 classes; largest class-mean cosine %.3f\n",
               m.correct(), m.classes_matched(), worst);
-  // Measured 20/30 and 5/6 (chance 5/30; tests/bench/sound_survey, docs/guidance.md);
-  // bounds with margin, so a change to the encoder that loses separation fails.
-  EXPECT_GE(m.correct(), 17);
-  EXPECT_GE(m.classes_matched(), 4);
+  // Measured 25/30, 5/6 and 0.750 (chance 5/30; 20/30, 5/6 and 0.962 before
+  // issue #18's encoder; tests/bench/sound_survey, docs/guidance.md); bounds
+  // with margin, so a change to the encoder that loses separation fails.
+  EXPECT_GE(m.correct(), 21);
+  EXPECT_GE(m.classes_matched(), 5);
+  EXPECT_LE(worst, 0.85);
 }
 
 }  // namespace

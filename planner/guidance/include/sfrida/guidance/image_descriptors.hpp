@@ -1,6 +1,7 @@
 #pragma once
 /// Differentiable global descriptors of a painting: lightness, contrast,
-/// chroma, hue, edge density, large-scale contrast and stroke orientation.
+/// chroma, hue, edge density, large-scale contrast, stroke orientation and
+/// stroke continuity (orientation coherence).
 /// The sound encoder, the emotion model and the text term read these.
 #include <array>
 #include <span>
@@ -26,6 +27,9 @@ enum class Descriptor : int {
   hue_green,        ///< ... of green hues
   hue_blue,         ///< ... of blue hues
   hue_purple,       ///< ... of purple/magenta hues
+  horizontality,    ///< (sum gy^2 - sum gx^2) / sum |g|^2: +1 horizontal strokes, -1 vertical ones
+  coherence,        ///< orientation coherence of the edges within blocks of 1/16 of the width, 0 (crossing,
+                    ///< broken, short strokes) .. 1 (long, smooth, parallel strokes); edge-energy weighted
   count
 };
 inline constexpr int kDescriptorCount = static_cast<int>(Descriptor::count);

@@ -19,9 +19,10 @@
 namespace sfrida::planner {
 
 /// Axes of the built-in shared space, in vector order:
-/// lightness, saturation, contrast, size, texture, energy, yellowness.
+/// lightness, saturation, contrast, size, texture, energy, yellowness,
+/// continuity, horizontality.
 std::span<const std::string_view> shared_axis_names();
-inline constexpr int kSharedAxes = 7;
+inline constexpr int kSharedAxes = 9;
 
 /// Audio side of a shared audio-visual space.
 class AudioEncoder {
