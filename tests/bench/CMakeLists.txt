@@ -40,3 +40,7 @@ if(SFRIDA_WITH_TORCH)
     SFRIDA_BENCH_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/make_vit_b32.py"
     SFRIDA_SYSTEM_PYTHON="${SFRIDA_SYSTEM_PYTHON}")
 endif()
+# The emotion survey (a plain program: prints the nine emotions' figures).
+add_executable(emotion_survey emotion_survey.cpp)
+target_link_libraries(emotion_survey PRIVATE sfrida::guidance sfrida::optimize sfrida_warnings)
+target_include_directories(emotion_survey PRIVATE ${PROJECT_SOURCE_DIR}/tests)

@@ -1,0 +1,101 @@
+// The emotion survey (docs/guidance.md#the-emotion-survey): one painting per
+// ArtEmis emotion (the emotion term alone, 120 strokes x 80 iterations at
+// 128 px, seed 3, white canvas, as the sound survey), then, for each emotion,
+// the painting chosen among the nine
+//   (a) by the built-in E_img (ColorEmotionModel): the highest score of that
+//       emotion, and whether the painting's own top emotion is its target;
+//   (b) by an independent colour-emotion judge (tests/bench/color_emotion_judge.hpp:
+//       Valdez & Mehrabian 1994 PAD from HSL brightness and saturation,
+//       Russell's 1980 circumplex directions).
+// It also prints stroke statistics of each plan (mean length, bend, press,
+// the spread of stroke directions). A reported figure, not a test.
+//
+//   build/tests/bench/emotion_survey
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "bench/color_emotion_judge.hpp"
+#include "sfrida/guidance/guidance_terms.hpp"
+#include "sfrida/optimize/optimize.hpp"
+
+namespace {
+
+using namespace sfrida::planner;
+
+struct StrokeStats {
+  double length_mm{}, bend_mm{}, press{}, direction_spread{};
+};
+
+// Means over the strokes; direction spread = 1 - |mean of exp(2i angle)|
+// (0 all parallel, 1 evenly spread; strokes are undirected lines).
+StrokeStats stroke_stats(const Plan& plan) {
+  StrokeStats s;
+  double c = 0, d = 0;
+  for (const auto& k : plan.strokes) {
+    s.length_mm += 1000.0 * k.length;
+    s.bend_mm += 1000.0 * std::abs(k.bend);
+    s.press += k.z;
+    c += std::cos(2.0 * k.angle);
+    d += std::sin(2.0 * k.angle);
+  }
+  const double n = static_cast<double>(std::max<std::size_t>(1, plan.strokes.size()));
+  s.length_mm /= n;
+  s.bend_mm /= n;
+  s.press /= n;
+  s.direction_spread = 1.0 - std::hypot(c, d) / n;
+  return s;
+}
+
+}  // namespace
+
+int main() {
+  const auto model = std::make_shared<ColorEmotionModel>();
+  const auto raster = sfrida::CanvasRaster::with_width(sfrida::CanvasSize{}, 128);
+  std::vector<sfrida::Image> paintings;
+  std::vector<EmotionVector> scores;
+  int own_top = 0;
+  std::printf("%-15s %-15s %7s %6s %6s %6s | %8s %6s %6s %6s\n", "emotion", "E_img top", "L_hsl", "S_hsl", "score", "",
+              "length", "bend", "press", "spread");
+  for (int e = 0; e < kEmotionCount; ++e) {
+    PlanOptions o;
+    o.strokes = 120;
+    o.iterations = 80;
+    o.width_px = 128;
+    o.seed = 3;
+    o.lr_scale = 1.0;
+    EmotionVector target{};
+    target[e] = 1.0;
+    Objective objective;
+    objective.add(std::make_shared<EmotionTerm>(target, model), 1.0, "emotion");
+    const PlanResult r = optimize_plan(objective, o, BrushModel{}, sfrida::Image(raster.width_px, raster.height_px));
+    paintings.push_back(r.planned);
+    scores.push_back(model->predict(r.planned));
+    const int top = top_emotion(scores.back());
+    own_top += top == e;
+    const auto hs = sfrida::bench::hsl_means(r.planned);
+    const auto st = stroke_stats(r.plan);
+    std::printf("%-15s %-15s %7.3f %6.3f %6.3f %6s | %6.1fmm %4.1fmm %6.2f %6.2f\n",
+                std::string(emotion_names()[e]).c_str(), std::string(emotion_names()[top]).c_str(), hs.brightness,
+                hs.saturation, scores.back()[e], "", st.length_mm, st.bend_mm, st.press, st.direction_spread);
+  }
+  const auto pad = sfrida::bench::valdez_mehrabian_pad(paintings);
+  const auto judge = sfrida::bench::judge_choices(pad);
+  int by_model = 0, by_judge = 0;
+  std::printf("\n%-15s %-15s %-15s   judged P, A, D of the emotion's own painting\n", "emotion", "E_img chooses",
+              "judge chooses");
+  for (int e = 0; e < kEmotionCount; ++e) {
+    int best = 0;
+    for (int i = 1; i < kEmotionCount; ++i)
+      if (scores[i][e] > scores[best][e]) best = i;
+    by_model += best == e;
+    by_judge += judge[e] == e;
+    std::printf("%-15s %-15s %-15s   %+.2f %+.2f %+.2f\n", std::string(emotion_names()[e]).c_str(),
+                std::string(emotion_names()[best]).c_str(), std::string(emotion_names()[judge[e]]).c_str(), pad[e][0],
+                pad[e][1], pad[e][2]);
+  }
+  std::printf("\npaintings whose E_img top emotion is their target: %d/9\n", own_top);
+  std::printf("emotions whose painting E_img ranks first among the nine: %d/9\n", by_model);
+  std::printf("emotions whose painting the independent colour-emotion judge chooses: %d/9 (chance 1/9 each)\n", by_judge);
+  return 0;
+}
