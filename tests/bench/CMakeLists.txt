@@ -44,3 +44,6 @@ endif()
 add_executable(emotion_survey emotion_survey.cpp)
 target_link_libraries(emotion_survey PRIVATE sfrida::guidance sfrida::optimize sfrida_warnings)
 target_include_directories(emotion_survey PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+# Speech tone on held-out voices (a plain program: prints the pair orderings).
+add_executable(speech_tone_survey speech_tone_survey.cpp)
+target_link_libraries(speech_tone_survey PRIVATE sfrida::guidance sfrida_warnings)
