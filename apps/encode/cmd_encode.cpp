@@ -42,7 +42,7 @@ nlohmann::json features_json(const planner::AudioFeatures& f) {
           {"rolloff_hz", f.rolloff_hz},       {"onset_rate", f.onset_rate},     {"tempo_bpm", f.tempo_bpm},
           {"tempo_strength", f.tempo_strength}, {"pitch_hz", f.pitch_hz},       {"pitch_range_st", f.pitch_range_st},
           {"voiced_fraction", f.voiced_fraction}, {"attack_db", f.attack_db},     {"sustain", f.sustain},
-          {"low_share", f.low_share},         {"mfcc", f.mfcc}};
+          {"mfcc", f.mfcc}};
 }
 
 nlohmann::json encode_audio(const std::string& path, bool speech, const EncodeCli& cli) {

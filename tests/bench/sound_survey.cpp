@@ -1,8 +1,10 @@
 // The survey of the varied sound set as a benchmark program (docs/guidance.md#the-varied-sound-set):
 //
 //   scripts/make_sound_set.sh build/sound_set
-//   build/tests/bench/sound_survey build/sound_set [--paint N]
+//   build/tests/bench/sound_survey build/sound_set [--paint N | --cues]
 //
+// --cues prints the design split's median and spread of the audio encoder's
+// raw cues, which set its normalisation.
 // Prints, on the held-out split, the nearest design-centroid classification in
 // the shared audio-visual space (6-way over the survey classes and 11-way over
 // all) and the cosines between the held-out class means. With --paint N it
@@ -16,6 +18,7 @@
 //       design paintings, which picks the candidate nearest the centroid of
 //       the sound's class.
 // A reported figure, not a test.
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -119,15 +122,45 @@ void paint_survey(const std::vector<survey::Recording>& design, const std::vecto
   print_confusion("independent judge, class of each held-out painting", judge_classes);
 }
 
+// The encoder's raw cues over the design split: the median and standard
+// deviation that centre and scale them (docs/guidance.md, "Normalisation").
+void print_design_cues(const std::filesystem::path& dir, const std::vector<survey::Recording>& design) {
+  const std::vector<std::string> names = {"log2(centroid/1 kHz)", "loudness dB", "attack dB", "log10 flatness",
+                                          "fluctuation dB", "log2(onsets/s + 0.25)", "log2(roll-off/1 kHz)",
+                                          "voiced fraction", "sustain"};
+  std::vector<std::vector<double>> cues(names.size());
+  for (const auto& r : design) {
+    const AudioFeatures f = extract_audio_features(read_audio(dir / r.file));
+    const double v[] = {std::log2(std::max(f.centroid_hz, 20.0) / 1000.0), f.loudness_db, f.attack_db,
+                        std::log10(std::max(f.flatness, 1e-6)), f.fluctuation_db, std::log2(f.onset_rate + 0.25),
+                        std::log2(std::max(f.rolloff_hz, 20.0) / 1000.0), f.voiced_fraction, f.sustain};
+    for (std::size_t k = 0; k < names.size(); ++k) cues[k].push_back(v[k]);
+  }
+  std::printf("design split cues (%zu recordings): median, standard deviation\n", design.size());
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    auto v = cues[k];
+    std::sort(v.begin(), v.end());
+    double m = 0, mm = 0;
+    for (double x : v) {
+      m += x;
+      mm += x * x;
+    }
+    m /= v.size();
+    std::printf("  %-24s %8.3f %8.3f\n", names[k].c_str(), v[v.size() / 2], std::sqrt(std::max(0.0, mm / v.size() - m * m)));
+  }
+  std::printf("\n");
+}
+
 int usage() {
-  std::fprintf(stderr, "usage: sound_survey SET_DIR [--paint N]   (N >= 1 recordings per class)\n");
+  std::fprintf(stderr, "usage: sound_survey SET_DIR [--paint N | --cues]   (N >= 1 recordings per class)\n");
   return 2;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 2 && !(argc == 4 && std::string(argv[2]) == "--paint")) return usage();
+  const bool cues = argc == 3 && std::string(argv[2]) == "--cues";
+  if (argc != 2 && !cues && !(argc == 4 && std::string(argv[2]) == "--paint")) return usage();
   const std::filesystem::path dir = argv[1];
   const int paint = argc == 4 ? std::atoi(argv[3]) : 0;
   if (argc == 4 && paint < 1) return usage();
@@ -144,6 +177,10 @@ int main(int argc, char** argv) {
   for (const auto& r : all)
     if (std::find(every.begin(), every.end(), r.label) == every.end()) every.push_back(r.label);
   std::printf("%zu design and %zu held-out recordings, %zu classes\n\n", design.size(), heldout.size(), every.size());
+  if (cues) {
+    print_design_cues(dir, design);
+    return 0;
+  }
   print_confusion("held-out, 6 survey classes, nearest design centroid", survey::nearest_centroid(design, heldout, survey::kSurveyClasses));
   print_confusion("held-out, all classes, nearest design centroid", survey::nearest_centroid(design, heldout, every));
   const auto means = survey::class_means(heldout, survey::kSurveyClasses);

@@ -98,7 +98,7 @@ def test_progress_callback_and_guidance():
                       progress=lambda done, total, loss: seen.append((done, total)), **SMALL)
     assert seen[-1] == (6, 6) and len(seen) == 6
     enc = sfrida.encode_audio(str(SRC / "assets" / "sounds" / "thunder.wav"))
-    assert len(enc["axes"]) == len(enc["embedding"]) == 7
+    assert len(enc["axes"]) == len(enc["embedding"]) == 9
 
 
 def test_bad_input_raises_input_error(tmp_path):
@@ -172,7 +172,7 @@ def test_cli_embedding_of_the_wrong_size_exit_2(tmp_path):
     r = cli("plan", "--text-embedding", f"{MODELS}/text_embedding.json", "--strokes", 8, "--iters", 2,
             "--width", 64, "--out", tmp_path / "out", "--quiet")
     assert r.returncode == 2
-    assert "text_embedding.json: vector: has 8 entries; the image encoder gives 7" in r.stderr
+    assert "text_embedding.json: vector: has 8 entries; the image encoder gives 9" in r.stderr
 
 
 def plugin_plan(tmp_path, name, *extra):

@@ -228,8 +228,6 @@ AudioFeatures extract_audio_features(const AudioClip& clip) {
       rolloff(frames), flux(frames, 0.0);
   std::vector<std::array<double, 13>> mfcc(frames);
   std::vector<double> power(kBins);
-  double low_energy = 0.0, all_energy = 0.0;
-  const int low_bins = static_cast<int>(250.0 * kAudioFrame / sr);  // bins below 250 Hz
   std::vector<std::array<double, kMelBands>> melpow(frames);
   for (int t = 0; t < frames; ++t) {
     const float* frame = padded.data() + static_cast<std::size_t>(t) * kAudioHop;
@@ -248,9 +246,7 @@ AudioFeatures extract_audio_features(const AudioClip& clip) {
       total += p;
       weighted += p * k * sr / kAudioFrame;
       log_sum += std::log(p + 1e-12);
-      if (k > 0 && k <= low_bins) low_energy += p;
     }
-    all_energy += total;
     const double c = total > 0.0 ? weighted / total : 0.0;
     double spread = 0.0, cum = 0.0, roll = 0.0;
     bool roll_set = false;
@@ -297,7 +293,6 @@ AudioFeatures extract_audio_features(const AudioClip& clip) {
   double fluct = 0.0;
   for (int t = 1; t < frames; ++t) fluct += std::min(20.0, std::abs(level_db[t] - level_db[t - 1]));
   f.fluctuation_db = frames > 1 ? fluct / (frames - 1) : 0.0;
-  f.low_share = all_energy > 0.0 ? low_energy / all_energy : 0.0;
   envelope_shape(level_db, max_db, f);
 
   double wsum = 0.0;

@@ -28,35 +28,22 @@ const detail::CubicTable<512> kVonMises(-1.0, 1.0, [](double c, double& v, doubl
 
 int block_size(int width) { return std::max(1, static_cast<int>(std::lround(width / 16.0))); }
 
-// Forward differences of L* at pixel (u, v) (zero on the last column / row).
-struct Grad {
-  double gx, gy;
-};
-Grad forward_grad(const LabImage& lab, int u, int v) {
-  const int w = lab.width, h = lab.height;
-  const std::size_t i = static_cast<std::size_t>(v) * w + u;
-  return {u + 1 < w ? lab.L[i + 1] - lab.L[i] : 0.0, v + 1 < h ? lab.L[i + w] - lab.L[i] : 0.0};
-}
-
 // Orientation coherence (structure tensor per block; Bigun & Granlund 1987;
-// Kass & Witkin 1987): C = sum_b sqrt((Jxx - Jyy)^2 + 4 Jxy^2) / sum_b (Jxx + Jyy).
-// Fills p.cx, p.cy with dC/dgx, dC/dgy per pixel; returns C.
-double orientation_coherence(const LabImage& lab, detail::DescriptorPass& p) {
-  constexpr double kTensorEps = 1e-2;  // L*^4 units; keeps sqrt differentiable in flat blocks
-  const int w = lab.width, h = lab.height;
+// Kass & Witkin 1987): C = sum_b sqrt((Jxx - Jyy)^2 + 4 Jxy^2) / sum_b (Jxx + Jyy),
+// J_b = sum over the block's pixels of (gx^2, gy^2, gx gy). The tensor is
+// accumulated in descriptors_forward's gradient loop; finish_coherence
+// turns it into C and, in place, into dC/dJxx, dC/dJyy, dC/dJxy per block.
+struct CoherenceBlocks {
+  int bs{}, bw{}, bh{};
+  std::size_t index(int u, int v) const { return 3 * (static_cast<std::size_t>(v / bs) * bw + u / bs); }
+};
+CoherenceBlocks coherence_blocks(int w, int h) {
   const int bs = block_size(w);
-  const int bw = (w + bs - 1) / bs, bh = (h + bs - 1) / bs;
-  const std::size_t nb = static_cast<std::size_t>(bw) * bh;
-  std::vector<double>& t = p.tensor;
-  t.assign(3 * nb, 0.0);
-  for (int v = 0; v < h; ++v)
-    for (int u = 0; u < w; ++u) {
-      const auto [gx, gy] = forward_grad(lab, u, v);
-      double* J = t.data() + 3 * (static_cast<std::size_t>(v / bs) * bw + u / bs);
-      J[0] += gx * gx;
-      J[1] += gy * gy;
-      J[2] += gx * gy;
-    }
+  return {bs, (w + bs - 1) / bs, (h + bs - 1) / bs};
+}
+double finish_coherence(std::vector<double>& t) {
+  constexpr double kTensorEps = 1e-2;  // L*^4 units; keeps sqrt differentiable in flat blocks
+  const std::size_t nb = t.size() / 3;
   double num = 0.0, den = 0.0;
   for (std::size_t b = 0; b < nb; ++b) {
     const double* J = t.data() + 3 * b;
@@ -72,17 +59,8 @@ double orientation_coherence(const LabImage& lab, detail::DescriptorPass& p) {
     J[1] = dyy;
     J[2] = dxy;
   }
-  for (int v = 0; v < h; ++v)
-    for (int u = 0; u < w; ++u) {
-      const auto [gx, gy] = forward_grad(lab, u, v);
-      const double* D = t.data() + 3 * (static_cast<std::size_t>(v / bs) * bw + u / bs);
-      const std::size_t i = static_cast<std::size_t>(v) * w + u;
-      p.cx[i] = 2.0 * gx * D[0] + gy * D[2];
-      p.cy[i] = 2.0 * gy * D[1] + gx * D[2];
-    }
   return c;
 }
-
 
 }  // namespace
 
@@ -149,11 +127,17 @@ void descriptors_forward(const LabImage& lab, DescriptorPass& p) {
   // of L* (zero on the last column / row).
   double tv = 0.0, sp = 0.0, sq = 0.0, sh = 0.0;
   const double edge_scale = inv_n * w / 256.0;
+  const CoherenceBlocks blocks = coherence_blocks(w, h);
+  p.tensor.assign(3 * static_cast<std::size_t>(blocks.bw) * blocks.bh, 0.0);
   for (int v = 0; v < h; ++v)
     for (int u = 0; u < w; ++u) {
       const std::size_t i = static_cast<std::size_t>(v) * w + u;
       const double gx = u + 1 < w ? lab.L[i + 1] - lab.L[i] : 0.0;
       const double gy = v + 1 < h ? lab.L[i + w] - lab.L[i] : 0.0;
+      double* J = p.tensor.data() + blocks.index(u, v);
+      J[0] += gx * gx;
+      J[1] += gy * gy;
+      J[2] += gx * gy;
       const double g2 = gx * gx + gy * gy + kGradEps;
       const double gm = std::sqrt(g2);
       const double inv_g2 = 1.0 / g2;
@@ -172,6 +156,7 @@ void descriptors_forward(const LabImage& lab, DescriptorPass& p) {
   d[static_cast<int>(Descriptor::diagonality)] = sp / sq;
   const double horiz = sh / sq;
   d[static_cast<int>(Descriptor::horizontality)] = horiz;
+  d[static_cast<int>(Descriptor::coherence)] = finish_coherence(p.tensor);
   for (int v = 0; v < h; ++v)
     for (int u = 0; u < w; ++u) {
       const std::size_t i = static_cast<std::size_t>(v) * w + u;
@@ -181,8 +166,10 @@ void descriptors_forward(const LabImage& lab, DescriptorPass& p) {
       p.qy[i] = p.qy[i] / sq - sp * 2.0 * gy / (sq * sq);
       p.hx[i] = (-2.0 * gx - horiz * 2.0 * gx) / sq;
       p.hy[i] = (2.0 * gy - horiz * 2.0 * gy) / sq;
+      const double* D = p.tensor.data() + blocks.index(u, v);
+      p.cx[i] = 2.0 * gx * D[0] + gy * D[2];
+      p.cy[i] = 2.0 * gy * D[1] + gx * D[2];
     }
-  d[static_cast<int>(Descriptor::coherence)] = orientation_coherence(lab, p);
 
   const int bs = block_size(w);
   const int bw = std::max(1, w / bs), bh = std::max(1, h / bs);

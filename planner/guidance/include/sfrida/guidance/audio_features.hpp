@@ -31,7 +31,6 @@ struct AudioFeatures {
   double voiced_fraction{};   ///< share of non-silent frames with a pitch, 0..1
   double attack_db{};         ///< sharpest rise of the frame level within 48 ms [dB], 0..40 (percussive attack)
   double sustain{};           ///< share of sounding frames within 10 dB of the 95th percentile level, 0..1
-  double low_share{};         ///< share of the energy below 250 Hz, 0..1 (rumble)
   std::array<double, 13> mfcc{};  ///< mean MFCCs of non-silent frames (26 mel bands, DCT-II)
 };
 
