@@ -13,26 +13,27 @@ constexpr std::array<std::string_view, kSharedAxes> kAxes = {"lightness", "satur
                                                              "texture",   "energy",     "yellowness", "continuity",
                                                              "horizontality"};
 
-// Typical orientation coherence and horizontality of a painting (the initial
-// stroke grids of the planner; docs/guidance.md, "Normalisation").
+// Typical orientation coherence and horizontality of a painting (within the
+// 0.56-0.77 coherence of the planning test's paintings; no preferred
+// direction; docs/guidance.md, "Normalisation").
 constexpr double kTypicalCoherence = 0.6;
 constexpr double kTypicalHorizontality = 0.0;
 
 // The image head, templated so that doubles and forward-mode duals share it.
 // Each axis is tanh of a z-score: (descriptor - typical) / spread; the
-// typical values are those of a mid-grey, mildly colored, moderately busy
-// painting (docs/guidance.md, "Normalisation").
+// typical values are those of a planned painting on white (lightness) and of
+// a mid-grey, mildly colored, moderately busy painting (docs/guidance.md, "Normalisation").
 template <class T>
 std::array<T, kSharedAxes> image_head(const std::array<T, kDescriptorCount>& d) {
   using std::tanh;
   const auto at = [&](Descriptor x) -> const T& { return d[static_cast<int>(x)]; };
   return {
-      tanh((at(Descriptor::mean_lightness) - 68.0) / 12.0),   // pitch/brightness <-> lightness
+      tanh((at(Descriptor::mean_lightness) - 68.0) / 12.0),   // pitch/brightness <-> lightness (a 120-stroke plan: L* 60-80)
       tanh((at(Descriptor::mean_chroma) - 20.0) / 12.0),      // loudness, brightness <-> saturation
-      tanh((at(Descriptor::lightness_std) - 20.0) / 10.0),    // loudness, dynamics <-> contrast
+      tanh((at(Descriptor::lightness_std) - 20.0) / 10.0),    // loudness, attack <-> contrast
       tanh((at(Descriptor::coarse_contrast) - 15.0) / 8.0),   // loudness, low pitch <-> size of shapes
       tanh((at(Descriptor::edge_density) - 2.5) / 1.5),       // noisiness, roughness <-> texture, edge density
-      tanh((at(Descriptor::diagonality) - 0.4) / 0.15),       // onset rate <-> dynamic (oblique) strokes
+      tanh((at(Descriptor::diagonality) - 0.4) / 0.15),       // onset rate, attack <-> dynamic (oblique) strokes
       tanh(at(Descriptor::mean_b) / 15.0),                    // pitch/brightness <-> yellow vs blue
       tanh((at(Descriptor::coherence) - kTypicalCoherence) / 0.1),        // sustained, tonal <-> long smooth strokes
       tanh((at(Descriptor::horizontality) - kTypicalHorizontality) / 0.15),  // steady <-> horizontal, percussive <-> vertical

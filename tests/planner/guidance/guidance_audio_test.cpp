@@ -131,6 +131,16 @@ TEST(AudioFeatures, MeasureWhatTheSoundsWereMadeOf) {
   EXPECT_GT(fire.onset_rate, 4.0);                 // crackles
   EXPECT_GT(bell.rolloff_hz, drone.rolloff_hz);
   EXPECT_GT(bell.bandwidth_hz, 0.0);
+  // Attack and sustain (measured: explosion 40 dB, drill 1.3 dB; drill
+  // sustain 1.00, the ocean's swells 0.65).
+  const auto explosion = extract_audio_features(read_audio(asset("sounds/survey_explosion.wav")));
+  const auto drill = extract_audio_features(read_audio(asset("sounds/survey_drill.wav")));
+  const auto ocean = extract_audio_features(read_audio(asset("sounds/ocean.wav")));
+  EXPECT_GT(explosion.attack_db, 30.0);
+  EXPECT_LT(drill.attack_db, 6.0);
+  EXPECT_LE(explosion.attack_db, 40.0);
+  EXPECT_GT(drill.sustain, 0.95);
+  EXPECT_LT(ocean.sustain, drill.sustain - 0.2);
   for (double m : bell.mfcc) EXPECT_TRUE(std::isfinite(m));
   EXPECT_EQ(bell.rms_envelope.size(), static_cast<std::size_t>(1 + (read_audio(asset("sounds/bell.wav")).samples.size() - kAudioFrame + kAudioHop - 1) / kAudioHop));
 }
