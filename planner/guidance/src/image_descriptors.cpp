@@ -42,18 +42,20 @@ CoherenceBlocks coherence_blocks(int w, int h) {
   return {bs, (w + bs - 1) / bs, (h + bs - 1) / bs};
 }
 double finish_coherence(std::vector<double>& t) {
-  constexpr double kTensorEps = 1e-2;  // L*^4 units; keeps sqrt differentiable in flat blocks
+  // L*^2 units: sqrt(x + eps^2) - eps keeps the root differentiable in flat
+  // blocks and makes a flat block count 0 (so C is in [0, 1), 0 for a blank image).
+  constexpr double kTensorEps = 1e-2;
   const std::size_t nb = t.size() / 3;
   double num = 0.0, den = 0.0;
   for (std::size_t b = 0; b < nb; ++b) {
     const double* J = t.data() + 3 * b;
-    num += std::sqrt((J[0] - J[1]) * (J[0] - J[1]) + 4.0 * J[2] * J[2] + kTensorEps);
+    num += std::sqrt((J[0] - J[1]) * (J[0] - J[1]) + 4.0 * J[2] * J[2] + kTensorEps * kTensorEps) - kTensorEps;
     den += J[0] + J[1] + kTensorEps;
   }
   const double c = num / den;
   for (std::size_t b = 0; b < nb; ++b) {
     double* J = t.data() + 3 * b;
-    const double a = std::sqrt((J[0] - J[1]) * (J[0] - J[1]) + 4.0 * J[2] * J[2] + kTensorEps);
+    const double a = std::sqrt((J[0] - J[1]) * (J[0] - J[1]) + 4.0 * J[2] * J[2] + kTensorEps * kTensorEps);
     const double dxx = ((J[0] - J[1]) / a - c) / den, dyy = (-(J[0] - J[1]) / a - c) / den, dxy = 4.0 * J[2] / a / den;
     J[0] = dxx;
     J[1] = dyy;

@@ -14,7 +14,7 @@ constexpr std::array<std::string_view, kSharedAxes> kAxes = {"lightness", "satur
                                                              "horizontality"};
 
 // Typical orientation coherence and horizontality of a painting (within the
-// 0.56-0.77 coherence of the planning test's paintings; no preferred
+// 0.55-0.77 coherence of the planning test's paintings; no preferred
 // direction; docs/guidance.md, "Normalisation").
 constexpr double kTypicalCoherence = 0.6;
 constexpr double kTypicalHorizontality = 0.0;

@@ -89,7 +89,7 @@ TEST(GuidancePlanning, ContrastingSoundsGiveContrastingPaintings) {
                 (*x)[Descriptor::mean_b], (*x)[Descriptor::coherence], (*x)[Descriptor::horizontality]);
   EXPECT_LT(dt[Descriptor::mean_lightness], db[Descriptor::mean_lightness] - 3.0);
   // The saturation targets differ by 0.70 (thunder -0.15, birdsong +0.55;
-  // 1.31 before issue #18's encoder): measured 4.2 C*.
+  // 1.31 before issue #18's encoder): measured 4.3 C*.
   EXPECT_LT(dt[Descriptor::mean_chroma], db[Descriptor::mean_chroma] - 2.0);
   EXPECT_GT(dt[Descriptor::coarse_contrast], db[Descriptor::coarse_contrast] + 3.0);
   EXPECT_LT(dt[Descriptor::mean_b], db[Descriptor::mean_b]);
@@ -97,7 +97,7 @@ TEST(GuidancePlanning, ContrastingSoundsGiveContrastingPaintings) {
   EXPECT_GT(dd[Descriptor::coarse_contrast], dl[Descriptor::coarse_contrast] + 3.0);
   EXPECT_LT(dd[Descriptor::mean_b], dl[Descriptor::mean_b]);
   // Sustained tonal sound -> long smooth strokes; chirps -> short broken ones.
-  EXPECT_GT(dd[Descriptor::coherence], db[Descriptor::coherence] + 0.1);  // measured 0.770 vs 0.556
+  EXPECT_GT(dd[Descriptor::coherence], db[Descriptor::coherence] + 0.1);  // measured 0.770 vs 0.553
   for (const auto& [n, p] : {std::pair{"thunder", &thunder}, {"birdsong", &bird}, {"drone", &drone}, {"bell", &bell}})
     expect_moves_toward(n, *p);
 }
