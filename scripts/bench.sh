@@ -57,11 +57,15 @@ if [ -n "$baseline_rev" ]; then
     git -C "$root" worktree prune
     git -C "$root" worktree add --detach "$src" "$rev" >/dev/null
   fi
-  say "building the baseline $baseline_rev into $out/baseline/build"
-  cmake -S "$src" -B "$out/baseline/build" -DCMAKE_BUILD_TYPE=Release >"$out/baseline/build.log" 2>&1
-  cmake --build "$out/baseline/build" -j "$(nproc)" --target sfrida >>"$out/baseline/build.log" 2>&1 ||
+  say "building the baseline $baseline_rev into $src/build"
+  # As scripts/build.sh, through ccache when it is there (the baseline shares most sources).
+  launcher=()
+  if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
+  cmake -S "$src" -B "$src/build" -DCMAKE_BUILD_TYPE=Release -DSFRIDA_WERROR=ON "${launcher[@]}" \
+    >"$out/baseline/build.log" 2>&1
+  cmake --build "$src/build" -j "$(nproc)" --target sfrida >>"$out/baseline/build.log" 2>&1 ||
     { say "the baseline build failed: $out/baseline/build.log"; exit 1; }
-  base_sfrida="$out/baseline/build/apps/sfrida"
+  base_sfrida="$src/build/apps/sfrida"
 fi
 
 reps=5

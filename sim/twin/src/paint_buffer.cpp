@@ -13,7 +13,7 @@
 namespace sfrida::sim {
 namespace {
 
-constexpr std::uint32_t kMagic = 0x53465044;  // "SFPD": wet over dry, byte planes (v3 of the buffer)
+constexpr std::uint32_t kMagic = 0x53465043;  // "SFPC": wet over dry (v2 of the buffer)
 
 /// SplitMix64: a well-mixed 64-bit hash (deterministic grain).
 std::uint64_t mix64(std::uint64_t z) {
@@ -55,26 +55,13 @@ std::vector<float> canvas_tooth(int width, int height, std::uint64_t seed) {
   return tooth;
 }
 
-// The texel arrays go to checkpoints byte plane by byte plane (all first
-// bytes, then all second bytes, ...), as Blosc's shuffle filter does: the
-// sign, exponent and high mantissa bytes of neighbouring texels repeat, so
-// the checkpoint's deflate finds long runs there (docs/reliability.md#checkpoints).
-// Lossless: the planes put back give the same doubles.
-void write_vector(std::ostream& out, const std::vector<double>& v) {
-  constexpr std::size_t kBytes = sizeof(double);
-  std::vector<char> planes(v.size() * kBytes);
-  const auto* bytes = reinterpret_cast<const char*>(v.data());
-  for (std::size_t i = 0; i < v.size(); ++i)
-    for (std::size_t b = 0; b < kBytes; ++b) planes[b * v.size() + i] = bytes[i * kBytes + b];
-  out.write(planes.data(), static_cast<std::streamsize>(planes.size()));
+template <class T>
+void write_vector(std::ostream& out, const std::vector<T>& v) {
+  out.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(T)));
 }
-void read_vector(std::istream& in, std::vector<double>& v) {
-  constexpr std::size_t kBytes = sizeof(double);
-  std::vector<char> planes(v.size() * kBytes);
-  in.read(planes.data(), static_cast<std::streamsize>(planes.size()));
-  auto* bytes = reinterpret_cast<char*>(v.data());
-  for (std::size_t i = 0; i < v.size(); ++i)
-    for (std::size_t b = 0; b < kBytes; ++b) bytes[i * kBytes + b] = planes[b * v.size() + i];
+template <class T>
+void read_vector(std::istream& in, std::vector<T>& v) {
+  in.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(T)));
 }
 
 }  // namespace
