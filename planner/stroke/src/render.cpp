@@ -1,15 +1,17 @@
 #include "sfrida/stroke/render.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <immintrin.h>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <thread>
 
 #include "render_footprint.hpp"
+#include "sfrida/core/thread_pool.hpp"
 
 // The stroke model and its backward pass are written out in
 // docs/stroke_model.md; the comments below refer to its equations.
@@ -67,19 +69,18 @@ struct Band {
   std::vector<double> G;  ///< d(loss)/d(color) for the band's rows while running backward
 };
 
-/// Row buffers of one worker: the best X so far at each column and where it came from.
+/// Row buffers of one worker: the best X so far at each column, the segment
+/// it came from and its closest-point parameter f (the winner's offset and
+/// distance are recomputed from those, with the same arithmetic). All double
+/// so that the scan over a row vectorises as one lane type.
 struct RowScratch {
-  std::vector<double> best, f, ex, ey, d;
-  std::vector<int> k;
+  std::vector<double> best, f, k;
   void ensure(int width) {
     const auto w = static_cast<std::size_t>(width);
     if (best.size() >= w) return;
     best.assign(w, -std::numeric_limits<double>::infinity());
     f.assign(w, 0.0);
-    ex.assign(w, 0.0);
-    ey.assign(w, 0.0);
-    d.assign(w, 0.0);
-    k.assign(w, 0);
+    k.assign(w, 0.0);
   }
 };
 
@@ -89,26 +90,85 @@ int resolve_threads(int requested) {
   return hw == 0 ? 1 : static_cast<int>(hw);
 }
 
-/// Runs fn(band, worker) for every band; bands are handed out dynamically, which
-/// changes who computes a band but never what it computes.
-template <class Fn>
-void for_each_band(int bands, int threads, Fn&& fn) {
-  threads = std::clamp(threads, 1, std::max(1, bands));
-  if (threads == 1) {
-    for (int b = 0; b < bands; ++b) fn(b, 0);
-    return;
+int band_count(int height) { return (height + kBandRows - 1) / kBandRows; }
+
+/// One segment's closest-point search along a row, columns [a, b]: where its
+/// X = r(f) - |w - f D| beats best[u], it takes the column (strict >, so the
+/// first segment wins a tie, as segments run in order). `dominated`: one end
+/// disc holds the other and f is that end, `f_fixed`.
+struct SegmentScan {
+  double px, py, dx, dy, inv_d2, inv_len, taper, rk, dr, k;
+  bool dominated;
+  double f_fixed;
+};
+
+void scan_scalar(const SegmentScan& s, double wy, int a, int b, double* best, double* fb, double* kb) {
+  for (int u = a; u <= b; ++u) {
+    const double wx = (u + 0.5) - s.px;
+    double f = s.f_fixed;
+    if (!s.dominated) {
+      // Maximiser of r(f) - |w - f D| over f in [0, 1] (tapered capsule).
+      const double f0 = (wx * s.dx + wy * s.dy) * s.inv_d2;
+      const double h = std::abs(wx * s.dy - wy * s.dx) * s.inv_len;
+      f = std::clamp(f0 + s.taper * h, 0.0, 1.0);
+    }
+    const double ex = wx - f * s.dx, ey = wy - f * s.dy;
+    const double x = s.rk + f * s.dr - std::sqrt(ex * ex + ey * ey);
+    if (x > best[u]) {
+      best[u] = x;
+      fb[u] = f;
+      kb[u] = s.k;
+    }
   }
-  std::atomic<int> next{0};
-  auto work = [&](int worker) {
-    for (int b = next.fetch_add(1); b < bands; b = next.fetch_add(1)) fn(b, worker);
-  };
-  std::vector<std::jthread> pool;
-  pool.reserve(static_cast<std::size_t>(threads - 1));
-  for (int w = 1; w < threads; ++w) pool.emplace_back(work, w);
-  work(0);
 }
 
-int band_count(int height) { return (height + kBandRows - 1) / kBandRows; }
+/// scan_scalar four columns at a time. Every operation is the scalar one's
+/// IEEE operation in the same order (no FMA; the clamp and the compare as
+/// ordered compares and blends, NaN and -0 included), so the bits are the same.
+[[gnu::target("avx2")]] void scan_avx2(const SegmentScan& s, double wy, int a, int b, double* best, double* fb,
+                                        double* kb) {
+  const __m256d px = _mm256_set1_pd(s.px), dx = _mm256_set1_pd(s.dx), dy = _mm256_set1_pd(s.dy);
+  const __m256d inv_d2 = _mm256_set1_pd(s.inv_d2), inv_len = _mm256_set1_pd(s.inv_len);
+  const __m256d taper = _mm256_set1_pd(s.taper), rk = _mm256_set1_pd(s.rk), dr = _mm256_set1_pd(s.dr);
+  const __m256d kk = _mm256_set1_pd(s.k), wyv = _mm256_set1_pd(wy), ffix = _mm256_set1_pd(s.f_fixed);
+  const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), half = _mm256_set1_pd(0.5);
+  const __m256d lanes = _mm256_set_pd(3.0, 2.0, 1.0, 0.0);
+  const __m256d abs_mask = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7fffffffffffffffLL));
+  const __m256d wydx = _mm256_mul_pd(wyv, dx), wydy = _mm256_mul_pd(wyv, dy);
+  int u = a;
+  for (; u + 3 <= b; u += 4) {
+    const __m256d uu = _mm256_add_pd(_mm256_set1_pd(static_cast<double>(u)), lanes);  // exact integers
+    const __m256d wx = _mm256_sub_pd(_mm256_add_pd(uu, half), px);
+    __m256d f = ffix;
+    if (!s.dominated) {
+      const __m256d f0 = _mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(wx, dx), wydy), inv_d2);
+      const __m256d h = _mm256_mul_pd(_mm256_and_pd(_mm256_sub_pd(_mm256_mul_pd(wx, dy), wydx), abs_mask), inv_len);
+      const __m256d fu = _mm256_add_pd(f0, _mm256_mul_pd(taper, h));
+      // std::clamp(fu, 0, 1): fu < 0 ? 0 : (1 < fu ? 1 : fu)
+      f = _mm256_blendv_pd(fu, one, _mm256_cmp_pd(one, fu, _CMP_LT_OQ));
+      f = _mm256_blendv_pd(f, zero, _mm256_cmp_pd(fu, zero, _CMP_LT_OQ));
+    }
+    const __m256d ex = _mm256_sub_pd(wx, _mm256_mul_pd(f, dx));
+    const __m256d ey = _mm256_sub_pd(wyv, _mm256_mul_pd(f, dy));
+    const __m256d d = _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(ex, ex), _mm256_mul_pd(ey, ey)));
+    const __m256d x = _mm256_sub_pd(_mm256_add_pd(rk, _mm256_mul_pd(f, dr)), d);
+    const __m256d old = _mm256_loadu_pd(best + u);
+    const __m256d better = _mm256_cmp_pd(x, old, _CMP_GT_OQ);
+    _mm256_storeu_pd(best + u, _mm256_blendv_pd(old, x, better));
+    _mm256_storeu_pd(fb + u, _mm256_blendv_pd(_mm256_loadu_pd(fb + u), f, better));
+    _mm256_storeu_pd(kb + u, _mm256_blendv_pd(_mm256_loadu_pd(kb + u), kk, better));
+  }
+  scan_scalar(s, wy, u, b, best, fb, kb);
+}
+
+/// The vector scan where the CPU has AVX2 (the same bits either way).
+void scan_segment(const SegmentScan& s, double wy, int a, int b, RowScratch& rs) {
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2)
+    scan_avx2(s, wy, a, b, rs.best.data(), rs.f.data(), rs.k.data());
+  else
+    scan_scalar(s, wy, a, b, rs.best.data(), rs.f.data(), rs.k.data());
+}
 
 /// Scatters the segments of `g` over row v: best[u] = max_k X_k(q) (eq. X).
 /// Returns the touched column range in ulo..uhi (empty if ulo > uhi).
@@ -116,7 +176,6 @@ void raster_row(const Footprint& g, int v, RowScratch& rs, int& ulo, int& uhi) {
   const double qv = v + 0.5;
   ulo = std::numeric_limits<int>::max();
   uhi = std::numeric_limits<int>::min();
-  double* best = rs.best.data();
   for (int k = 0; k < kSegments; ++k) {
     if (qv < g.bv0[k] || qv > g.bv1[k]) continue;
     const double dy = qv - g.mid[k].y;
@@ -130,33 +189,10 @@ void raster_row(const Footprint& g, int v, RowScratch& rs, int& ulo, int& uhi) {
     if (a > b) continue;
     ulo = std::min(ulo, a);
     uhi = std::max(uhi, b);
-    const V2 P = g.P[k], D = g.D[k];
-    const double inv_d2 = g.inv_d2[k], inv_len = g.inv_len[k], taper = g.taper[k];
-    const double rk = g.r[k], dr = g.dr[k];
-    const int dom = g.dominated[k];
-    const double fdom = dom > 0 ? 1.0 : 0.0;
-    const double wy = qv - P.y;
-    for (int u = a; u <= b; ++u) {
-      const double wx = (u + 0.5) - P.x;
-      double f = fdom;
-      if (dom == 0) {
-        // Maximiser of r(f) - |w - f D| over f in [0, 1] (tapered capsule).
-        const double f0 = (wx * D.x + wy * D.y) * inv_d2;
-        const double h = std::abs(wx * D.y - wy * D.x) * inv_len;
-        f = std::clamp(f0 + taper * h, 0.0, 1.0);
-      }
-      const double ex = wx - f * D.x, ey = wy - f * D.y;
-      const double d = std::sqrt(ex * ex + ey * ey);
-      const double x = rk + f * dr - d;
-      if (x > best[u]) {
-        best[u] = x;
-        rs.k[u] = k;
-        rs.f[u] = f;
-        rs.ex[u] = ex;
-        rs.ey[u] = ey;
-        rs.d[u] = d;
-      }
-    }
+    const SegmentScan s{g.P[k].x,   g.P[k].y, g.D[k].x, g.D[k].y,         g.inv_d2[k],
+                        g.inv_len[k], g.taper[k], g.r[k], g.dr[k], static_cast<double>(k),
+                        g.dominated[k] != 0, g.dominated[k] > 0 ? 1.0 : 0.0};
+    scan_segment(s, qv - s.py, a, b, rs);
   }
 }
 
@@ -203,10 +239,14 @@ void raster_band(std::span<const Footprint> geo, const ModelConstants& mc, int w
         double* c = &rgb[3 * p];
         if (band) {
           PixelRecord rec;
-          rec.f = rs.f[u];
-          const double d = rs.d[u];
-          rec.nx = d > 0.0 ? rs.ex[u] / d : 0.0;
-          rec.ny = d > 0.0 ? rs.ey[u] / d : 0.0;
+          const int k = static_cast<int>(rs.k[u]);
+          const double f = rs.f[u];
+          // The winner's offset and distance, as scan_free computed them.
+          const double ex = ((u + 0.5) - g.P[k].x) - f * g.D[k].x, ey = (qv - g.P[k].y) - f * g.D[k].y;
+          const double d = std::sqrt(ex * ex + ey * ey);
+          rec.f = f;
+          rec.nx = d > 0.0 ? ex / d : 0.0;
+          rec.ny = d > 0.0 ? ey / d : 0.0;
           rec.frac = frac;
           rec.alpha = alpha;
           rec.dadx = ol * sig * (1.0 - sig) * mc.inv_one_minus_sig0 * inv_e;
@@ -214,7 +254,7 @@ void raster_band(std::span<const Footprint> geo, const ModelConstants& mc, int w
           rec.pre[1] = c[1];
           rec.pre[2] = c[2];
           rec.pix = static_cast<std::int32_t>(p);
-          rec.k = static_cast<std::int16_t>(rs.k[u]);
+          rec.k = static_cast<std::int16_t>(k);
           rec.j = static_cast<std::int16_t>(interior ? j : -(j + 1));
           band->records.push_back(rec);
         }
@@ -347,7 +387,9 @@ void check_background(const CanvasRaster& raster, const Image& background) {
 
 struct StrokeRenderer::Tape {
   ModelConstants mc{};
-  int threads{1};
+  /// Started once: a pass at 256 px takes a few milliseconds, and starting
+  /// threads for each would be a visible part of it.
+  std::unique_ptr<ThreadPool> pool;
   std::vector<Footprint> geo;
   std::vector<Band> bands;
   std::vector<RowScratch> scratch;
@@ -361,14 +403,14 @@ StrokeRenderer::StrokeRenderer(const CanvasRaster& raster, const BrushModel& mod
   if (raster_.width_px < 1 || raster_.height_px < 1)
     throw std::invalid_argument("StrokeRenderer: the raster must have at least one pixel");
   tape_->mc = detail::model_constants(raster_, model_);
-  tape_->threads = resolve_threads(options_.threads);
   const int nb = band_count(raster_.height_px);
+  tape_->pool = std::make_unique<ThreadPool>(std::min(resolve_threads(options_.threads), nb));
   tape_->bands.resize(static_cast<std::size_t>(nb));
   for (int b = 0; b < nb; ++b) {
     tape_->bands[b].v0 = b * kBandRows;
     tape_->bands[b].v1 = std::min(raster_.height_px, (b + 1) * kBandRows);
   }
-  tape_->scratch.resize(static_cast<std::size_t>(std::min(tape_->threads, nb)));
+  tape_->scratch.resize(static_cast<std::size_t>(tape_->pool->threads()));
 }
 
 const Image& StrokeRenderer::forward(std::span<const Stroke> strokes, const Image& background) {
@@ -380,12 +422,17 @@ const Image& StrokeRenderer::forward(std::span<const Stroke> strokes, const Imag
     detail::build_footprint(strokes[i], raster_, model_, tp.mc, tp.geo[i]);
   tp.image.width = background.width;
   tp.image.height = background.height;
-  tp.image.rgb = background.rgb;  // same size each iteration: no reallocation
+  tp.image.rgb.resize(background.rgb.size());  // same size each iteration: no reallocation
   const int W = raster_.width_px;
-  for_each_band(static_cast<int>(tp.bands.size()), tp.threads, [&](int b, int worker) {
+  tp.pool->run(static_cast<int>(tp.bands.size()), [&](int b, int worker) {
     RowScratch& rs = tp.scratch[static_cast<std::size_t>(worker)];
     rs.ensure(W);
     Band& band = tp.bands[static_cast<std::size_t>(b)];
+    // Each band starts from its rows of the background.
+    const std::size_t begin = 3 * static_cast<std::size_t>(band.v0) * W, end = 3 * static_cast<std::size_t>(band.v1) * W;
+    std::copy(background.rgb.begin() + static_cast<std::ptrdiff_t>(begin),
+              background.rgb.begin() + static_cast<std::ptrdiff_t>(end),
+              tp.image.rgb.begin() + static_cast<std::ptrdiff_t>(begin));
     raster_band(tp.geo, tp.mc, W, band.v0, band.v1, tp.image.rgb, rs, &band);
   });
   tp.valid = true;
@@ -400,7 +447,7 @@ std::vector<StrokeGradient> StrokeRenderer::backward(std::span<const double> dlo
                                 std::to_string(dloss_dimage.size()) + " values, the image " +
                                 std::to_string(tp.image.rgb.size()));
   const int W = raster_.width_px;
-  for_each_band(static_cast<int>(tp.bands.size()), tp.threads, [&](int b, int) {
+  tp.pool->run(static_cast<int>(tp.bands.size()), [&](int b, int) {
     backward_band(tp.geo, tp.mc, W, tp.bands[static_cast<std::size_t>(b)], dloss_dimage);
   });
   // Sum the bands' partial gradients in band order: independent of the threads.
@@ -425,9 +472,10 @@ Image StrokeRenderer::render(std::span<const Stroke> strokes, const Image& backg
   Image image = background;
   const int W = raster_.width_px;
   const int nb = band_count(raster_.height_px);
-  const int threads = std::min(resolve_threads(options_.threads), nb);
-  std::vector<RowScratch> scratch(static_cast<std::size_t>(threads));
-  for_each_band(nb, threads, [&](int b, int worker) {
+  // No tape here (const, stateless): a pool for this one call.
+  ThreadPool pool(std::min(resolve_threads(options_.threads), nb));
+  std::vector<RowScratch> scratch(static_cast<std::size_t>(pool.threads()));
+  pool.run(nb, [&](int b, int worker) {
     RowScratch& rs = scratch[static_cast<std::size_t>(worker)];
     rs.ensure(W);
     raster_band(geo, mc, W, b * kBandRows, std::min(raster_.height_px, (b + 1) * kBandRows), image.rgb, rs, nullptr);
