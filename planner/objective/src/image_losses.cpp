@@ -1,6 +1,8 @@
 #include "sfrida/objective/image_losses.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -8,6 +10,8 @@
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "sfrida/core/thread_pool.hpp"
 
 // SSIM as in Wang, Bovik, Sheikh & Simoncelli (2004): an 11x11 Gaussian
 // window (sigma 1.5), C1 = (0.01 L)^2, C2 = (0.03 L)^2 with L = 1. The window
@@ -59,26 +63,52 @@ cv::Mat as_mat(const Image& img) {
   return cv::Mat(img.height, img.width, CV_64FC3, const_cast<double*>(img.rgb.data()));
 }
 
-/// out = G in: the window over every pixel, mirrored border.
-void window(const cv::Mat& in, cv::Mat& out) {
+/// Rows per strip of the windowing: strips are the unit of parallel work.
+/// A strip is filtered as a region of the whole image (OpenCV reads the rows
+/// around it from the image and applies the border only at the image's
+/// edges), so every output pixel is the same sum in the same order as
+/// filtering the whole image at once, whatever the strips and the threads.
+constexpr int kStripRows = 32;
+
+int strip_count(int rows) { return (rows + kStripRows - 1) / kStripRows; }
+
+/// outs[i] = separable window of ins[i] (the 11-tap Gaussian both ways),
+/// strip by strip over the pool (serially without one).
+void window_strips(ThreadPool* pool, std::span<const cv::Mat* const> ins, std::span<cv::Mat* const> outs,
+                   int border) {
   const cv::Mat& k = gauss_kernel();
-  cv::sepFilter2D(in, out, CV_64F, k, k, cv::Point(-1, -1), 0.0, cv::BORDER_REFLECT_101);
+  const int rows = ins[0]->rows, strips = strip_count(rows);
+  for (std::size_t i = 0; i < ins.size(); ++i) outs[i]->create(ins[i]->rows, ins[i]->cols, CV_64FC3);
+  auto task = [&](int t, int) {
+    const std::size_t i = static_cast<std::size_t>(t / strips);
+    const int r0 = (t % strips) * kStripRows, r1 = std::min(rows, r0 + kStripRows);
+    cv::Mat dst = outs[i]->rowRange(r0, r1);
+    cv::sepFilter2D(ins[i]->rowRange(r0, r1), dst, CV_64F, k, k, cv::Point(-1, -1), 0.0, border);
+  };
+  const int tasks = static_cast<int>(ins.size()) * strips;
+  if (pool)
+    pool->run(tasks, task);
+  else
+    for (int t = 0; t < tasks; ++t) task(t, 0);
+}
+
+/// out = G in: the window over every pixel, mirrored border.
+void window(const cv::Mat& in, cv::Mat& out, ThreadPool* pool = nullptr) {
+  const cv::Mat* ins[] = {&in};
+  cv::Mat* outs[] = {&out};
+  window_strips(pool, ins, outs, cv::BORDER_REFLECT_101);
 }
 
 /// Buffers of one pyramid level, kept in the term's workspace between calls:
 /// the matrices are large and fresh allocations cost more than the arithmetic.
 struct LevelWork {
-  cv::Mat x, xx, xy, mx, exx, exy, padded, full, t1, t2, t3, g;
+  cv::Mat x, xx, xy, mx, exx, exy, t1, t2, t3, g;
+  cv::Mat padded[3], full[3];
 };
 
-/// out = G^T g. G is "mirror-pad by 5, then correlate with the symmetric
-/// kernel"; its transpose is "zero-pad by 5, correlate, then fold the padding
-/// back onto the pixels it mirrors".
-void window_transpose(const cv::Mat& g, cv::Mat& out, LevelWork& wk) {
-  const cv::Mat& k = gauss_kernel();
-  cv::copyMakeBorder(g, wk.padded, kRadius, kRadius, kRadius, kRadius, cv::BORDER_CONSTANT, cv::Scalar::all(0.0));
-  cv::sepFilter2D(wk.padded, wk.full, CV_64F, k, k, cv::Point(-1, -1), 0.0, cv::BORDER_CONSTANT);
-  const int w = g.cols, h = g.rows, H = h + 2 * kRadius;
+/// Folds the zero-padded, filtered `full` back onto `out` = G^T g (see window_transpose).
+void fold_padding(const cv::Mat& full, cv::Mat& out, int w, int h) {
+  const int H = h + 2 * kRadius;
   int col[2 * kRadius];  // the padding columns, left then right
   for (int c = 0; c < kRadius; ++c) {
     col[c] = cv::borderInterpolate(c - kRadius, w, cv::BORDER_REFLECT_101);
@@ -87,7 +117,7 @@ void window_transpose(const cv::Mat& g, cv::Mat& out, LevelWork& wk) {
   out.create(h, w, CV_64FC3);
   out.setTo(cv::Scalar::all(0.0));
   for (int r = 0; r < H; ++r) {
-    const double* src = wk.full.ptr<double>(r);
+    const double* src = full.ptr<double>(r);
     double* dst = out.ptr<double>(cv::borderInterpolate(r - kRadius, h, cv::BORDER_REFLECT_101));
     // The middle columns map one to one, the padding folds back.
     for (int c = 0; c < 3 * w; ++c) dst[c] += src[3 * kRadius + c];
@@ -97,6 +127,23 @@ void window_transpose(const cv::Mat& g, cv::Mat& out, LevelWork& wk) {
         dst[3 * col[kRadius + c] + ch] += src[3 * (kRadius + w + c) + ch];
       }
   }
+}
+
+/// outs[i] = G^T gs[i]. G is "mirror-pad by 5, then correlate with the
+/// symmetric kernel"; its transpose is "zero-pad by 5, correlate, then fold
+/// the padding back onto the pixels it mirrors".
+void window_transpose(std::span<const cv::Mat* const> gs, std::span<cv::Mat* const> outs, LevelWork& wk,
+                      ThreadPool* pool) {
+  const cv::Mat* padded[3];
+  cv::Mat* full[3];
+  for (std::size_t i = 0; i < gs.size(); ++i) {
+    cv::copyMakeBorder(*gs[i], wk.padded[i], kRadius, kRadius, kRadius, kRadius, cv::BORDER_CONSTANT,
+                       cv::Scalar::all(0.0));
+    padded[i] = &wk.padded[i];
+    full[i] = &wk.full[i];
+  }
+  window_strips(pool, std::span(padded, gs.size()), std::span(full, gs.size()), cv::BORDER_CONSTANT);
+  for (std::size_t i = 0; i < gs.size(); ++i) fold_padding(wk.full[i], *outs[i], gs[i]->cols, gs[i]->rows);
 }
 
 /// The target side of SSIM at one scale: y, G y and G y^2 - (G y)^2.
@@ -116,13 +163,15 @@ WindowStats window_stats(const cv::Mat& y) {
 
 /// Mean SSIM of wk.x against the target statistics, over pixels and channels.
 /// With want_grad, wk.g receives `scale` * d(mean SSIM)/dx.
-double ssim_level(LevelWork& wk, const WindowStats& T, double scale, bool want_grad) {
+double ssim_level(LevelWork& wk, const WindowStats& T, double scale, bool want_grad, ThreadPool* pool) {
   const cv::Mat& x = wk.x;
   cv::multiply(x, x, wk.xx);
   cv::multiply(x, T.y, wk.xy);
-  window(x, wk.mx);
-  window(wk.xx, wk.exx);
-  window(wk.xy, wk.exy);
+  {
+    const cv::Mat* ins[] = {&x, &wk.xx, &wk.xy};
+    cv::Mat* outs[] = {&wk.mx, &wk.exx, &wk.exy};
+    window_strips(pool, ins, outs, cv::BORDER_REFLECT_101);
+  }
   const std::size_t n = x.total() * 3;
   const double* my = T.my.ptr<double>();
   const double* syy = T.syy.ptr<double>();
@@ -148,9 +197,9 @@ double ssim_level(LevelWork& wk, const WindowStats& T, double scale, bool want_g
     }
   }
   if (want_grad) {
-    window_transpose(wk.mx, wk.t1, wk);
-    window_transpose(wk.exx, wk.t2, wk);
-    window_transpose(wk.exy, wk.t3, wk);
+    const cv::Mat* gs[] = {&wk.mx, &wk.exx, &wk.exy};
+    cv::Mat* outs[] = {&wk.t1, &wk.t2, &wk.t3};
+    window_transpose(gs, outs, wk, pool);
     wk.g.create(x.rows, x.cols, CV_64FC3);
     const double* px = x.ptr<double>();
     const double* py = T.y.ptr<double>();
@@ -266,7 +315,7 @@ double TargetStructureTerm::image_loss(const Image& painting, double scale, std:
   for (int l = 1; l < levels; ++l) half(work[l - 1].x, work[l].x);
   double mean = 0.0;
   for (int l = 0; l < levels; ++l)  // d(loss)/d(ssim_l) = -1 / levels
-    mean += ssim_level(work[l], T[l], -scale / levels, want_grad);
+    mean += ssim_level(work[l], T[l], -scale / levels, want_grad, workspace->pool());
   mean /= levels;
   work[0].x = cv::Mat();  // do not keep a view of the caller's image
   if (want_grad) {
@@ -282,7 +331,7 @@ double ssim(const Image& a, const Image& b) {
   check_same_size(a, b, "ssim");
   LevelWork wk;
   wk.x = as_mat(a);
-  return ssim_level(wk, window_stats(as_mat(b)), 0.0, false);
+  return ssim_level(wk, window_stats(as_mat(b)), 0.0, false, nullptr);
 }
 
 double mean_l1(const Image& a, const Image& b) {

@@ -20,13 +20,15 @@ void Objective::add(std::shared_ptr<const ObjectiveTerm> term, double weight, st
   entries_.push_back(Entry{std::move(term), weight, std::move(input)});
 }
 
-ObjectiveWorkspace Objective::make_workspace() const {
+ObjectiveWorkspace Objective::make_workspace(int threads) const {
   ObjectiveWorkspace workspace;
+  const auto pool = threads == 1 ? nullptr : std::make_shared<ThreadPool>(threads);
   for (const auto& e : entries_) {
     std::shared_ptr<TermWorkspace> made = e.term->make_workspace();
     if (made && made->shareable())
       for (const auto& earlier : workspace.terms)
         if (earlier && typeid(*earlier) == typeid(*made)) made = earlier;
+    if (made) made->set_pool(pool);
     workspace.terms.push_back(std::move(made));
   }
   return workspace;

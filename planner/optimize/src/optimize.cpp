@@ -67,7 +67,7 @@ class Optimizer {
       : objective_(objective), options_(options), model_(model), background_(background),
         raster_(CanvasRaster::with_width(options.canvas, options.width_px)),
         renderer_(raster_, model, RenderOptions{options.threads}), fixed_palette_(std::move(fixed_palette)),
-        progress_(progress), workspace_(objective.make_workspace()), order_rng_(options.seed ^ 0x6a09e667f3bcc909ULL),
+        progress_(progress), workspace_(objective.make_workspace(options.threads)), order_rng_(options.seed ^ 0x6a09e667f3bcc909ULL),
         grad_image_(3 * static_cast<std::size_t>(raster_.width_px) * raster_.height_px) {
     if (background.width != raster_.width_px || background.height != raster_.height_px)
       throw InputError(kOptionsName, "background",

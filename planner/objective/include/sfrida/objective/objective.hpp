@@ -11,6 +11,7 @@
 
 #include "sfrida/core/image.hpp"
 #include "sfrida/core/range.hpp"
+#include "sfrida/core/thread_pool.hpp"
 #include "sfrida/stroke/render.hpp"
 #include "sfrida/stroke/stroke.hpp"
 
@@ -30,6 +31,14 @@ class TermWorkspace {
   /// painting (Objective::make_workspace then makes one for all of them).
   /// Such a workspace keys every cache by its inputs. Default: false.
   virtual bool shareable() const { return false; }
+
+  /// Workers a term may split its work over (null: the calling thread only);
+  /// Objective::make_workspace sets it. A term's results never depend on it.
+  ThreadPool* pool() const { return pool_.get(); }
+  void set_pool(std::shared_ptr<ThreadPool> pool) { pool_ = std::move(pool); }
+
+ private:
+  std::shared_ptr<ThreadPool> pool_;
 };
 
 /// One term of the objective. Implementations: image targets (L2,
@@ -95,7 +104,9 @@ class Objective {
   bool empty() const { return entries_.empty(); }
 
   /// The terms' workspaces, for evaluate(); make it again after add().
-  ObjectiveWorkspace make_workspace() const;
+  /// `threads` (0: all hardware threads) is how many workers the terms that
+  /// split their work (target_structure) may use; the results do not depend on it.
+  ObjectiveWorkspace make_workspace(int threads = 1) const;
 
   /// Total weighted loss. `grad_image` (zeroed here) receives d(total)/d(image);
   /// `grad_strokes` (zeroed here) receives the stroke-space part.
