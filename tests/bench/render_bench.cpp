@@ -73,5 +73,71 @@ void BM_TargetStructureTerm256(benchmark::State& state) {
 }
 BENCHMARK(BM_TargetStructureTerm256)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
+// How the cost of one planner iteration grows (docs/planner.md#how-the-cost-grows):
+// args (strokes, raster width px). One thread, CPU time, so the figures do
+// not depend on the machine's load. "render" is forward + backward; "iteration"
+// adds sfrida plan --target's objective (L2 + 0.05 x multi-scale structure).
+// Counter fp_px: the mean capsule area of a stroke [px^2] at that width
+// (length x width + the end discs), so that cost / (strokes x fp_px) shows
+// whether the renderer grows linearly in strokes x footprint area.
+struct ScalingSetup {
+  CanvasRaster raster;
+  std::vector<planner::Stroke> strokes;
+  Image background, target;
+  std::vector<double> dloss;
+  double footprint_px2{};
+  ScalingSetup(int n, int width)
+      : raster(CanvasRaster::with_width(CanvasSize{}, width)), strokes(realistic_strokes(n, 1)),
+        background(raster.width_px, raster.height_px), target(raster.width_px, raster.height_px) {
+    const planner::BrushModel model;
+    const double s = raster.scale();
+    for (const auto& st : strokes) {
+      const double w = model.width_at(st.z) * s, l = st.length * s;
+      footprint_px2 += l * w + std::numbers::pi * 0.25 * w * w;
+    }
+    footprint_px2 /= n;
+    for (int v = 0; v < target.height; ++v)
+      for (int u = 0; u < target.width; ++u) target.at(u, v, 0) = static_cast<double>(v) / target.height;
+    dloss.resize(background.rgb.size());
+    std::mt19937_64 rng(2);
+    std::uniform_real_distribution<double> U(-1.0, 1.0);
+    for (double& v : dloss) v = U(rng);
+  }
+};
+
+void BM_ScaleRender(benchmark::State& state) {
+  const ScalingSetup s(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  planner::StrokeRenderer renderer(s.raster, planner::BrushModel{}, planner::RenderOptions{.threads = 1});
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(renderer.forward(s.strokes, s.background).rgb.data());
+    benchmark::DoNotOptimize(renderer.backward(s.dloss).data());
+  }
+  state.counters["fp_px"] = s.footprint_px2;
+}
+
+void BM_ScaleIteration(benchmark::State& state) {
+  const ScalingSetup s(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  planner::StrokeRenderer renderer(s.raster, planner::BrushModel{}, planner::RenderOptions{.threads = 1});
+  planner::Objective objective;
+  objective.add(std::make_shared<planner::TargetL2Term>(s.target), 1.0);
+  objective.add(std::make_shared<planner::TargetStructureTerm>(s.target), 0.05);
+  planner::ObjectiveWorkspace workspace = objective.make_workspace(1);
+  std::vector<double> grad_image(s.background.rgb.size());
+  std::vector<planner::StrokeGradient> grad_strokes(s.strokes.size());
+  for (auto _ : state) {
+    const Image& painted = renderer.forward(s.strokes, s.background);
+    benchmark::DoNotOptimize(objective.evaluate(painted, s.strokes, grad_image, grad_strokes, workspace));
+    benchmark::DoNotOptimize(renderer.backward(grad_image).data());
+  }
+  state.counters["fp_px"] = s.footprint_px2;
+}
+
+void scaling_args(benchmark::internal::Benchmark* b) {
+  for (int n : {100, 400, 1600, 5000}) b->Args({n, 256});
+  for (int w : {128, 512, 1024}) b->Args({400, w});
+}
+BENCHMARK(BM_ScaleRender)->Apply(scaling_args)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+BENCHMARK(BM_ScaleIteration)->Apply(scaling_args)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+
 }  // namespace
 }  // namespace sfrida

@@ -115,6 +115,27 @@ TEST(ImageLosses, StructureGradientMatchesFiniteDifferences) {
   check_term_gradient(TargetStructureTerm(random_image(5, 4, 10), 1), random_image(5, 4, 11), 20, 12);
 }
 
+TEST(ImageLosses, StructureDoesNotDependOnTheThreadCount) {
+  // 150 x 97: five strips of rows at the finest scale, the last one partial.
+  const Image target = pattern_image(150, 97, 21);
+  const Image painting = pattern_image(150, 97, 22);
+  Objective o;
+  o.add(std::make_shared<TargetStructureTerm>(target, 3), 1.0);
+  std::vector<double> losses;
+  std::vector<std::vector<double>> grads;
+  for (int threads : {1, 2, 3}) {
+    ObjectiveWorkspace ws = o.make_workspace(threads);
+    std::vector<double> g(painting.rgb.size());
+    std::vector<StrokeGradient> gs;
+    losses.push_back(o.evaluate(painting, {}, g, gs, ws));
+    grads.push_back(g);
+  }
+  for (std::size_t i = 1; i < losses.size(); ++i) {
+    EXPECT_EQ(losses[i], losses[0]) << i;  // exact doubles
+    EXPECT_TRUE(grads[i] == grads[0]) << i;
+  }
+}
+
 TEST(ImageLosses, StructureIsZeroOnTheTargetAndGrowsWithNoise) {
   const Image target = pattern_image(64, 48, 13);
   const TargetStructureTerm term(target);
