@@ -69,9 +69,10 @@ void BM_TargetStructureTerm256(benchmark::State& state) {
   const planner::TargetStructureTerm term(target);
   std::vector<double> grad(painting.rgb.size());
   const auto workspace = term.make_workspace();  // kept between iterations, as the optimizer keeps it
+  if (state.range(0) > 1) workspace->set_pool(std::make_shared<ThreadPool>(static_cast<int>(state.range(0))));
   for (auto _ : state) benchmark::DoNotOptimize(term.image_loss(painting, 1.0, grad, workspace.get()));
 }
-BENCHMARK(BM_TargetStructureTerm256)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_TargetStructureTerm256)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 // How the cost of one planner iteration grows (docs/planner.md#how-the-cost-grows):
 // args (strokes, raster width px). One thread, CPU time, so the figures do

@@ -63,12 +63,13 @@ cv::Mat as_mat(const Image& img) {
   return cv::Mat(img.height, img.width, CV_64FC3, const_cast<double*>(img.rgb.data()));
 }
 
-/// Rows per strip of the windowing: strips are the unit of parallel work.
+/// Rows per strip of the windowing: strips are the unit of parallel work. A
+/// strip also reads the 5 rows either side of it: tall strips keep that small.
 /// A strip is filtered as a region of the whole image (OpenCV reads the rows
 /// around it from the image and applies the border only at the image's
 /// edges), so every output pixel is the same sum in the same order as
 /// filtering the whole image at once, whatever the strips and the threads.
-constexpr int kStripRows = 32;
+constexpr int kStripRows = 128;
 
 int strip_count(int rows) { return (rows + kStripRows - 1) / kStripRows; }
 
@@ -104,6 +105,7 @@ void window(const cv::Mat& in, cv::Mat& out, ThreadPool* pool = nullptr) {
 struct LevelWork {
   cv::Mat x, xx, xy, mx, exx, exy, t1, t2, t3, g;
   cv::Mat padded[3], full[3];
+  std::vector<double> s;  ///< the SSIM map
 };
 
 /// Folds the zero-padded, filtered `full` back onto `out` = G^T g (see window_transpose).
@@ -161,6 +163,34 @@ WindowStats window_stats(const cv::Mat& y) {
   return s;
 }
 
+/// The SSIM map over elements [i0, i1) into wk.s; with kGrad, `w` times its
+/// derivatives with respect to G x, G x^2 and G x y replace those statistics.
+template <bool kGrad>
+void ssim_map(LevelWork& wk, const WindowStats& T, double w, std::size_t i0, std::size_t i1) {
+  const double* __restrict my = T.my.ptr<double>();
+  const double* __restrict syy = T.syy.ptr<double>();
+  double* __restrict pm = wk.mx.ptr<double>();
+  double* __restrict pe = wk.exx.ptr<double>();
+  double* __restrict pxy = wk.exy.ptr<double>();
+  double* __restrict ps = wk.s.data();
+  for (std::size_t i = i0; i < i1; ++i) {
+    const double m = pm[i];
+    const double sxx = pe[i] - m * m;
+    const double sxy = pxy[i] - m * my[i];
+    const double A1 = 2.0 * m * my[i] + kC1, A2 = 2.0 * sxy + kC2;
+    const double B1 = m * m + my[i] * my[i] + kC1, B2 = sxx + syy[i] + kC2;
+    const double inv_b = 1.0 / (B1 * B2);
+    const double S = A1 * A2 * inv_b;
+    ps[i] = S;
+    if constexpr (kGrad) {
+      // dS/d(G x), dS/d(G x^2), dS/d(G x y), written over the statistics.
+      pm[i] = w * (2.0 * my[i] * (A2 - A1) * inv_b - 2.0 * m * S * (1.0 / B1 - 1.0 / B2));
+      pe[i] = w * (-S / B2);
+      pxy[i] = w * (2.0 * A1 * inv_b);
+    }
+  }
+}
+
 /// Mean SSIM of wk.x against the target statistics, over pixels and channels.
 /// With want_grad, wk.g receives `scale` * d(mean SSIM)/dx.
 double ssim_level(LevelWork& wk, const WindowStats& T, double scale, bool want_grad, ThreadPool* pool) {
@@ -173,29 +203,26 @@ double ssim_level(LevelWork& wk, const WindowStats& T, double scale, bool want_g
     window_strips(pool, ins, outs, cv::BORDER_REFLECT_101);
   }
   const std::size_t n = x.total() * 3;
-  const double* my = T.my.ptr<double>();
-  const double* syy = T.syy.ptr<double>();
-  double* pm = wk.mx.ptr<double>();
-  double* pe = wk.exx.ptr<double>();
-  double* pxy = wk.exy.ptr<double>();
+  wk.s.resize(n);
   const double w = scale / static_cast<double>(n);
+  // The SSIM map (and its gradient in place of the statistics) strip by
+  // strip, vectorisable; the sum afterwards in index order.
+  const std::size_t row = 3 * static_cast<std::size_t>(x.cols);
+  const int strips = strip_count(x.rows);
+  auto task = [&](int t, int) {
+    const std::size_t i0 = static_cast<std::size_t>(t) * kStripRows * row;
+    const std::size_t i1 = std::min(n, i0 + kStripRows * row);
+    if (want_grad)
+      ssim_map<true>(wk, T, w, i0, i1);
+    else
+      ssim_map<false>(wk, T, w, i0, i1);
+  };
+  if (pool)
+    pool->run(strips, task);
+  else
+    for (int t = 0; t < strips; ++t) task(t, 0);
   double sum = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double m = pm[i];
-    const double sxx = pe[i] - m * m;
-    const double sxy = pxy[i] - m * my[i];
-    const double A1 = 2.0 * m * my[i] + kC1, A2 = 2.0 * sxy + kC2;
-    const double B1 = m * m + my[i] * my[i] + kC1, B2 = sxx + syy[i] + kC2;
-    const double inv_b = 1.0 / (B1 * B2);
-    const double S = A1 * A2 * inv_b;
-    sum += S;
-    if (want_grad) {
-      // dS/d(G x), dS/d(G x^2), dS/d(G x y), written over the statistics.
-      pm[i] = w * (2.0 * my[i] * (A2 - A1) * inv_b - 2.0 * m * S * (1.0 / B1 - 1.0 / B2));
-      pe[i] = w * (-S / B2);
-      pxy[i] = w * (2.0 * A1 * inv_b);
-    }
-  }
+  for (std::size_t i = 0; i < n; ++i) sum += wk.s[i];
   if (want_grad) {
     const cv::Mat* gs[] = {&wk.mx, &wk.exx, &wk.exy};
     cv::Mat* outs[] = {&wk.t1, &wk.t2, &wk.t3};

@@ -30,6 +30,10 @@ using detail::V2;
 /// count, which makes every output independent of it.
 constexpr int kBandRows = 16;
 
+/// Largest raster side: a pixel record keeps its column and row in 16 bits
+/// (a division per record to recover them from v * W + u cost more).
+constexpr int kMaxSide = 65535;
+
 /// One painted pixel of one stroke, as the backward pass needs it.
 struct PixelRecord {
   double f;       ///< closest-point parameter on segment k
@@ -38,7 +42,7 @@ struct PixelRecord {
   double alpha;
   double dadx;       ///< d(alpha)/dX [1/px]
   double pre[3];     ///< color under the stroke before it was painted
-  std::int32_t pix;  ///< v * W + u
+  std::uint16_t u, v;  ///< the pixel (the raster is at most kMaxSide a side)
   std::int16_t k;    ///< segment of the maximum in X
   std::int16_t j;    ///< arc segment; negative (-(j + 1)) where t is clamped to [0, 1]
 };
@@ -253,7 +257,8 @@ void raster_band(std::span<const Footprint> geo, const ModelConstants& mc, int w
           rec.pre[0] = c[0];
           rec.pre[1] = c[1];
           rec.pre[2] = c[2];
-          rec.pix = static_cast<std::int32_t>(p);
+          rec.u = static_cast<std::uint16_t>(u);
+          rec.v = static_cast<std::uint16_t>(v);
           rec.k = static_cast<std::int16_t>(k);
           rec.j = static_cast<std::int16_t>(interior ? j : -(j + 1));
           band->records.push_back(rec);
@@ -287,7 +292,8 @@ void backward_band(std::span<const Footprint> geo, const ModelConstants& mc, int
     double gc0 = 0.0, gc1 = 0.0, gc2 = 0.0, tAx = 0.0, tAy = 0.0, tB = 0.0, tC = 0.0;
     for (std::size_t i = sp.begin; i < sp.end; ++i) {
       const PixelRecord& r = band.records[i];
-      double* G = &band.G[3 * static_cast<std::size_t>(r.pix) - off];
+      const std::size_t pix = static_cast<std::size_t>(r.v) * width + r.u;
+      double* G = &band.G[3 * pix - off];
       const double al = r.alpha;
       const double dLda = G[0] * (col[0] - r.pre[0]) + G[1] * (col[1] - r.pre[1]) + G[2] * (col[2] - r.pre[2]);
       gc0 += G[0] * al;
@@ -316,7 +322,7 @@ void backward_band(std::span<const Footprint> geo, const ModelConstants& mc, int
       if (interior) {
         const double gt = gs * g.len[static_cast<std::size_t>(j)] * kSegments;
         const double t = (j + r.frac) / kSegments;
-        const int v = r.pix / width, u = r.pix - v * width;
+        const int v = r.v, u = r.u;
         tAx += gt * ((u + 0.5) - g.P[0].x);
         tAy += gt * ((v + 0.5) - g.P[0].y);
         tB += gt * t;
@@ -402,6 +408,10 @@ StrokeRenderer::StrokeRenderer(const CanvasRaster& raster, const BrushModel& mod
     : raster_(raster), model_(model), options_(options), tape_(std::make_shared<Tape>()) {
   if (raster_.width_px < 1 || raster_.height_px < 1)
     throw std::invalid_argument("StrokeRenderer: the raster must have at least one pixel");
+  if (raster_.width_px > kMaxSide || raster_.height_px > kMaxSide)
+    throw std::invalid_argument("StrokeRenderer: the raster is " + std::to_string(raster_.width_px) + "x" +
+                                std::to_string(raster_.height_px) + " px, at most " + std::to_string(kMaxSide) +
+                                " px a side");
   tape_->mc = detail::model_constants(raster_, model_);
   const int nb = band_count(raster_.height_px);
   tape_->pool = std::make_unique<ThreadPool>(std::min(resolve_threads(options_.threads), nb));
