@@ -104,7 +104,7 @@ void window(const cv::Mat& in, cv::Mat& out, ThreadPool* pool = nullptr) {
 /// the matrices are large and fresh allocations cost more than the arithmetic.
 struct LevelWork {
   cv::Mat x, xx, xy, mx, exx, exy, t1, t2, t3, g;
-  cv::Mat padded[3], full[3];
+  cv::Mat padded, full;
   std::vector<double> s;  ///< the SSIM map
 };
 
@@ -136,16 +136,15 @@ void fold_padding(const cv::Mat& full, cv::Mat& out, int w, int h) {
 /// the padding back onto the pixels it mirrors".
 void window_transpose(std::span<const cv::Mat* const> gs, std::span<cv::Mat* const> outs, LevelWork& wk,
                       ThreadPool* pool) {
-  const cv::Mat* padded[3];
-  cv::Mat* full[3];
+  // One at a time through the same two buffers: they stay in cache.
   for (std::size_t i = 0; i < gs.size(); ++i) {
-    cv::copyMakeBorder(*gs[i], wk.padded[i], kRadius, kRadius, kRadius, kRadius, cv::BORDER_CONSTANT,
+    cv::copyMakeBorder(*gs[i], wk.padded, kRadius, kRadius, kRadius, kRadius, cv::BORDER_CONSTANT,
                        cv::Scalar::all(0.0));
-    padded[i] = &wk.padded[i];
-    full[i] = &wk.full[i];
+    const cv::Mat* in[] = {&wk.padded};
+    cv::Mat* out[] = {&wk.full};
+    window_strips(pool, in, out, cv::BORDER_CONSTANT);
+    fold_padding(wk.full, *outs[i], gs[i]->cols, gs[i]->rows);
   }
-  window_strips(pool, std::span(padded, gs.size()), std::span(full, gs.size()), cv::BORDER_CONSTANT);
-  for (std::size_t i = 0; i < gs.size(); ++i) fold_padding(wk.full[i], *outs[i], gs[i]->cols, gs[i]->rows);
 }
 
 /// The target side of SSIM at one scale: y, G y and G y^2 - (G y)^2.
