@@ -77,10 +77,13 @@ struct Band {
 /// it came from and its closest-point parameter f (the winner's offset and
 /// distance are recomputed from those, with the same arithmetic). All double
 /// so that the scan over a row vectorises as one lane type.
+/// Spare columns after the last: the vector scan's last step may run past b.
+constexpr int kScanPad = 3;
+
 struct RowScratch {
   std::vector<double> best, f, k;
   void ensure(int width) {
-    const auto w = static_cast<std::size_t>(width);
+    const auto w = static_cast<std::size_t>(width + kScanPad);
     if (best.size() >= w) return;
     best.assign(w, -std::numeric_limits<double>::infinity());
     f.assign(w, 0.0);
@@ -139,8 +142,10 @@ void scan_scalar(const SegmentScan& s, double wy, int a, int b, double* best, do
   const __m256d lanes = _mm256_set_pd(3.0, 2.0, 1.0, 0.0);
   const __m256d abs_mask = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7fffffffffffffffLL));
   const __m256d wydx = _mm256_mul_pd(wyv, dx), wydy = _mm256_mul_pd(wyv, dy);
-  int u = a;
-  for (; u + 3 <= b; u += 4) {
+  // The last step's lanes past b read and write back the columns after b
+  // unchanged (the row buffers have kScanPad spare columns).
+  const __m256d last = _mm256_set1_pd(static_cast<double>(b));
+  for (int u = a; u <= b; u += 4) {
     const __m256d uu = _mm256_add_pd(_mm256_set1_pd(static_cast<double>(u)), lanes);  // exact integers
     const __m256d wx = _mm256_sub_pd(_mm256_add_pd(uu, half), px);
     __m256d f = ffix;
@@ -157,12 +162,11 @@ void scan_scalar(const SegmentScan& s, double wy, int a, int b, double* best, do
     const __m256d d = _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(ex, ex), _mm256_mul_pd(ey, ey)));
     const __m256d x = _mm256_sub_pd(_mm256_add_pd(rk, _mm256_mul_pd(f, dr)), d);
     const __m256d old = _mm256_loadu_pd(best + u);
-    const __m256d better = _mm256_cmp_pd(x, old, _CMP_GT_OQ);
+    const __m256d better = _mm256_and_pd(_mm256_cmp_pd(x, old, _CMP_GT_OQ), _mm256_cmp_pd(uu, last, _CMP_LE_OQ));
     _mm256_storeu_pd(best + u, _mm256_blendv_pd(old, x, better));
     _mm256_storeu_pd(fb + u, _mm256_blendv_pd(_mm256_loadu_pd(fb + u), f, better));
     _mm256_storeu_pd(kb + u, _mm256_blendv_pd(_mm256_loadu_pd(kb + u), kk, better));
   }
-  scan_scalar(s, wy, u, b, best, fb, kb);
 }
 
 /// The vector scan where the CPU has AVX2 (the same bits either way).
