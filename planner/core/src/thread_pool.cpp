@@ -43,6 +43,10 @@ void ThreadPool::work(int worker) {
   }
 }
 
+// A worker joins the job that is open when it wakes, if any. The caller
+// closes the job once it has run out of tasks and waits only for the workers
+// that joined: on a loaded machine a worker may not get a core for
+// milliseconds, and the caller must not wait for one that never started.
 void ThreadPool::worker_loop(int worker) {
   std::uint64_t seen = 0;
   for (;;) {
@@ -51,6 +55,8 @@ void ThreadPool::worker_loop(int worker) {
       start_cv_.wait(lock, [&] { return stop_ || generation_ != seen; });
       if (stop_) return;
       seen = generation_;
+      if (!open_) continue;
+      ++busy_;
     }
     work(worker);
     {
@@ -71,7 +77,8 @@ void ThreadPool::run(int tasks, const std::function<void(int, int)>& fn) {
     job_ = &fn;
     tasks_ = tasks;
     next_ = 0;
-    busy_ = static_cast<int>(workers_.size());
+    busy_ = 0;
+    open_ = true;
     error_ = nullptr;
     ++generation_;
   }
@@ -80,6 +87,7 @@ void ThreadPool::run(int tasks, const std::function<void(int, int)>& fn) {
   std::exception_ptr error;
   {
     std::unique_lock lock(mutex_);
+    open_ = false;  // every task is taken: late workers stay asleep
     done_cv_.wait(lock, [&] { return busy_ == 0; });
     job_ = nullptr;
     error = error_;

@@ -41,7 +41,8 @@ class ThreadPool {
   const std::function<void(int, int)>* job_{nullptr};
   int tasks_{0};
   int next_{0};          ///< next task to hand out (under mutex_)
-  int busy_{0};          ///< workers still inside the current job
+  int busy_{0};          ///< workers that joined the current job and are still in it
+  bool open_{false};     ///< the current job still takes workers
   std::uint64_t generation_{0};
   bool stop_{false};
   std::exception_ptr error_;
