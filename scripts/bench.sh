@@ -44,7 +44,11 @@ mkdir -p "$out"
 out="$(cd "$out" && pwd)"
 say() { echo "bench: $*" >&2; }
 
-"$root/scripts/build.sh" >"$out/build.log" 2>&1 || { say "the build failed: $out/build.log"; exit 1; }
+# Only what is run here (scripts/build.sh builds everything, tests included).
+targets=(sfrida otg_bench render_bench guidance_bench robot_bench twin_bench)
+{ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DSFRIDA_WERROR=ON &&
+  cmake --build "$build" -j "$(nproc)" --target "${targets[@]}"; } >"$out/build.log" 2>&1 ||
+  { say "the build failed: $out/build.log"; exit 1; }
 sfrida="$build/apps/sfrida"
 bench="$build/tests/bench"
 
