@@ -131,8 +131,10 @@ TEST_F(SweepSlurm, FailedTaskIsReportedAndTheOthersComplete) {
 
 TEST_F(SweepSlurm, ResubmitAfterACancelledTaskRunsOnlyItsJobs) {
   const fs::path dir = fresh_dir("slurm_cancel");
-  // Longer jobs (48 strokes) so that task 1 is still running when it is cancelled.
-  const fs::path grid = write_grid(dir, write_truth(dir), false, "4x3x4");
+  // Longer jobs (48 strokes, 120 fit iterations: about 30 s each, where the
+  // 8 iterations of the other tests take 3 s since the planner's thread pool)
+  // so that task 1 is still running when scancel reaches it on a loaded machine.
+  const fs::path grid = write_grid(dir, write_truth(dir), false, "4x3x4", "grid.json", 120);
   const fs::path out = dir / "out";
   const CliResult sub = run_sfrida({"sweep", "--grid", grid.string(), "--out", out.string(), "--backend", "slurm",
                                     "--max-running", "2"});

@@ -32,7 +32,7 @@ fs::path write_truth(const fs::path& dir) {
 }
 
 fs::path write_grid(const fs::path& dir, const fs::path& truth, bool bad_count, const std::string& grid_size,
-                    const std::string& name) {
+                    const std::string& name, int fit_iterations) {
   nlohmann::json g;
   g["format"] = "sfrida.sweep";
   g["version"] = 1;
@@ -41,7 +41,7 @@ fs::path write_grid(const fs::path& dir, const fs::path& truth, bool bad_count, 
       {{{"field", "bristle_stiffness"}, {"values", {0.004, 0.012}}},
        {{"field", "bristle_count"}, {"values", bad_count ? nlohmann::json{16, -3} : nlohmann::json{16, 24}}}});
   g["calibrate_args"] = {"--painter", "model", "--truth-model", truth.string(), "--grid-size", grid_size,
-                         "--width", "256", "--iters", "8", "--photo-width", "700"};
+                         "--width", "256", "--iters", std::to_string(fit_iterations), "--photo-width", "700"};
   const fs::path p = dir / name;
   write_text(p, g.dump(2));
   return p;

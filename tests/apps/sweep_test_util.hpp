@@ -18,7 +18,8 @@ std::filesystem::path write_truth(const std::filesystem::path& dir);
 /// `bad_count` makes bristle_count -3 in the second column (those jobs fail
 /// with exit 2). `grid_size` is calibrate's --grid-size (more strokes: a longer job).
 std::filesystem::path write_grid(const std::filesystem::path& dir, const std::filesystem::path& truth, bool bad_count,
-                                 const std::string& grid_size = "2x1x3", const std::string& name = "grid.json");
+                                 const std::string& grid_size = "2x1x3", const std::string& name = "grid.json",
+                                 int fit_iterations = 8);
 
 std::vector<std::string> lines_of(const std::string& text);
 
