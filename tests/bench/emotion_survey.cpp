@@ -11,6 +11,7 @@
 // the spread of stroke directions). A reported figure, not a test.
 //
 //   build/tests/bench/emotion_survey
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -24,11 +25,12 @@ namespace {
 using namespace sfrida::planner;
 
 struct StrokeStats {
-  double length_mm{}, bend_mm{}, press{}, direction_spread{};
+  double length_mm{}, bend_mm{}, press{}, direction_spread{}, horizontal{};
 };
 
 // Means over the strokes; direction spread = 1 - |mean of exp(2i angle)|
-// (0 all parallel, 1 evenly spread; strokes are undirected lines).
+// (0 all parallel, 1 evenly spread; strokes are undirected lines);
+// horizontal = mean cos(2 angle) (+1 all horizontal, -1 all vertical).
 StrokeStats stroke_stats(const Plan& plan) {
   StrokeStats s;
   double c = 0, d = 0;
@@ -44,6 +46,7 @@ StrokeStats stroke_stats(const Plan& plan) {
   s.bend_mm /= n;
   s.press /= n;
   s.direction_spread = 1.0 - std::hypot(c, d) / n;
+  s.horizontal = c / n;
   return s;
 }
 
@@ -55,8 +58,9 @@ int main() {
   std::vector<sfrida::Image> paintings;
   std::vector<EmotionVector> scores;
   int own_top = 0;
-  std::printf("%-15s %-15s %7s %6s %6s %6s | %8s %6s %6s %6s\n", "emotion", "E_img top", "L_hsl", "S_hsl", "score", "",
-              "length", "bend", "press", "spread");
+  std::printf("%-15s %-15s %6s %6s %6s %6s | %8s %6s %5s %6s %6s %6s %6s\n", "emotion", "E_img top", "L_hsl",
+              "S_hsl", "score", "K", "length", "bend", "press", "spread", "horiz", "coher", "edges");
+  std::vector<StrokeStats> stats;
   for (int e = 0; e < kEmotionCount; ++e) {
     PlanOptions o;
     o.strokes = 120;
@@ -75,25 +79,50 @@ int main() {
     own_top += top == e;
     const auto hs = sfrida::bench::hsl_means(r.planned);
     const auto st = stroke_stats(r.plan);
-    std::printf("%-15s %-15s %7.3f %6.3f %6.3f %6s | %6.1fmm %4.1fmm %6.2f %6.2f\n",
+    stats.push_back(st);
+    const ImageDescriptors d = compute_descriptors(r.planned);
+    std::printf("%-15s %-15s %6.3f %6.3f %6.3f %+6.2f | %6.1fmm %4.1fmm %5.2f %6.2f %+6.2f %6.3f %6.2f\n",
                 std::string(emotion_names()[e]).c_str(), std::string(emotion_names()[top]).c_str(), hs.brightness,
-                hs.saturation, scores.back()[e], "", st.length_mm, st.bend_mm, st.press, st.direction_spread);
+                hs.saturation, scores.back()[e], ColorEmotionModel::stroke_arousal(d), st.length_mm, st.bend_mm,
+                st.press, st.direction_spread, st.horizontal, d[Descriptor::coherence], d[Descriptor::edge_density]);
   }
   const auto pad = sfrida::bench::valdez_mehrabian_pad(paintings);
   const auto judge = sfrida::bench::judge_choices(pad);
   int by_model = 0, by_judge = 0;
+  double miss = 0.0;  // mean distance of a painting's colour (P, A) from its emotion's target
   std::printf("\n%-15s %-15s %-15s   judged P, A, D of the emotion's own painting\n", "emotion", "E_img chooses",
               "judge chooses");
+  std::printf("%48s   then E_img's colour P, A (its target's)\n", "");
   for (int e = 0; e < kEmotionCount; ++e) {
     int best = 0;
     for (int i = 1; i < kEmotionCount; ++i)
       if (scores[i][e] > scores[best][e]) best = i;
     by_model += best == e;
     by_judge += judge[e] == e;
-    std::printf("%-15s %-15s %-15s   %+.2f %+.2f %+.2f\n", std::string(emotion_names()[e]).c_str(),
+    const Pad own = ColorEmotionModel::pad_from_descriptors(compute_descriptors(paintings[e]));
+    const Pad goal = emotion_prototype(e);
+    miss += std::hypot(own.pleasure - goal.pleasure, own.arousal - goal.arousal) / kEmotionCount;
+    std::printf("%-15s %-15s %-15s   %+.2f %+.2f %+.2f   %+.2f %+.2f (%+.2f %+.2f)\n", std::string(emotion_names()[e]).c_str(),
                 std::string(emotion_names()[best]).c_str(), std::string(emotion_names()[judge[e]]).c_str(), pad[e][0],
-                pad[e][1], pad[e][2]);
+                pad[e][1], pad[e][2], own.pleasure, own.arousal, goal.pleasure, goal.arousal);
   }
+  // Do the strokes follow arousal? Pearson correlation, over the eight
+  // emotions with a circumplex place, of each stroke statistic with the
+  // emotion's circumplex arousal.
+  const auto corr = [&](auto field) {
+    double sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
+    const int n = kEmotionCount - 1;
+    for (int e = 0; e < n; ++e) {
+      const double x = emotion_prototype(e).arousal, y = stats[e].*field;
+      sx += x, sy += y, sxx += x * x, syy += y * y, sxy += x * y;
+    }
+    const double cov = sxy / n - sx * sy / (n * n);
+    return cov / std::sqrt(std::max(1e-30, (sxx / n - sx * sx / (n * n)) * (syy / n - sy * sy / (n * n))));
+  };
+  std::printf("\ncorrelation with circumplex arousal (8 emotions): length %+.2f, bend %+.2f, spread %+.2f, horizontal %+.2f\n",
+              corr(&StrokeStats::length_mm), corr(&StrokeStats::bend_mm), corr(&StrokeStats::direction_spread),
+              corr(&StrokeStats::horizontal));
+  std::printf("mean distance of the paintings' colour (P, A) from their targets: %.3f\n", miss);
   std::printf("\npaintings whose E_img top emotion is their target: %d/9\n", own_top);
   std::printf("emotions whose painting E_img ranks first among the nine: %d/9\n", by_model);
   std::printf("emotions whose painting the independent colour-emotion judge chooses: %d/9 (chance 1/9 each)\n", by_judge);

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <numbers>
 #include <string>
 
 #include "guidance_autodiff.hpp"
@@ -16,25 +17,39 @@ namespace {
 constexpr std::array<std::string_view, kEmotionCount> kNames = {
     "amusement", "awe", "contentment", "excitement", "anger", "disgust", "fear", "sadness", "something else"};
 
-// PAD prototypes. anger and fear are Mehrabian's published values (as
-// tabulated by Gebhard 2005, ALMA); the others are placed from the nearest
-// published terms (joy/happy, admiration with low dominance, satisfaction/
-// relaxed, elated, disliking, distress/sad); "something else" is neutral.
-constexpr std::array<std::array<double, 3>, kEmotionCount> kPrototype = {{
-    {0.60, 0.40, 0.30},    // amusement
-    {0.50, 0.40, -0.40},   // awe
-    {0.50, -0.40, 0.30},   // contentment
-    {0.50, 0.70, 0.30},    // excitement
-    {-0.51, 0.59, 0.25},   // anger
-    {-0.50, 0.30, 0.10},   // disgust
-    {-0.64, 0.60, -0.43},  // fear
-    {-0.60, -0.30, -0.40}, // sadness
-    {0.00, 0.00, 0.00},    // something else
-}};
+// Pleasure and arousal of each emotion: its direction on Russell's (1980)
+// circumplex (the angle of its nearest circumplex term: amusement "delighted"
+// 24.9 deg, awe "astonished" 69.8, contentment "content" 323.0, excitement
+// "excited" 48.6, anger "angry" 99.0, disgust "annoyed" 123.0, fear "afraid"
+// 116.0, sadness "sad" 207.5) at one radius, as the circumplex places its
+// terms near a circle; "something else" is the neutral centre. The radius
+// keeps every target inside what mean L* and C* can reach through tanh
+// (|B|, |S| <= 0.95 after inverting Valdez & Mehrabian).
+// Dominance (used by the speech model only; see emotion_head): Mehrabian's
+// anger and fear (Gebhard 2005, ALMA), the others from the nearest
+// published terms (joy, admiration, relaxed/satisfied, elated, disliking,
+// distress/sad).
+constexpr std::array<double, kEmotionCount> kCircumplexDeg = {24.9, 69.8, 323.0, 48.6, 99.0, 123.0, 116.0, 207.5, 0.0};
+constexpr std::array<double, kEmotionCount> kDominance = {0.30, -0.40, 0.30, 0.30, 0.25, 0.10, -0.43, -0.40, 0.00};
+constexpr double kCircumplexRadius = 0.6;
+
+const std::array<std::array<double, 3>, kEmotionCount>& prototypes() {
+  static const auto table = [] {
+    std::array<std::array<double, 3>, kEmotionCount> t{};
+    for (int k = 0; k + 1 < kEmotionCount; ++k) {
+      const double rad = kCircumplexDeg[k] * std::numbers::pi / 180.0;
+      t[k] = {kCircumplexRadius * std::cos(rad), kCircumplexRadius * std::sin(rad), kDominance[k]};
+    }
+    return t;
+  }();
+  return table;
+}
+
 // ArtEmis label shares (docs/guidance.md#artemis-label-shares): the prior of the classifier.
 constexpr std::array<double, kEmotionCount> kShare = {0.100, 0.160, 0.277, 0.083, 0.015,
                                                       0.049, 0.091, 0.108, 0.116};
-constexpr double kPadSigma = 0.45;
+constexpr double kPadSigma = 0.35;
+constexpr double kStrokeSigma = 0.45;
 constexpr double kPriorWeight = 0.5;
 
 // Hue associations (Kaya & Epps 2004; Wexner 1954; Jonauskaite et al. 2020):
@@ -46,23 +61,36 @@ constexpr std::array<std::array<double, kEmotionCount>, 5> kHueCue = {{
     {0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0},   // blue: calm, awe (sky, sea), sadness
     {0.0, 1.5, 0.0, 0.0, 0.0, 0.0, 0.5, 0.5, 0.0},   // purple: awe, mystery
 }};
-constexpr double kHueGain = 3.0;  // hue memberships are ~0..0.5; this makes a full one worth ~1.5 logits
+constexpr double kHueGain = 1.5;  // hue memberships are ~0..0.5; this makes a full one worth ~1.5 logits
+
+// What the colour model reads: Valdez & Mehrabian's PAD from brightness and
+// saturation, and, apart from it, the arousal the strokes convey.
+template <class T>
+struct ImageCues {
+  std::array<T, 3> pad;
+  T stroke_arousal;
+};
 
 template <class T>
-std::array<T, 3> pad_head(const std::array<T, kDescriptorCount>& d) {
+ImageCues<T> image_cues(const std::array<T, kDescriptorCount>& d) {
   using std::tanh;
   const auto at = [&](Descriptor x) -> const T& { return d[static_cast<int>(x)]; };
   // Standardised brightness and saturation (L* and C* about a mid grey).
   const T B = tanh((at(Descriptor::mean_lightness) - 50.0) / 20.0);
   const T S = tanh((at(Descriptor::mean_chroma) - 25.0) / 15.0);
   // Valdez & Mehrabian (1994): docs/guidance.md#pad-from-brightness-and-saturation.
-  T P = 0.69 * B + 0.22 * S;
-  T A = -0.31 * B + 0.60 * S;
-  T D = -0.76 * B + 0.32 * S;
-  // Composition: contrast, busy edges and oblique lines raise arousal.
-  A = A + 0.25 * tanh((at(Descriptor::lightness_std) - 20.0) / 10.0) +
-      0.15 * tanh((at(Descriptor::edge_density) - 2.5) / 1.5) + 0.10 * tanh((at(Descriptor::diagonality) - 0.4) / 0.15);
-  return {P, A, D};
+  const T P = 0.69 * B + 0.22 * S;
+  const T A = -0.31 * B + 0.60 * S;
+  const T D = -0.76 * B + 0.32 * S;
+  // Stroke arousal (docs/guidance.md#emotion, "stroke arousal"): contrast and
+  // busy edges (Berlyne 1971), broken crossing strokes against long smooth
+  // parallel ones (Lundholm 1921; Poffenberger & Barrows 1924), oblique
+  // against horizontal lines (Arnheim 1974; Poffenberger & Barrows 1924).
+  const T K = (tanh((at(Descriptor::lightness_std) - 20.0) / 10.0) + tanh((at(Descriptor::edge_density) - 2.5) / 1.5) +
+               tanh((0.6 - at(Descriptor::coherence)) / 0.1) + tanh((at(Descriptor::diagonality) - 0.4) / 0.15) -
+               tanh(at(Descriptor::horizontality) / 0.15)) /
+              5.0;
+  return {{P, A, D}, K};
 }
 
 double value_of(double x) { return x; }
@@ -71,13 +99,28 @@ double value_of(const detail::Ad<N>& x) {
   return x.value();
 }
 
+// Scores from the cues. `stroke_arousal` null: a PAD point only (speech),
+// whose dominance is measured apart from pleasure and arousal, so it counts;
+// the colour model's dominance is a function of the same B and S as its
+// pleasure and arousal, so it would only count brightness twice: not used.
 template <class T>
-std::array<T, kEmotionCount> emotion_head(const std::array<T, 3>& pad, const std::array<T, 5>& hue) {
+std::array<T, kEmotionCount> emotion_head(const std::array<T, 3>& pad, const T* stroke_arousal,
+                                          const std::array<T, 5>& hue) {
   using std::exp;
+  const auto& proto = prototypes();
   std::array<T, kEmotionCount> logit;
   for (int k = 0; k < kEmotionCount; ++k) {
-    const T dp = pad[0] - kPrototype[k][0], da = pad[1] - kPrototype[k][1], dd = pad[2] - kPrototype[k][2];
-    logit[k] = -(dp * dp + da * da + dd * dd) / (2.0 * kPadSigma * kPadSigma) + kPriorWeight * std::log(kShare[k]);
+    const T dp = pad[0] - proto[k][0], da = pad[1] - proto[k][1];
+    T dist = dp * dp + da * da;
+    if (!stroke_arousal) {
+      const T dd = pad[2] - proto[k][2];
+      dist = dist + dd * dd;
+    }
+    logit[k] = -dist / (2.0 * kPadSigma * kPadSigma) + kPriorWeight * std::log(kShare[k]);
+    if (stroke_arousal) {
+      const T dk = *stroke_arousal - proto[k][1];
+      logit[k] = logit[k] - dk * dk / (2.0 * kStrokeSigma * kStrokeSigma);
+    }
     for (int h = 0; h < 5; ++h) logit[k] = logit[k] + kHueGain * kHueCue[h][k] * hue[h];
   }
   T mx = logit[0];
@@ -152,13 +195,13 @@ EmotionVector parse_emotion_weights(std::string_view text) {
 }
 
 Pad emotion_prototype(int emotion) {
-  const auto& p = kPrototype.at(static_cast<std::size_t>(emotion));
+  const auto& p = prototypes().at(static_cast<std::size_t>(emotion));
   return {p[0], p[1], p[2]};
 }
 
 EmotionVector emotions_from_pad(const Pad& pad, const EmotionVector& extra_logits) {
   std::array<double, 5> no_hue{};
-  auto e = emotion_head<double>({pad.pleasure, pad.arousal, pad.dominance}, no_hue);
+  auto e = emotion_head<double>({pad.pleasure, pad.arousal, pad.dominance}, nullptr, no_hue);
   if (std::any_of(extra_logits.begin(), extra_logits.end(), [](double v) { return v != 0.0; })) {
     double sum = 0.0;
     for (int k = 0; k < kEmotionCount; ++k) sum += (e[k] *= std::exp(extra_logits[k]));
@@ -172,15 +215,17 @@ int top_emotion(const EmotionVector& e) {
 }
 
 Pad ColorEmotionModel::pad_from_descriptors(const ImageDescriptors& d) {
-  const auto p = pad_head<double>(d.values);
+  const auto p = image_cues<double>(d.values).pad;
   return {p[0], p[1], p[2]};
 }
 
+double ColorEmotionModel::stroke_arousal(const ImageDescriptors& d) { return image_cues<double>(d.values).stroke_arousal; }
+
 EmotionVector ColorEmotionModel::from_descriptors(const ImageDescriptors& d) {
-  const auto pad = pad_head<double>(d.values);
+  const auto cues = image_cues<double>(d.values);
   std::array<double, 5> hue{};
   for (int h = 0; h < 5; ++h) hue[h] = d.values[static_cast<int>(Descriptor::hue_red) + h];
-  return emotion_head<double>(pad, hue);
+  return emotion_head<double>(cues.pad, &cues.stroke_arousal, hue);
 }
 
 EmotionVector ColorEmotionModel::predict(const Image& image) const {
@@ -190,10 +235,10 @@ EmotionVector ColorEmotionModel::predict(const Image& image) const {
 EmotionVector ColorEmotionModel::descriptor_backward(const ImageDescriptors& desc, const EmbeddingLossGrad& loss_grad,
                                                       std::array<double, kDescriptorCount>& ddesc) {
   const auto vars = detail::seed<kDescriptorCount>(desc.values);
-  const auto pad = pad_head(vars);
+  const auto cues = image_cues(vars);
   std::array<detail::Ad<kDescriptorCount>, 5> hue;
   for (int h = 0; h < 5; ++h) hue[h] = vars[static_cast<int>(Descriptor::hue_red) + h];
-  const auto out = emotion_head(pad, hue);
+  const auto out = emotion_head(cues.pad, &cues.stroke_arousal, hue);
   std::vector<double> value(kEmotionCount);
   for (int k = 0; k < kEmotionCount; ++k) value[k] = out[k].value();
   const std::vector<double> dvalue = loss_grad(value);

@@ -36,11 +36,13 @@ struct Pad {
   double pleasure{}, arousal{}, dominance{};
 };
 
-/// The PAD prototype of each emotion (Mehrabian's values where published;
-/// docs/guidance.md lists them).
+/// The PAD prototype of each emotion: pleasure and arousal from its direction
+/// on Russell's (1980) circumplex, dominance from Mehrabian's values where
+/// published (docs/guidance.md lists them).
 Pad emotion_prototype(int emotion);
 /// Scores (summing to 1) from a PAD point: softmax of -|pad - prototype|^2 / (2 s^2)
-/// plus `extra_logits` (hue cues) plus half the log ArtEmis label share.
+/// plus half the log ArtEmis label share, beside a reject class whose share is
+/// spread evenly over the nine; then times exp(`extra_logits`), renormalised.
 EmotionVector emotions_from_pad(const Pad& pad, const EmotionVector& extra_logits = {});
 /// Index of the largest entry.
 int top_emotion(const EmotionVector& e);
@@ -56,9 +58,11 @@ class ImageEmotionModel {
                                          std::span<double> grad_image, GuidanceWorkspace& workspace) const = 0;
 };
 
-/// The analytic E_img: Valdez & Mehrabian (1994) PAD from standardised
-/// brightness and saturation, arousal from composition (contrast, edge
-/// density, oblique strokes), hue associations as extra logits.
+/// The analytic E_img: Valdez & Mehrabian (1994) pleasure and arousal from
+/// standardised brightness and saturation against each emotion's place on
+/// Russell's (1980) circumplex; the arousal the strokes convey (contrast,
+/// edge density, broken and oblique strokes) against the same place; hue
+/// associations as extra logits.
 class ColorEmotionModel final : public ImageEmotionModel {
  public:
   EmotionVector predict(const Image& image) const override;
@@ -70,7 +74,11 @@ class ColorEmotionModel final : public ImageEmotionModel {
   /// descriptors run one backward pass over the pixels).
   static EmotionVector descriptor_backward(const ImageDescriptors& d, const EmbeddingLossGrad& loss_grad,
                                            std::array<double, kDescriptorCount>& d_descriptors);
+  /// Valdez & Mehrabian's PAD from the painting's brightness and saturation (colour only).
   static Pad pad_from_descriptors(const ImageDescriptors& d);
+  /// The arousal the strokes convey, about [-1, 1]: contrast, edge density,
+  /// broken crossing strokes, oblique against horizontal lines.
+  static double stroke_arousal(const ImageDescriptors& d);
 };
 
 /// One row of the paper's Table 1: a dataset's label and its ArtEmis emotion.
