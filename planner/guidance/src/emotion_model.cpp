@@ -48,7 +48,7 @@ const std::array<std::array<double, 3>, kEmotionCount>& prototypes() {
 // ArtEmis label shares (docs/guidance.md#artemis-label-shares): the prior of the classifier.
 constexpr std::array<double, kEmotionCount> kShare = {0.100, 0.160, 0.277, 0.083, 0.015,
                                                       0.049, 0.091, 0.108, 0.116};
-constexpr double kPadSigma = 0.35;
+constexpr double kPadSigma = 0.25;
 constexpr double kStrokeSigma = 0.45;
 constexpr double kPriorWeight = 0.5;
 
