@@ -8,7 +8,10 @@
 //       Valdez & Mehrabian 1994 PAD from HSL brightness and saturation,
 //       Russell's 1980 circumplex directions).
 // It also prints stroke statistics of each plan (mean length, bend, press,
-// the spread of stroke directions). A reported figure, not a test.
+// the spread of stroke directions, their horizontality) and their
+// correlation with the emotions' circumplex arousal, each painting's stroke
+// arousal, and E_img's colour (P, A) against the emotion's target. A
+// reported figure, not a test.
 //
 //   build/tests/bench/emotion_survey
 #include <algorithm>
