@@ -46,6 +46,8 @@ def time_v(directory, run):
         m = re.search(re.escape(label) + r":\s*(\S+)", text)
         return m.group(1) if m else None
     wall = field("Elapsed (wall clock) time (h:mm:ss or m:ss)")
+    if wall is None:  # the run is still going, or it was killed
+        return None
     parts = [float(p) for p in wall.split(":")]
     seconds = 0.0
     for p in parts:
@@ -82,7 +84,8 @@ def main():
     old = gbench_mean(d, "otg_bench", "BM_OtgBaseline/7")
     if new and old:
         r = new[0] / old[0]
-        row("OTG 7-DoF solve, CPU time", f"{fmt(new[0])} {new[1]} (frozen pre-issue-15 copy {fmt(old[0])})")
+        us = {"ns": 1e-3, "us": 1.0, "ms": 1e3}.get(new[1], 1.0)
+        row("OTG 7-DoF solve, CPU time", f"{new[0] * us:.2f} µs (the frozen pre-issue-15 copy {old[0] * us:.2f} µs)")
         row("OTG 7-DoF solve, current / frozen copy", fmt(r), "<= 0.6", r <= 0.6)
 
     # 2. Planner
