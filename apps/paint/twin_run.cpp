@@ -27,7 +27,6 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-
 // Paint wells of the scene that the plan's palette fills.
 constexpr std::size_t kPaintWells = 12;
 // joints.csv: the arm's joint positions every 20 ms of sim time, enough to
