@@ -52,6 +52,21 @@ pid_t temporary_owner(const std::string& name) {
   return pid;
 }
 
+// Whether process `pid` can still write a file: it exists and is not a
+// zombie. A job whose parent was SIGKILLed is reparented, and where nothing
+// reaps it (a container whose PID 1 does not wait) it stays a zombie that
+// kill(pid, 0) still finds; /proc/<pid>/stat tells (state 'Z' or 'X').
+bool process_can_write(pid_t pid) {
+  if (::kill(pid, 0) != 0 && errno == ESRCH) return false;
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(stat, line)) return true;  // no /proc: trust kill()
+  const auto paren = line.rfind(')');  // the command name may hold spaces and parentheses
+  if (paren == std::string::npos || paren + 2 >= line.size()) return true;
+  const char state = line[paren + 2];
+  return state != 'Z' && state != 'X';
+}
+
 }  // namespace
 
 std::filesystem::path temporary_path(const std::filesystem::path& path, std::string_view extension) {
@@ -104,8 +119,7 @@ int remove_stale_temporaries(const std::filesystem::path& folder) {
     if (!entry.is_regular_file(ec)) continue;
     const pid_t owner = temporary_owner(entry.path().filename().string());
     if (owner == 0 || owner == ::getpid()) continue;
-    // A live owner may still be writing it (kill(pid, 0) fails with ESRCH only for a dead one).
-    if (::kill(owner, 0) == 0 || errno != ESRCH) continue;
+    if (process_can_write(owner)) continue;  // a live owner may still be writing it
     std::error_code rm;
     if (std::filesystem::remove(entry.path(), rm)) ++removed;
   }

@@ -67,6 +67,27 @@ TEST(AtomicFile, RemovesOnlyTheTemporariesOfDeadProcesses) {
   EXPECT_EQ(remove_stale_temporaries(dir / "no_such_folder"), 0);
 }
 
+// A writer killed with its parent may be left a zombie nobody reaps (a
+// container's PID 1 that does not wait): kill(pid, 0) still finds it, yet it
+// writes nothing more, so its temporaries are stale.
+TEST(AtomicFile, RemovesTheTemporariesOfAZombie) {
+  const fs::path dir = fresh("zombie");
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) ::_exit(0);
+  // Not reaped yet: wait until it has exited (WNOWAIT leaves it a zombie).
+  siginfo_t info{};
+  ASSERT_EQ(::waitid(P_PID, static_cast<id_t>(child), &info, WEXITED | WNOWAIT), 0);
+  ASSERT_EQ(::kill(child, 0), 0) << "the zombie should still be found by kill(pid, 0)";
+  const fs::path stale = dir / ("photo_00.png.tmp-" + std::to_string(child));
+  touch(stale);
+  const int removed = remove_stale_temporaries(dir);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  EXPECT_EQ(removed, 1);
+  EXPECT_FALSE(fs::exists(stale));
+}
+
 TEST(ContentHash, IsFnv1aAndTellsInputsApart) {
   // FNV-1a 64 of "" is its offset basis; of "a" a published test vector.
   EXPECT_EQ(content_hash(""), 0xcbf29ce484222325ull);
