@@ -13,7 +13,11 @@
 namespace sfrida::sim {
 namespace {
 
-constexpr std::uint32_t kMagic = 0x53465043;  // "SFPC": wet over dry (v2 of the buffer)
+constexpr std::uint32_t kMagic = 0x53465044;  // "SFPD": wet over a fixed-point dry layer (v3 of the buffer)
+// The dry amount's unit: 1/1024 coat (a texel's film is ~0.1-1 coat a stroke).
+constexpr double kDryAmountScale = 1024.0;
+
+std::uint16_t unit_to_u16(double x) { return static_cast<std::uint16_t>(std::lround(std::clamp(x, 0.0, 1.0) * 65535.0)); }
 
 /// SplitMix64: a well-mixed 64-bit hash (deterministic grain).
 std::uint64_t mix64(std::uint64_t z) {
@@ -75,9 +79,9 @@ PaintBuffer::PaintBuffer(const CanvasSize& canvas, double texel_size, double hid
   wet_amount_.assign(n, 0.0);
   wet_ks_sum_.assign(3 * n, 0.0);
   wet_since_.assign(n, 0.0);
-  dry_amount_.assign(n, 0.0);
-  dry_alpha_.assign(n, 0.0);
-  dry_color_.assign(3 * n, 0.0);
+  dry_amount_.assign(n, 0);
+  dry_alpha_.assign(n, 0);
+  dry_color_.assign(3 * n, 0);
   tooth_ = canvas_tooth(raster_.width_px, raster_.height_px, tooth_seed);
   rgb8_.assign(3 * n, 255);
 }
@@ -135,12 +139,14 @@ void PaintBuffer::composite_wet_into_dry(std::size_t i) {
   const double o = 1.0 - std::exp(-hiding_ * a);
   for (int c = 0; c < 3; ++c) {
     const double paint = reflectance_from_ks(wet_ks_sum_[3 * i + c] / a);
-    dry_color_[3 * i + c] = o * paint + (1.0 - o) * dry_color_[3 * i + c];
+    dry_color_[3 * i + c] = unit_to_u16(o * paint + (1.0 - o) * dry_color(3 * i + c));
     wet_ks_sum_[3 * i + c] = 0.0;
   }
-  dry_alpha_[i] = o + (1.0 - o) * dry_alpha_[i];
-  dry_amount_[i] += a;
+  dry_alpha_[i] = unit_to_u16(o + (1.0 - o) * dry_alpha(i));
+  const double coats = static_cast<double>(dry_amount_[i]) + std::round(a * kDryAmountScale);
+  dry_amount_[i] = static_cast<std::uint32_t>(std::min(coats, 4294967295.0));
   wet_amount_[i] = 0.0;
+  wet_since_[i] = 0.0;  // dry: no time of its own (and the checkpoint compresses)
 }
 
 void PaintBuffer::bury_wet(int u, int v) {
@@ -150,19 +156,23 @@ void PaintBuffer::bury_wet(int u, int v) {
 
 double PaintBuffer::amount(int u, int v) const {
   const std::size_t i = index(u, v);
-  return wet_amount_[i] + dry_amount_[i];
+  return wet_amount_[i] + dry_amount_[i] / kDryAmountScale;
 }
 
 double PaintBuffer::coverage(int u, int v) const {
   const std::size_t i = index(u, v);
   const double o = 1.0 - std::exp(-hiding_ * wet_amount_[i]);
-  return 1.0 - (1.0 - o) * (1.0 - dry_alpha_[i]);
+  return 1.0 - (1.0 - o) * (1.0 - dry_alpha(i));
 }
 
 double PaintBuffer::total_volume() const {
   double sum = 0.0;
-  for (std::size_t i = 0; i < wet_amount_.size(); ++i) sum += wet_amount_[i] + dry_amount_[i];
-  return sum * texel_area();
+  std::uint64_t dry = 0;
+  for (std::size_t i = 0; i < wet_amount_.size(); ++i) {
+    sum += wet_amount_[i];
+    dry += dry_amount_[i];
+  }
+  return (sum + static_cast<double>(dry) / kDryAmountScale) * texel_area();
 }
 
 void PaintBuffer::texel_over(std::size_t i, const double* ground, unsigned char out[3]) const {
@@ -171,7 +181,7 @@ void PaintBuffer::texel_over(std::size_t i, const double* ground, unsigned char 
   const double a = wet_amount_[i];
   const double opacity = a > 0.0 ? 1.0 - std::exp(-hiding_ * a) : 0.0;
   for (int c = 0; c < 3; ++c) {
-    const double under = dry_color_[3 * i + c] + (1.0 - dry_alpha_[i]) * ground[c];
+    const double under = dry_color(3 * i + c) + (1.0 - dry_alpha(i)) * ground[c];
     const double paint = a > 0.0 ? reflectance_from_ks(wet_ks_sum_[3 * i + c] / a) : 0.0;
     const double r = (1.0 - opacity) * under + opacity * paint;
     const double s = std::clamp(linear_to_srgb(r), 0.0, 1.0);
@@ -241,8 +251,8 @@ void PaintBuffer::save(std::ostream& out) const {
 
 std::size_t PaintBuffer::saved_size() const {
   constexpr std::size_t kHeader = 3 * sizeof(std::uint32_t) + 4 * sizeof(int);
-  return kHeader + sizeof(double) * (wet_amount_.size() + wet_ks_sum_.size() + wet_since_.size() + dry_amount_.size() +
-                                     dry_alpha_.size() + dry_color_.size());
+  return kHeader + sizeof(double) * (wet_amount_.size() + wet_ks_sum_.size() + wet_since_.size()) +
+         sizeof(std::uint32_t) * dry_amount_.size() + sizeof(std::uint16_t) * (dry_alpha_.size() + dry_color_.size());
 }
 
 void PaintBuffer::check_saved(std::string_view saved) const {

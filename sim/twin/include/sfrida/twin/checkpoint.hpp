@@ -16,7 +16,7 @@
 namespace sfrida::sim {
 
 inline constexpr std::uint32_t kCheckpointMagic = 0x53464350;  // "SFCP"
-inline constexpr std::uint32_t kCheckpointVersion = 4;  // 3: the integration state only, compressed; 4: + effort clamp figures
+inline constexpr std::uint32_t kCheckpointVersion = 5;  // 3: the integration state only, compressed; 4: + effort clamp figures; 5: fixed-point dry paint
 
 struct CheckpointFile {
   std::string extra;              ///< the caller's text

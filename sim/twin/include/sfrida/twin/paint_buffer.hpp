@@ -110,9 +110,15 @@ class PaintBuffer {
   std::vector<double> wet_amount_;   // coats
   std::vector<double> wet_ks_sum_;   // 3 per texel: sum of amount * K/S
   std::vector<double> wet_since_;    // sim time of the last change [s]
-  std::vector<double> dry_amount_;   // coats (accounting)
-  std::vector<double> dry_alpha_;    // opacity of the dry layer
-  std::vector<double> dry_color_;    // 3 per texel: premultiplied linear reflectance
+  // The dry layer in fixed point (docs/twin.md#paint-model): 16 bits of
+  // opacity and reflectance are finer than the 8-bit sRGB it is shown in, and
+  // a checkpoint of a painted canvas compresses to a few MB (doubles' low
+  // mantissa bytes do not compress).
+  std::vector<std::uint32_t> dry_amount_;  // coats * kDryAmountScale (accounting)
+  std::vector<std::uint16_t> dry_alpha_;   // opacity of the dry layer * 65535
+  std::vector<std::uint16_t> dry_color_;   // 3 per texel: premultiplied linear reflectance * 65535
+  double dry_alpha(std::size_t i) const { return dry_alpha_[i] * (1.0 / 65535.0); }
+  double dry_color(std::size_t k) const { return dry_color_[k] * (1.0 / 65535.0); }
   std::vector<float> tooth_;
   std::vector<unsigned char> rgb8_;
   std::vector<double> ground_;             // 3 per texel, linear; empty: white
