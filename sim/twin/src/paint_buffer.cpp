@@ -126,8 +126,7 @@ void PaintBuffer::dry(double before) {
         still_wet = unite(still_wet, {u, v, u + 1, v + 1});
         continue;
       }
-      composite_wet_into_dry(i);
-      // The displayed color does not change: no texel is dirtied.
+      dry_texel(u, v);
     }
   wet_ = still_wet;
 }
@@ -147,6 +146,22 @@ void PaintBuffer::composite_wet_into_dry(std::size_t i) {
   dry_amount_[i] = static_cast<std::uint32_t>(std::min(coats, 4294967295.0));
   wet_amount_[i] = 0.0;
   wet_since_[i] = 0.0;  // dry: no time of its own (and the checkpoint compresses)
+}
+
+void PaintBuffer::dry_texel(int u, int v) {
+  // Drying keeps the colour but for the fixed point's rounding, which can
+  // move a displayed 8-bit value by one: such a texel is shown anew, so that
+  // what is shown is always the state's (a resumed run shows its loaded
+  // state afresh, and must show what the uninterrupted run shows).
+  const std::size_t i = index(u, v);
+  const double* ground = ground_.empty() ? nullptr : &ground_[3 * i];
+  unsigned char before[6], after[6];
+  texel_over(i, nullptr, before);
+  if (ground != nullptr) texel_over(i, ground, before + 3);
+  composite_wet_into_dry(i);
+  texel_over(i, nullptr, after);
+  if (ground != nullptr) texel_over(i, ground, after + 3);
+  if (std::memcmp(before, after, ground != nullptr ? 6 : 3) != 0) touch(u, v);
 }
 
 void PaintBuffer::bury_wet(int u, int v) {

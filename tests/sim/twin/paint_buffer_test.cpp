@@ -8,6 +8,7 @@
 #include <random>
 #include <sstream>
 
+#include "sfrida/core/image.hpp"
 #include "sfrida/twin/checkpoint.hpp"
 #include "sfrida/twin/paint_buffer.hpp"
 #include "sfrida/twin/paint_load.hpp"
@@ -19,9 +20,22 @@ namespace {
 // `layers` coats of 400 rectangular "strokes" each, every texel's film
 // jittered like a bristle's, so that each texel holds its own colour. Every
 // layer dries before the next, as a painting's strokes do.
-PaintBuffer painted_everywhere(int layers) {
+// A ground with dark patches, as the twin's canvas has its corner markers.
+Image patchy_ground(int width, int height) {
+  Image g(width, height);
+  for (std::size_t k = 0; k < g.rgb.size(); ++k) g.rgb[k] = (k / 3) % 97 < 40 ? 0.1 : 1.0;
+  return g;
+}
+
+PaintBuffer fresh_buffer() {
   const PaintParams defaults;
   PaintBuffer paint(CanvasSize{}, defaults.texel_size, defaults.hiding);
+  paint.set_ground(patchy_ground(paint.width(), paint.height()));
+  return paint;
+}
+
+PaintBuffer painted_everywhere(int layers) {
+  PaintBuffer paint = fresh_buffer();
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   double now = 0.0;
@@ -34,6 +48,9 @@ PaintBuffer painted_everywhere(int layers) {
         for (int u = u0; u < std::min(u0 + w, paint.width()); ++u)
           paint.set_wet(u, v, 0.2 + 0.8 * unit(rng), ks, now);
     }
+    // The run shows the wet paint (texture, video) before it dries: what a
+    // resumed run shows afresh must be what this incremental view shows.
+    (void)paint.shown_rgb8();
     now += 1.0;
     paint.dry(now);
   }
@@ -66,12 +83,14 @@ TEST(PaintBuffer, CheckpointOfAWholePaintedCanvasIsAtMostTenMegabytes) {
 
 TEST(PaintBuffer, SaveAndLoadRoundTripExactly) {
   PaintBuffer paint = painted_everywhere(2);
-  const PaintParams defaults;
-  PaintBuffer copy(CanvasSize{}, defaults.texel_size, defaults.hiding);
+  PaintBuffer copy = fresh_buffer();
   std::istringstream in(saved(paint));
   copy.load(in);
   EXPECT_EQ(saved(copy), saved(paint));
+  // The views the run kept up to date as it painted and dried are the ones
+  // the loaded copy computes afresh (a resumed run's photos and canvas.png).
   EXPECT_EQ(copy.rgb8(), paint.rgb8());
+  EXPECT_EQ(copy.shown_rgb8(), paint.shown_rgb8());
   EXPECT_DOUBLE_EQ(copy.total_volume(), paint.total_volume());
 }
 

@@ -103,6 +103,7 @@ class PaintBuffer {
  private:
   void touch(int u, int v);
   void composite_wet_into_dry(std::size_t i);
+  void dry_texel(int u, int v);
   void refresh_rgb8(const TexelRect& r);
   void texel_over(std::size_t i, const double* ground, unsigned char out[3]) const;
   CanvasRaster raster_;
