@@ -13,11 +13,18 @@
 // arousal, and E_img's colour (P, A) against the emotion's target. A
 // reported figure, not a test.
 //
-//   build/tests/bench/emotion_survey
+//   build/tests/bench/emotion_survey [--place-weight W]
+//
+// --place-weight W sets the weight of the emotion term's place term
+// (default kEmotionPlaceWeight; 0 is the cosine loss alone), so the
+// variants of docs/guidance.md#the-emotion-survey can be re-run.
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <numbers>
+#include <string_view>
 
 #include "bench/color_emotion_judge.hpp"
 #include "sfrida/guidance/guidance_terms.hpp"
@@ -53,9 +60,31 @@ StrokeStats stroke_stats(const Plan& plan) {
   return s;
 }
 
+// The place weight from the command line; exits 2 on bad input.
+double place_weight_arg(int argc, char** argv) {
+  double w = kEmotionPlaceWeight;
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view a = argv[i];
+    if (a == "--place-weight" && i + 1 < argc) {
+      const std::string_view v = argv[++i];
+      const auto [ptr, ec] = std::from_chars(v.data(), v.data() + v.size(), w);
+      if (ec != std::errc() || ptr != v.data() + v.size() || !std::isfinite(w) || w < 0.0) {
+        std::fprintf(stderr, "emotion_survey: --place-weight: '%s' is not a number >= 0\n", argv[i]);
+        std::exit(2);
+      }
+    } else {
+      std::fprintf(stderr, "emotion_survey: unknown argument '%s' (usage: emotion_survey [--place-weight W])\n", argv[i]);
+      std::exit(2);
+    }
+  }
+  return w;
+}
+
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  const double place_weight = place_weight_arg(argc, argv);
+  std::printf("place weight %.3g\n", place_weight);
   const auto model = std::make_shared<ColorEmotionModel>();
   const auto raster = sfrida::CanvasRaster::with_width(sfrida::CanvasSize{}, 128);
   std::vector<sfrida::Image> paintings;
@@ -74,7 +103,7 @@ int main() {
     EmotionVector target{};
     target[e] = 1.0;
     Objective objective;
-    objective.add(std::make_shared<EmotionTerm>(target, model), 1.0, "emotion");
+    objective.add(std::make_shared<EmotionTerm>(target, model, place_weight), 1.0, "emotion");
     const PlanResult r = optimize_plan(objective, o, BrushModel{}, sfrida::Image(raster.width_px, raster.height_px));
     paintings.push_back(r.planned);
     scores.push_back(model->predict(r.planned));
@@ -93,6 +122,7 @@ int main() {
   const auto judge = sfrida::bench::judge_choices(pad);
   int by_model = 0, by_judge = 0;
   double miss = 0.0;  // mean distance of a painting's colour (P, A) from its emotion's target
+  double k_miss = 0.0;  // mean |K - A_k| of its stroke arousal
   std::printf("\n%-15s %-15s %-15s   judged P, A, D of the emotion's own painting\n", "emotion", "E_img chooses",
               "judge chooses");
   std::printf("%48s   then E_img's colour P, A (its target's)\n", "");
@@ -105,6 +135,7 @@ int main() {
     const Pad own = ColorEmotionModel::pad_from_descriptors(compute_descriptors(paintings[e]));
     const Pad goal = emotion_prototype(e);
     miss += std::hypot(own.pleasure - goal.pleasure, own.arousal - goal.arousal) / kEmotionCount;
+    k_miss += std::abs(ColorEmotionModel::stroke_arousal(compute_descriptors(paintings[e])) - goal.arousal) / kEmotionCount;
     std::printf("%-15s %-15s %-15s   %+.2f %+.2f %+.2f   %+.2f %+.2f (%+.2f %+.2f)\n", std::string(emotion_names()[e]).c_str(),
                 std::string(emotion_names()[best]).c_str(), std::string(emotion_names()[judge[e]]).c_str(), pad[e][0],
                 pad[e][1], pad[e][2], own.pleasure, own.arousal, goal.pleasure, goal.arousal);
@@ -126,6 +157,7 @@ int main() {
               corr(&StrokeStats::length_mm), corr(&StrokeStats::bend_mm), corr(&StrokeStats::direction_spread),
               corr(&StrokeStats::horizontal));
   std::printf("mean distance of the paintings' colour (P, A) from their targets: %.3f\n", miss);
+  std::printf("mean |K - A_k| of the paintings' stroke arousal: %.3f\n", k_miss);
   std::printf("\npaintings whose E_img top emotion is their target: %d/9\n", own_top);
   std::printf("emotions whose painting E_img ranks first among the nine: %d/9\n", by_model);
   std::printf("emotions whose painting the independent colour-emotion judge chooses: %d/9 (chance 1/9 each)\n", by_judge);

@@ -136,6 +136,27 @@ std::array<T, kEmotionCount> emotion_head(const std::array<T, 3>& pad, const T* 
   return out;
 }
 
+// The regression to the target's place: the weighted mean, over the target's
+// emotions, of the negative log of each one's own Gaussians (colour (P, A)
+// about (P_k, A_k), stroke arousal K about A_k), times `weight`. Unlike the
+// softmax share, which only ranks the target above its neighbours and so
+// grows as the painting moves away from them, this is smallest at the
+// target's place (for a mix, at the weighted mean of its places).
+template <class T>
+T place_loss(const ImageCues<T>& cues, const EmotionVector& target, double weight) {
+  double total = 0.0;
+  for (double w : target) total += w;
+  const auto& proto = prototypes();
+  T loss = 0.0 * cues.stroke_arousal;
+  for (int k = 0; k < kEmotionCount; ++k) {
+    if (target[k] <= 0.0) continue;
+    const T dp = cues.pad[0] - proto[k][0], da = cues.pad[1] - proto[k][1], dk = cues.stroke_arousal - proto[k][1];
+    const T nll = (dp * dp + da * da) / (2.0 * kPadSigma * kPadSigma) + dk * dk / (2.0 * kStrokeSigma * kStrokeSigma);
+    loss = loss + (weight * target[k] / total) * nll;
+  }
+  return loss;
+}
+
 std::string lower(std::string_view s) {
   std::string out(s);
   for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -232,6 +253,17 @@ EmotionVector ColorEmotionModel::predict(const Image& image) const {
   return from_descriptors(compute_descriptors(image));
 }
 
+double ColorEmotionModel::place_backward(const ImageDescriptors& desc, const EmotionVector& target, double weight,
+                                         std::array<double, kDescriptorCount>& ddesc) {
+  double total = 0.0;
+  for (double w : target) total += w;
+  if (weight == 0.0 || !(total > 0.0)) return 0.0;
+  const auto vars = detail::seed<kDescriptorCount>(desc.values);
+  const auto loss = place_loss(image_cues(vars), target, weight);
+  for (int j = 0; j < kDescriptorCount; ++j) ddesc[j] += loss.derivatives()[j];
+  return loss.value();
+}
+
 EmotionVector ColorEmotionModel::descriptor_backward(const ImageDescriptors& desc, const EmbeddingLossGrad& loss_grad,
                                                       std::array<double, kDescriptorCount>& ddesc) {
   const auto vars = detail::seed<kDescriptorCount>(desc.values);
@@ -251,12 +283,21 @@ EmotionVector ColorEmotionModel::descriptor_backward(const ImageDescriptors& des
 
 EmotionVector ColorEmotionModel::predict_backward(const Image& image, const EmbeddingLossGrad& loss_grad, double scale,
                                                    std::span<double> grad_image, GuidanceWorkspace& workspace) const {
+  double unused = 0.0;
+  return predict_backward_to_place(image, loss_grad, {}, 0.0, unused, scale, grad_image, workspace);
+}
+
+EmotionVector ColorEmotionModel::predict_backward_to_place(const Image& image, const EmbeddingLossGrad& loss_grad,
+                                                            const EmotionVector& target, double place_weight,
+                                                            double& loss, double scale, std::span<double> grad_image,
+                                                            GuidanceWorkspace& workspace) const {
   // The descriptors of the analysis frame (docs/guidance.md, "Speed").
   detail::GuidanceBuffers& b = workspace.buffers();
   const LabImage& lab = detail::analysis_frame(image, b).lab;
   detail::frame_descriptors(b);
   std::array<double, kDescriptorCount> ddesc{};
   const EmotionVector e = descriptor_backward(b.descriptors.d, loss_grad, ddesc);
+  loss += place_backward(b.descriptors.d, target, place_weight, ddesc);
   if (scale == 0.0) return e;
   // Written in full by descriptors_lab_gradient: no need to zero them.
   b.lab_grad.sized(lab.pixels());

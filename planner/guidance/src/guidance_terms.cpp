@@ -55,14 +55,23 @@ double EmbeddingTerm::image_loss(const Image& painting, double scale, std::span<
   return loss / encoder_->loss_views();
 }
 
-EmotionTerm::EmotionTerm(const EmotionVector& target, std::shared_ptr<const ImageEmotionModel> model)
-    : target_(target), model_(std::move(model)) {}
+EmotionTerm::EmotionTerm(const EmotionVector& target, std::shared_ptr<const ImageEmotionModel> model,
+                         double place_weight)
+    : target_(target), model_(std::move(model)), place_weight_(place_weight) {}
 
 std::unique_ptr<TermWorkspace> EmotionTerm::make_workspace() const { return guidance_workspace(); }
 
 double EmotionTerm::image_loss(const Image& painting, double scale, std::span<double> grad_image,
                                TermWorkspace* workspace) const {
-  return emotion_loss(*model_, target_, painting, scale, grad_image, workspace_as<GuidanceWorkspace>(workspace, "emotion"));
+  GuidanceWorkspace& ws = workspace_as<GuidanceWorkspace>(workspace, "emotion");
+  // The place term needs the built-in model's pleasure, arousal and stroke
+  // arousal; another model (a learned classifier) has only its scores.
+  const auto* color_model = dynamic_cast<const ColorEmotionModel*>(model_.get());
+  if (!color_model || place_weight_ == 0.0) return emotion_loss(*model_, target_, painting, scale, grad_image, ws);
+  double loss = 0.0;
+  color_model->predict_backward_to_place(painting, cosine_loss_grad(target_, loss), target_, place_weight_, loss, scale,
+                                         grad_image, ws);
+  return loss;
 }
 
 namespace {

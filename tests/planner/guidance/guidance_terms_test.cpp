@@ -104,6 +104,35 @@ TEST(GuidanceGradient, EmotionTerm) {
   check_gradient("emotion awe", of(EmotionTerm(parse_emotion_name("awe"), model)), random_image(32, 26, 3));
   check_gradient("emotion mix", of(EmotionTerm(parse_emotion_weights("0,0,0,0,.5,0,.5,0,0"), model)),
                  random_image(32, 26, 4));
+  // The place term dominating (weight 5), and absent (weight 0).
+  check_gradient("emotion place", of(EmotionTerm(parse_emotion_weights("1,0,0,0,0,0,0,2,0"), model, 5.0)),
+                 random_image(32, 26, 24));
+  check_gradient("emotion no place", of(EmotionTerm(parse_emotion_name("sadness"), model, 0.0)),
+                 random_image(32, 26, 25));
+}
+
+// The place term is smallest at the target's place: a flat colour whose
+// (P, A) is sadness's costs less than one farther from it.
+TEST(ImageEmotion, PlaceTermIsSmallestNearThePlace) {
+  const auto flat = [](const Rgb& c) { return Image(32, 26, c); };
+  const EmotionVector sad = parse_emotion_name("sadness");
+  const Pad goal = emotion_prototype(7);
+  double prev = -1.0, prev_dist = -1.0;
+  for (const Rgb c : {Rgb{0.35, 0.35, 0.40}, Rgb{0.6, 0.6, 0.6}, Rgb{0.95, 0.9, 0.2}}) {
+    const ImageDescriptors d = compute_descriptors(flat(c));
+    const Pad p = ColorEmotionModel::pad_from_descriptors(d);
+    const double dist = std::hypot(p.pleasure - goal.pleasure, p.arousal - goal.arousal);
+    std::array<double, kDescriptorCount> g{};
+    const double loss = ColorEmotionModel::place_backward(d, sad, 1.0, g);
+    std::printf("colour %.2f %.2f %.2f: (P, A) %+.2f %+.2f, distance %.3f, place loss %.3f\n", c.r, c.g, c.b,
+                p.pleasure, p.arousal, dist, loss);
+    EXPECT_GT(dist, prev_dist);  // the colours are listed nearest first
+    EXPECT_GT(loss, prev);
+    prev = loss;
+    prev_dist = dist;
+  }
+  std::array<double, kDescriptorCount> g{};
+  EXPECT_EQ(ColorEmotionModel::place_backward(compute_descriptors(flat({0.5, 0.5, 0.5})), sad, 0.0, g), 0.0);
 }
 
 TEST(GuidanceGradient, TextAndSpeechTerms) {

@@ -74,6 +74,19 @@ class ColorEmotionModel final : public ImageEmotionModel {
   /// descriptors run one backward pass over the pixels).
   static EmotionVector descriptor_backward(const ImageDescriptors& d, const EmbeddingLossGrad& loss_grad,
                                            std::array<double, kDescriptorCount>& d_descriptors);
+  /// The regression to a target's place on the circumplex: `weight` times the
+  /// target-weighted mean over its emotions k of
+  /// ((P - P_k)^2 + (A - A_k)^2) / (2 * 0.25^2) + (K - A_k)^2 / (2 * 0.45^2),
+  /// smallest at the place (docs/guidance.md#the-emotion-survey, "the place
+  /// term"); adds its gradient into `d_descriptors`, returns it (0 for weight 0).
+  static double place_backward(const ImageDescriptors& d, const EmotionVector& target, double weight,
+                               std::array<double, kDescriptorCount>& d_descriptors);
+  /// predict_backward plus the place term of `target` (weight `place_weight`,
+  /// added into `loss`), in one pass over the pixels.
+  EmotionVector predict_backward_to_place(const Image& image, const EmbeddingLossGrad& loss_grad,
+                                          const EmotionVector& target, double place_weight, double& loss,
+                                          double scale, std::span<double> grad_image,
+                                          GuidanceWorkspace& workspace) const;
   /// Valdez & Mehrabian's PAD from the painting's brightness and saturation (colour only).
   static Pad pad_from_descriptors(const ImageDescriptors& d);
   /// The arousal the strokes convey, about [-1, 1]: contrast, edge density,

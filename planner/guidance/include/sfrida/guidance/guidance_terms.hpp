@@ -48,10 +48,16 @@ class EmbeddingTerm final : public ObjectiveTerm {
   std::shared_ptr<const ImageEncoder> encoder_;
 };
 
-/// 1 - cos(e_target, E_img(p)) ("emotion").
+/// Weight of the place term of a direct emotion input (docs/guidance.md#the-emotion-survey).
+inline constexpr double kEmotionPlaceWeight = 0.2;
+
+/// 1 - cos(e_target, E_img(p)) ("emotion"), plus, with the built-in
+/// ColorEmotionModel, `place_weight` times its regression to the target's
+/// place on the circumplex (ColorEmotionModel::place_backward).
 class EmotionTerm final : public ObjectiveTerm {
  public:
-  EmotionTerm(const EmotionVector& target, std::shared_ptr<const ImageEmotionModel> model);
+  EmotionTerm(const EmotionVector& target, std::shared_ptr<const ImageEmotionModel> model,
+              double place_weight = kEmotionPlaceWeight);
   std::string name() const override { return "emotion"; }
   /// A GuidanceWorkspace.
   std::unique_ptr<TermWorkspace> make_workspace() const override;
@@ -61,6 +67,7 @@ class EmotionTerm final : public ObjectiveTerm {
  private:
   EmotionVector target_;
   std::shared_ptr<const ImageEmotionModel> model_;
+  double place_weight_;
 };
 
 /// Color-goal loss of a text: mean over goals of (1 - p_k), p_k the share of
