@@ -25,6 +25,7 @@
 #include <cstdlib>
 #include <numbers>
 #include <string_view>
+#include <vector>
 
 #include "bench/color_emotion_judge.hpp"
 #include "sfrida/guidance/guidance_terms.hpp"
@@ -65,7 +66,11 @@ double place_weight_arg(int argc, char** argv) {
   double w = kEmotionPlaceWeight;
   for (int i = 1; i < argc; ++i) {
     const std::string_view a = argv[i];
-    if (a == "--place-weight" && i + 1 < argc) {
+    if (a == "--place-weight" && i + 1 == argc) {
+      std::fprintf(stderr, "emotion_survey: --place-weight needs a value\n");
+      std::exit(2);
+    }
+    if (a == "--place-weight") {
       const std::string_view v = argv[++i];
       const auto [ptr, ec] = std::from_chars(v.data(), v.data() + v.size(), w);
       if (ec != std::errc() || ptr != v.data() + v.size() || !std::isfinite(w) || w < 0.0) {
@@ -78,6 +83,35 @@ double place_weight_arg(int argc, char** argv) {
     }
   }
   return w;
+}
+
+// What the judge would choose if every painting sat exactly on its target:
+// each target's brightness and saturation (Valdez & Mehrabian inverted, in
+// E_img's B, S), standardised over the nine as the judge standardises its
+// candidates, through the judge's own choice rule. A bound on what placing
+// the paintings can give the judge, approximate because the judge reads HSL
+// means, not E_img's B and S.
+std::vector<int> judge_on_the_targets() {
+  std::array<double, kEmotionCount> B{}, S{};
+  const double det = 0.69 * 0.60 - 0.22 * -0.31;
+  for (int k = 0; k < kEmotionCount; ++k) {
+    const Pad t = emotion_prototype(k);
+    B[k] = (0.60 * t.pleasure - 0.22 * t.arousal) / det;
+    S[k] = (0.31 * t.pleasure + 0.69 * t.arousal) / det;
+  }
+  const auto standardise = [](std::array<double, kEmotionCount>& x) {
+    double m = 0, mm = 0;
+    for (double v : x) m += v, mm += v * v;
+    m /= kEmotionCount;
+    const double sd = std::sqrt(std::max(1e-12, mm / kEmotionCount - m * m));
+    for (double& v : x) v = (v - m) / sd;
+  };
+  standardise(B);
+  standardise(S);
+  std::vector<std::array<double, 3>> pad;
+  for (int k = 0; k < kEmotionCount; ++k)
+    pad.push_back({0.69 * B[k] + 0.22 * S[k], -0.31 * B[k] + 0.60 * S[k], -0.76 * B[k] + 0.32 * S[k]});
+  return sfrida::bench::judge_choices(pad);
 }
 
 }  // namespace
@@ -161,5 +195,13 @@ int main(int argc, char** argv) {
   std::printf("\npaintings whose E_img top emotion is their target: %d/9\n", own_top);
   std::printf("emotions whose painting E_img ranks first among the nine: %d/9\n", by_model);
   std::printf("emotions whose painting the independent colour-emotion judge chooses: %d/9 (chance 1/9 each)\n", by_judge);
+  const auto ideal = judge_on_the_targets();
+  int by_ideal = 0;
+  std::printf("\nthe judge's choices if every painting were on its target (approximate):");
+  for (int e = 0; e < kEmotionCount; ++e) {
+    by_ideal += ideal[e] == e;
+    std::printf(" %s->%s", std::string(emotion_names()[e]).c_str(), std::string(emotion_names()[ideal[e]]).c_str());
+  }
+  std::printf("\n  matched %d/9\n", by_ideal);
   return 0;
 }
