@@ -77,8 +77,8 @@ class ColorEmotionModel final : public ImageEmotionModel {
   /// The regression to a target's place on the circumplex: `weight` times the
   /// target-weighted mean over its emotions k of
   /// ((P - P_k)^2 + (A - A_k)^2) / (2 * 0.25^2) + (K - A_k)^2 / (2 * 0.45^2),
-  /// smallest at the place (docs/guidance.md#the-emotion-survey, "the place
-  /// term"); adds its gradient into `d_descriptors`, returns it (0 for weight 0).
+  /// smallest at the place (docs/guidance.md#emotion, "the place term"); adds
+  /// its gradient into `d_descriptors`, returns it (0 for weight 0).
   static double place_backward(const ImageDescriptors& d, const EmotionVector& target, double weight,
                                std::array<double, kDescriptorCount>& d_descriptors);
   /// predict_backward plus the place term of `target` (weight `place_weight`,

@@ -48,7 +48,8 @@ class EmbeddingTerm final : public ObjectiveTerm {
   std::shared_ptr<const ImageEncoder> encoder_;
 };
 
-/// Weight of the place term of a direct emotion input (docs/guidance.md#the-emotion-survey).
+/// Weight of the place term of a direct emotion input (docs/guidance.md#emotion;
+/// chosen in docs/guidance.md#the-emotion-survey).
 inline constexpr double kEmotionPlaceWeight = 0.2;
 
 /// 1 - cos(e_target, E_img(p)) ("emotion"), plus, with the built-in
