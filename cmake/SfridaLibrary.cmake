@@ -25,6 +25,11 @@ function(sfrida_add_library stage)
     PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
     PRIVATE src)
   target_link_libraries(${target} PUBLIC ${L_PUBLIC} PRIVATE $<BUILD_INTERFACE:sfrida_warnings> ${L_PRIVATE})
+  if(SFRIDA_SANITIZE)
+    # A static library built with the sanitizers needs their runtimes at the
+    # final link: in this build, and for a consumer of the installed package.
+    target_link_options(${target} INTERFACE -fsanitize=address,undefined)
+  endif()
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${stage})
   install(TARGETS ${target} EXPORT ${L_EXPORT} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -96,8 +96,11 @@ target_compile_definitions(package_test PRIVATE SFRIDA_CMAKE="${CMAKE_COMMAND}" 
 # README.md's CI step, as examples/ci_check.sh runs it: a small paint on the twin, then sfrida check.
 add_test(NAME readme_ci_example_test COMMAND bash ${PROJECT_SOURCE_DIR}/examples/ci_check.sh
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(readme_ci_example_test PROPERTIES TIMEOUT 600 LABELS twin
-  ENVIRONMENT "SFRIDA=$<TARGET_FILE:sfrida>;OUT=${CMAKE_CURRENT_BINARY_DIR}/readme_ci_example")
+set(readme_ci_env "SFRIDA=$<TARGET_FILE:sfrida>;OUT=${CMAKE_CURRENT_BINARY_DIR}/readme_ci_example")
+if(SFRIDA_SANITIZE)
+  list(APPEND readme_ci_env "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/cmake/lsan_suppressions.txt")
+endif()
+set_tests_properties(readme_ci_example_test PROPERTIES TIMEOUT 600 LABELS twin ENVIRONMENT "${readme_ci_env}")
 sfrida_add_test(trajectory_cli_test SOURCES apps/trajectory_cli_test.cpp apps/cli_test_util.cpp apps/plan_fixture.cpp LIBS sfrida::motion
   LABELS trajectory RUNS_CLI)
 # report: the pictures and the page (tests/report/), and the page in a real browser
