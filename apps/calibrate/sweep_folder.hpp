@@ -39,9 +39,10 @@ std::filesystem::path job_dir(const SweepFolder& folder, const SweepJob& job);
 std::vector<std::string> job_arguments(const SweepFolder& folder, const SweepJob& job);
 
 /// The fitted stroke-model parameters a sweep keeps, in sweep.csv's order.
-inline constexpr std::array<const char*, 13> kSweepModelFields{
+inline constexpr std::array<const char*, 18> kSweepModelFields{
     "width_min", "width_max", "width_gamma", "edge_softness", "opacity", "depletion", "length_gain", "length_offset",
-    "bend_gain", "start_offset", "start_depth", "end_depth", "depth_lead"};
+    "bend_gain", "start_offset", "start_depth", "end_depth", "depth_lead",
+    "touchdown_width", "touchdown_length", "liftoff_width", "liftoff_length", "trail_length"};
 
 /// Held-out scores and the fitted model of a finished job (from its report.json).
 struct SweepScores {

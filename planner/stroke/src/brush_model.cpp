@@ -9,7 +9,9 @@
 namespace sfrida::planner {
 namespace {
 constexpr const char* kFormat = "sfrida.brush_model";
-constexpr int kVersion = 2;  // 2 added start_offset, start_depth, end_depth, depth_lead
+// 2 added start_offset, start_depth, end_depth, depth_lead; 3 the touch-down
+// and lift-off tapers.
+constexpr int kVersion = 3;
 }  // namespace
 
 double BrushModel::width_at(double z) const {
@@ -21,6 +23,13 @@ double BrushModel::depth_at(double z, double t) const {
   if (t < 1.0 / 3.0) return start_depth + (z - start_depth) * (3.0 * t);
   if (t <= 2.0 / 3.0) return z;
   return z + (end_depth - z) * (3.0 * t - 2.0);
+}
+
+EndTaper end_taper(double distance, double width_share, double length) {
+  const double u = distance / length;
+  if (!(u < 1.0)) return {};
+  const double uc = std::max(u, 0.0);
+  return {width_share + (1.0 - width_share) * uc * (2.0 - uc), (1.0 - width_share) * (2.0 - 2.0 * uc) / length};
 }
 
 nlohmann::json to_json(const BrushModel& m) {
@@ -41,6 +50,11 @@ nlohmann::json to_json(const BrushModel& m) {
   j["start_depth"] = m.start_depth;
   j["end_depth"] = m.end_depth;
   j["depth_lead"] = m.depth_lead;
+  j["touchdown_width"] = m.touchdown_width;
+  j["touchdown_length"] = m.touchdown_length;
+  j["liftoff_width"] = m.liftoff_width;
+  j["liftoff_length"] = m.liftoff_length;
+  j["trail_length"] = m.trail_length;
   if (m.calibration) {
     const auto& c = *m.calibration;
     j["calibration"] = {{"run", c.run},
@@ -72,6 +86,13 @@ BrushModel brush_model_from_json(const nlohmann::json& j, const std::string& fil
     m.start_depth = r.number("start_depth", 0.0, 1.0);
     m.end_depth = r.number("end_depth", 0.0, 1.0);
     m.depth_lead = r.number("depth_lead", -0.02, 0.02, "m");
+  }
+  if (version >= 3) {
+    m.touchdown_width = r.number("touchdown_width", 0.0, 2.0);
+    m.touchdown_length = r.number("touchdown_length", 5e-4, 0.03, "m");
+    m.liftoff_width = r.number("liftoff_width", 0.0, 2.0);
+    m.liftoff_length = r.number("liftoff_length", 5e-4, 0.03, "m");
+    m.trail_length = r.number("trail_length", -0.03, 0.03, "m");
   }
   if (r.has("calibration")) {
     auto c = r.object("calibration");

@@ -369,18 +369,20 @@ StrokeGradient to_parameters(const Footprint& g, const Accum& acc) {
   for (int q = 0; q < detail::kGeomParams; ++q)
     for (int i = 0; i < kPoints; ++i) gp[q] += gP[i].x * g.dP[q][i].x + gP[i].y * g.dP[q][i].y;
   double gz = 0.0;
-  double glength = 0.0;  // through the width profile (depth_lead)
+  double glength = 0.0;  // through the width profile (depth_lead, tapers, off-tracking)
+  double gbend = 0.0;    // through the off-tracking's growth
   for (int i = 0; i < kPoints; ++i) {
     gz += acc.v[Accum::kGr + i] * g.dr_dz[i];
     glength += acc.v[Accum::kGr + i] * g.dr_dlength[i];
+    gbend += acc.v[Accum::kGr + i] * g.dr_dbend[i];
   }
   StrokeGradient out;
   out.x = gp[detail::kPx];
   out.y = gp[detail::kPy];
   out.angle = gp[detail::kPangle];
   out.length = gp[detail::kPlength] + glength;
-  out.bend = gp[detail::kPbend];
-  out.z = gz;
+  out.bend = gp[detail::kPbend] + gbend;
+  out.z = gz + gp[detail::kPz];
   out.color = {acc.v[Accum::kGcol], acc.v[Accum::kGcol + 1], acc.v[Accum::kGcol + 2]};
   return out;
 }

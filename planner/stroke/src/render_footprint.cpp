@@ -18,6 +18,39 @@ ModelConstants model_constants(const CanvasRaster& raster, const BrushModel& mod
   return mc;
 }
 
+namespace {
+
+/// The off-tracking of a dragged tuft (docs/stroke_model.md, step 1): the
+/// centreline's bend is scaled by bend_share = 1 - 2c/3 and the radius grows by
+/// 2 |c| |B| t (1 - t), c = sign(q) 1.5 (1 - exp(-2 |q|)), q = l |l| z / Lp^2.
+struct OffTrack {
+  double bend_share{1.0};
+  double width_share{0.0};  ///< |c|
+  double dshare_dz{0.0}, dshare_dlength{0.0};   ///< of bend_share
+  double dwidth_dz{0.0}, dwidth_dlength{0.0};   ///< of |c|
+};
+
+OffTrack off_track(double trail_length, double z, double Lp, double dLp_dlength) {
+  OffTrack o;
+  if (trail_length == 0.0) return o;
+  const double k = trail_length * std::abs(trail_length) / (Lp * Lp);
+  const double q = k * z;
+  const double e = std::exp(-2.0 * std::abs(q));
+  const double c = std::copysign(1.5 * (1.0 - e), q);
+  const double dc_dq = 3.0 * e;
+  const double dq_dz = k, dq_dlength = -2.0 * q / Lp * dLp_dlength;
+  o.bend_share = 1.0 - 2.0 * c / 3.0;
+  o.width_share = std::abs(c);
+  o.dshare_dz = -2.0 / 3.0 * dc_dq * dq_dz;
+  o.dshare_dlength = -2.0 / 3.0 * dc_dq * dq_dlength;
+  const double sign = q < 0.0 ? -1.0 : 1.0;
+  o.dwidth_dz = sign * dc_dq * dq_dz;
+  o.dwidth_dlength = sign * dc_dq * dq_dlength;
+  return o;
+}
+
+}  // namespace
+
 void build_footprint(const Stroke& st, const CanvasRaster& raster, const BrushModel& model, const ModelConstants& mc,
                      Footprint& g) {
   const double scale = raster.scale();
@@ -28,8 +61,10 @@ void build_footprint(const Stroke& st, const CanvasRaster& raster, const BrushMo
     Lp = kMinPaintedLength;
     dLp = 0.0;
   }
-  const double Bp = model.bend_gain * st.bend;
-  const double dBp = model.bend_gain;
+  const double Bp_raw = model.bend_gain * st.bend;
+  const OffTrack trail = off_track(model.trail_length, st.z, Lp, dLp);
+  const double Bp = Bp_raw * trail.bend_share;
+  const double dBp = model.bend_gain * trail.bend_share;
   const double c = std::cos(st.angle), sn = std::sin(st.angle);
   const double dw = model.width_max - model.width_min;
 
@@ -49,8 +84,14 @@ void build_footprint(const Stroke& st, const CanvasRaster& raster, const BrushMo
     g.dP[kPy][i] = dir(0.0, 1.0);
     g.dP[kPangle][i] = dir(-sn * lx - c * ly, c * lx - sn * ly);
     g.dP[kPlength][i] = dir(c * t * dLp, sn * t * dLp);
+    const double tt = t * (1.0 - t);
     const double bt = 3.0 * t * (1.0 - t) * dBp;
     g.dP[kPbend][i] = dir(-sn * bt, c * bt);
+    // Through the off-tracking, the centreline's bend moves with z and length.
+    const double ly_z = 3.0 * tt * Bp_raw * trail.dshare_dz, ly_len = 3.0 * tt * Bp_raw * trail.dshare_dlength;
+    g.dP[kPz][i] = dir(-sn * ly_z, c * ly_z);
+    g.dP[kPlength][i].x += dir(-sn * ly_len, c * ly_len).x;
+    g.dP[kPlength][i].y += dir(-sn * ly_len, c * ly_len).y;
 
     // Width from the model's depth profile (start_depth, z, z, end_depth),
     // linear in t piecewise, read depth_lead further along the stroke:
@@ -65,9 +106,22 @@ void build_footprint(const Stroke& st, const CanvasRaster& raster, const BrushMo
     const double dtw_dlength = lead_moves ? -model.depth_lead / (Lp * Lp) * dLp : 0.0;
     const double dw_dp =
         dw * model.width_gamma * std::pow(std::max(p, 1e-12), model.width_gamma - 1.0);
-    g.r[i] = 0.5 * model.width_at(p) * scale;
-    g.dr_dz[i] = 0.5 * dw_dp * dp_dz * scale;
-    g.dr_dlength[i] = 0.5 * dw_dp * dp_dtw * dtw_dlength * scale;
+    // Touch-down and lift-off tapers, by distance from the painted ends
+    // (Lp t and Lp (1 - t): the stroke's local x is Lp t exactly).
+    const EndTaper in = end_taper(Lp * t, model.touchdown_width, model.touchdown_length);
+    const EndTaper out = end_taper(Lp * (1.0 - t), model.liftoff_width, model.liftoff_length);
+    const double taper = in.value * out.value;
+    const double dtaper_dLp = in.d_distance * t * out.value + in.value * out.d_distance * (1.0 - t);
+    const double width = model.width_at(p);
+    // The inward (or outward) growth of the off-tracking: 2 |c| |B| t (1 - t).
+    const double B_abs = std::abs(Bp_raw), dB_abs = std::copysign(model.bend_gain, Bp_raw);
+    const double grow = 2.0 * trail.width_share * B_abs * tt;
+    g.r[i] = (0.5 * width * taper + grow) * scale;
+    g.dr_dz[i] = (0.5 * dw_dp * dp_dz * taper + 2.0 * trail.dwidth_dz * B_abs * tt) * scale;
+    g.dr_dlength[i] = (0.5 * (dw_dp * dp_dtw * dtw_dlength * taper + width * dtaper_dLp * dLp) +
+                       2.0 * trail.dwidth_dlength * B_abs * tt) *
+                      scale;
+    g.dr_dbend[i] = Bp_raw == 0.0 ? 0.0 : 2.0 * trail.width_share * dB_abs * tt * scale;
   }
 
   const double inf = std::numeric_limits<double>::infinity();

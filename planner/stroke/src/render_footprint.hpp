@@ -28,7 +28,7 @@ struct V2 {
 };
 
 /// Stroke parameter indices of the polyline derivative table.
-enum GeomParam : int { kPx = 0, kPy, kPangle, kPlength, kPbend, kGeomParams };
+enum GeomParam : int { kPx = 0, kPy, kPangle, kPlength, kPbend, kPz, kGeomParams };
 
 struct Footprint {
   bool visible{false};   ///< some pixel centre may be painted
@@ -48,7 +48,8 @@ struct Footprint {
   // backward tables
   std::array<std::array<V2, kPoints>, kGeomParams> dP{};  ///< dP[i]/d(param) [px per SI unit]
   std::array<double, kPoints> dr_dz{};                    ///< dr[i]/dz [px]
-  std::array<double, kPoints> dr_dlength{};               ///< dr[i]/d(length) [px/m] (through depth_lead)
+  std::array<double, kPoints> dr_dlength{};               ///< dr[i]/d(length) [px/m] (depth_lead, tapers, off-tracking)
+  std::array<double, kPoints> dr_dbend{};                 ///< dr[i]/d(bend) [px/m] (off-tracking)
 };
 
 /// Per-raster constants of the stroke model.

@@ -15,7 +15,7 @@
 namespace sfrida::sim {
 namespace {
 
-constexpr int kParams = 13;
+constexpr int kParams = 18;
 
 /// One fitted parameter: its field, its range (brush_model.json's) and a
 /// typical step that makes the parameters comparable.
@@ -38,6 +38,11 @@ const std::array<ParamInfo, kParams> kInfo{{
     {&planner::BrushModel::start_depth, 0.0, 1.0, 0.05},
     {&planner::BrushModel::end_depth, 0.0, 1.0, 0.05},
     {&planner::BrushModel::depth_lead, -0.02, 0.02, 5e-4},
+    {&planner::BrushModel::touchdown_width, 0.0, 2.0, 0.05},
+    {&planner::BrushModel::touchdown_length, 5e-4, 0.03, 5e-4},
+    {&planner::BrushModel::liftoff_width, 0.0, 2.0, 0.05},
+    {&planner::BrushModel::liftoff_length, 5e-4, 0.03, 5e-4},
+    {&planner::BrushModel::trail_length, -0.03, 0.03, 5e-4},
 }};
 
 using Vec = Eigen::Matrix<double, kParams, 1>;

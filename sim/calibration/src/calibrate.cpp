@@ -204,7 +204,7 @@ nlohmann::json calibration_report(const CalibrationRun& run) {
   j["fit"] = {{"loss_before", f.loss_before}, {"loss_after", f.loss_after}, {"iterations", f.iterations},
               {"renders", f.renders},
               {"loss", f.loss == FitLoss::robust ? "robust" : "l2"},
-              {"method", "Levenberg-Marquardt, central-difference Jacobian over 13 parameters"}};
+              {"method", "Levenberg-Marquardt, central-difference Jacobian over 18 parameters"}};
   j["model_before"] = model_json(run.initial);
   j["model_after"] = model_json(f.model);
   j["registration_rms_m"] = run.registration_rms;

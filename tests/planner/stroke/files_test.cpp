@@ -130,6 +130,9 @@ TEST(BrushModelFile, DefaultShipsAndRoundTrips) {
   m.start_depth = 0.35;
   m.end_depth = 0.05;
   m.depth_lead = 0.003;
+  m.touchdown_width = 1.3;
+  m.liftoff_length = 0.005;
+  m.trail_length = -0.008;
   m.calibration = BrushCalibration{"runs/cal", 36, 12, 0.41, 0.77};
   const auto a = temp("bm_a.json"), b = temp("bm_b.json");
   write_brush_model(a, m);
@@ -152,6 +155,19 @@ TEST(BrushModelFile, RejectsOutOfRangeAndUnknown) {
   j["start_offset"] = 0.05;  // beyond 20 mm
   EXPECT_THROW((void)brush_model_from_json(j, "bm.json"), InputError);
   j = to_json(BrushModel{});
+  j["trail_length"] = -0.04;  // beyond 30 mm
+  EXPECT_THROW((void)brush_model_from_json(j, "bm.json"), InputError);
+  j = to_json(BrushModel{});
+  j["touchdown_length"] = 0.0;  // a taper needs a length
+  EXPECT_THROW((void)brush_model_from_json(j, "bm.json"), InputError);
+  // Version 2 has no tapers and no off-tracking; without them it loads as
+  // the neutral values, which are the version 2 model exactly.
+  j = to_json(BrushModel{});
+  j["version"] = 2;
+  EXPECT_THROW((void)brush_model_from_json(j, "bm.json"), InputError);
+  for (const char* f : {"touchdown_width", "touchdown_length", "liftoff_width", "liftoff_length", "trail_length"})
+    j.erase(f);
+  EXPECT_EQ(brush_model_from_json(j, "bm.json"), BrushModel{});
   j["version"] = 1;  // version 1 has no start_offset, start_depth, end_depth
   EXPECT_THROW((void)brush_model_from_json(j, "bm.json"), InputError);
   j.erase("start_offset");
@@ -159,7 +175,7 @@ TEST(BrushModelFile, RejectsOutOfRangeAndUnknown) {
   j.erase("end_depth");
   j.erase("depth_lead");
   EXPECT_EQ(brush_model_from_json(j, "bm.json"), BrushModel{});
-  j["version"] = 3;
+  j["version"] = 4;
   EXPECT_THROW((void)brush_model_from_json(j, "bm.json"), InputError);
 }
 

@@ -152,6 +152,11 @@ BrushModel soft_brush() {
   m.start_depth = 0.45;
   m.end_depth = 0.1;
   m.depth_lead = 0.004;
+  m.touchdown_width = 1.4;
+  m.touchdown_length = 0.004;
+  m.liftoff_width = 0.6;
+  m.liftoff_length = 0.006;
+  m.trail_length = 0.006;
   return m;
 }
 
@@ -167,6 +172,30 @@ TEST(RenderGradient, RandomStrokesSoftBrush) {
   std::vector<Stroke> strokes;
   for (int i = 0; i < 6; ++i) strokes.push_back(random_stroke(rng, 0.127, 0.1016, 0.08));
   check_gradients(soft_brush(), strokes, 102, 128);
+}
+
+/// Short, strongly bent, deep strokes: where the off-tracking moves the
+/// centreline and the radius most (docs/stroke_model.md, step 1).
+std::vector<Stroke> short_bent_strokes(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  std::vector<Stroke> strokes;
+  for (int i = 0; i < 6; ++i) {
+    Stroke s = random_stroke(rng, 0.127, 0.1016, 0.07);
+    s.length = 0.01 + 0.015 * U(rng);
+    s.bend = (i % 2 == 0 ? 1.0 : -1.0) * (0.3 + 0.5 * U(rng)) * max_bend_for_length(s.length);
+    s.z = 0.45 + 0.5 * U(rng);
+    strokes.push_back(s);
+  }
+  return strokes;
+}
+
+TEST(RenderGradient, OffTrackingInwardsAndOutwards) {
+  for (const double trail : {0.007, -0.009}) {
+    BrushModel m = soft_brush();
+    m.trail_length = trail;
+    check_gradients(m, short_bent_strokes(trail > 0 ? 21 : 22), trail > 0 ? 106 : 107, 160);
+  }
 }
 
 TEST(RenderGradient, OverlappingStrokes) {

@@ -1,5 +1,5 @@
 #pragma once
-/// The planner's stroke model parameters for one brush (`sfrida.brush_model` v2; v1 files load).
+/// The planner's stroke model parameters for one brush (`sfrida.brush_model` v3; v1 and v2 files load).
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -28,6 +28,9 @@ struct BrushCalibration {
 ///  painted length = length_gain * length + length_offset; bend *= bend_gain
 ///  painted start  = planned start + start_offset along the stroke      [m]
 ///  the width at arc position s follows the depth planned depth_lead further on [m]
+///  touch-down / lift-off: the width is scaled by a taper that eases from
+///  touchdown_width at the painted start to 1 over touchdown_length, and
+///  likewise towards liftoff_width over liftoff_length before the end
 /// With start_depth = end_depth = 0.2 and start_offset = 0 (the defaults and
 /// what a v1 file means) this is FRIDA's press profile, anchored at the start.
 struct BrushModel {
@@ -47,6 +50,19 @@ struct BrushModel {
   /// The width profile leads the planned press by this distance along the
   /// stroke [m]: a tuft dragged behind the holder is pressed deep sooner.
   double depth_lead{0.0};
+  /// Width at the painted start as a share of the profile's width there; it
+  /// eases to 1 over touchdown_length [m]: the tuft lands with a blob (> 1)
+  /// or a point (< 1) and splays over a distance, not over a third of the
+  /// stroke. 1 (the default, and what a v1/v2 file means) is no taper.
+  double touchdown_width{1.0};
+  double touchdown_length{0.003};
+  /// The same towards the painted end: how the tuft lifts off.
+  double liftoff_width{1.0};
+  double liftoff_length{0.003};
+  /// How far the tuft drags behind the holder at full press [m]. A dragged
+  /// tuft off-tracks to the inside of a bend, as a trailer does: the paint
+  /// fills the concave side of a short bent stroke (docs/stroke_model.md).
+  double trail_length{0.0};
   std::optional<BrushCalibration> calibration{};
   bool operator==(const BrushModel&) const = default;
 
@@ -56,6 +72,15 @@ struct BrushModel {
   /// start_depth, rising linearly to z at t = 1/3, z until 2/3, then to end_depth.
   double depth_at(double z, double t) const;
 };
+
+/// The touch-down or lift-off taper at `distance` [m] from the painted end it
+/// belongs to: width_share + (1 - width_share) u (2 - u), u = distance /
+/// length, and 1 from u = 1 on (a quadratic ease, smooth where it joins 1).
+struct EndTaper {
+  double value{1.0};
+  double d_distance{0.0};  ///< d(value)/d(distance) [1/m]
+};
+EndTaper end_taper(double distance, double width_share, double length);
 
 nlohmann::json to_json(const BrushModel& model);
 /// Strict: throws InputError naming `file`, the JSON path and the value.

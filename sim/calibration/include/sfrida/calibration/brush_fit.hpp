@@ -3,7 +3,7 @@
 /// Levenberg-Marquardt on the renderer's image residual inside the strokes'
 /// regions, with a quarter of the strokes held out to check the fit.
 /// The renderer differentiates the strokes, not the model's parameters, so
-/// the Jacobian is by central differences over the thirteen model parameters.
+/// the Jacobian is by central differences over the eighteen model parameters.
 #include <cstdint>
 #include <vector>
 
