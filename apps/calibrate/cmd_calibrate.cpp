@@ -36,7 +36,7 @@ using sim::CalibrationGrid;
 struct CalibrateCli {
   std::string brush, out, robot{"xarm7"}, models, set, grid_size{"4x3x4"}, initial_model, painter{"twin"},
       truth_model, write_set, photos, scene, fit_loss{"l2"};
-  long long batch{16}, width{512}, iterations{30}, photo_width{1000};
+  long long batch{16}, width{512}, iterations{30}, photo_width{1000}, model_version{2};
   double heldout{0.25};
   std::uint64_t seed{1};
   bool quiet{false};
@@ -177,6 +177,7 @@ void run_calibrate(const CalibrateCli& c, const CLI::App& cmd) {
   opt.fit.max_iterations = static_cast<int>(c.iterations);
   opt.fit.heldout_fraction = c.heldout;
   opt.fit.loss = c.fit_loss == "l2" ? sim::FitLoss::l2 : sim::FitLoss::robust;
+  opt.fit.model_version = static_cast<int>(c.model_version);
   opt.fit.seed = c.seed;
   opt.failed_photo = fs::path(c.out) / "unregistered_photo.png";
   ProgressBar paint_bar("paint", static_cast<long>(plan.strokes.size()), progress_wanted(c.quiet));
@@ -289,6 +290,11 @@ void add_calibrate_command(CLI::App& app) {
                   "what the fit minimises over the RGB differences: l2 (squares: the model that paints "
                   "best) or robust (smooth L1: sharper edges, higher held-out soft IoU)")
       ->check(CLI::IsMember({"robust", "l2"}))
+      ->capture_default_str();
+  cmd->add_option("--model-version", cal->model_version,
+                  "stroke model form fitted: 2 (13 parameters: the model that paints best) or 3 (18: adds "
+                  "touch-down/lift-off tapers and the tuft's drag; higher held-out soft IoU on single strokes)")
+      ->check(CLI::IsMember({2LL, 3LL}))
       ->capture_default_str();
   cmd->add_option("--seed", cal->seed, "picks the held-out strokes")->capture_default_str();
   cmd->add_option("--initial-model", cal->initial_model, "model before the fit (default: MODELS/brush_model.json)");

@@ -55,6 +55,7 @@ nlohmann::json to_json(const BrushModel& m) {
   j["liftoff_width"] = m.liftoff_width;
   j["liftoff_length"] = m.liftoff_length;
   j["trail_length"] = m.trail_length;
+  j["trail_bend_limit"] = m.trail_bend_limit;
   if (m.calibration) {
     const auto& c = *m.calibration;
     j["calibration"] = {{"run", c.run},
@@ -93,6 +94,7 @@ BrushModel brush_model_from_json(const nlohmann::json& j, const std::string& fil
     m.liftoff_width = r.number("liftoff_width", 0.0, 2.0);
     m.liftoff_length = r.number("liftoff_length", 5e-4, 0.03, "m");
     m.trail_length = r.number("trail_length", -0.03, 0.03, "m");
+    m.trail_bend_limit = r.number("trail_bend_limit", 0.0, 0.2, "m");
   }
   if (r.has("calibration")) {
     auto c = r.object("calibration");

@@ -20,14 +20,11 @@ ModelConstants model_constants(const CanvasRaster& raster, const BrushModel& mod
 
 namespace {
 
-/// The off-tracking of a dragged tuft (docs/stroke_model.md, step 1): the
-/// centreline's bend is scaled by bend_share = 1 - 2c/3 and the radius grows by
-/// 2 |c| |B| t (1 - t), c = sign(q) 1.5 (1 - exp(-2 |q|)), q = l |l| z / Lp^2.
+/// The off-tracking of a dragged tuft (docs/stroke_model.md, step 1):
+/// c = sign(q) 1.5 (1 - exp(-2 |q|)), q = l |l| z / Lp^2, and its derivatives.
 struct OffTrack {
-  double bend_share{1.0};
-  double width_share{0.0};  ///< |c|
-  double dshare_dz{0.0}, dshare_dlength{0.0};   ///< of bend_share
-  double dwidth_dz{0.0}, dwidth_dlength{0.0};   ///< of |c|
+  double c{0.0};
+  double dc_dz{0.0}, dc_dlength{0.0};
 };
 
 OffTrack off_track(double trail_length, double z, double Lp, double dLp_dlength) {
@@ -36,16 +33,10 @@ OffTrack off_track(double trail_length, double z, double Lp, double dLp_dlength)
   const double k = trail_length * std::abs(trail_length) / (Lp * Lp);
   const double q = k * z;
   const double e = std::exp(-2.0 * std::abs(q));
-  const double c = std::copysign(1.5 * (1.0 - e), q);
   const double dc_dq = 3.0 * e;
-  const double dq_dz = k, dq_dlength = -2.0 * q / Lp * dLp_dlength;
-  o.bend_share = 1.0 - 2.0 * c / 3.0;
-  o.width_share = std::abs(c);
-  o.dshare_dz = -2.0 / 3.0 * dc_dq * dq_dz;
-  o.dshare_dlength = -2.0 / 3.0 * dc_dq * dq_dlength;
-  const double sign = q < 0.0 ? -1.0 : 1.0;
-  o.dwidth_dz = sign * dc_dq * dq_dz;
-  o.dwidth_dlength = sign * dc_dq * dq_dlength;
+  o.c = std::copysign(1.5 * (1.0 - e), q);
+  o.dc_dz = dc_dq * k;
+  o.dc_dlength = dc_dq * (-2.0 * q / Lp * dLp_dlength);
   return o;
 }
 
@@ -62,9 +53,21 @@ void build_footprint(const Stroke& st, const CanvasRaster& raster, const BrushMo
     dLp = 0.0;
   }
   const double Bp_raw = model.bend_gain * st.bend;
+  // Off-tracking moves the centreline in by 2 c B_eff t (1 - t) and grows the
+  // radius by 2 |c| B_eff t (1 - t). B_eff is |B| while the planned bend is
+  // within the largest the model was fitted on (trail_bend_limit), and that
+  // bend's beyond: the model does not extrapolate the drag to bends it has
+  // never seen.
   const OffTrack trail = off_track(model.trail_length, st.z, Lp, dLp);
-  const double Bp = Bp_raw * trail.bend_share;
-  const double dBp = model.bend_gain * trail.bend_share;
+  const double B_sign = std::copysign(1.0, Bp_raw);
+  const bool within = std::abs(st.bend) < model.trail_bend_limit;
+  const double B_eff = within ? std::abs(Bp_raw) : std::abs(model.bend_gain) * model.trail_bend_limit;
+  const double dBeff_dbend = within ? B_sign * model.bend_gain : 0.0;
+  const double Bp = Bp_raw - B_sign * (2.0 / 3.0) * trail.c * B_eff;
+  const double dBp = model.bend_gain - B_sign * (2.0 / 3.0) * trail.c * dBeff_dbend;
+  const double dBp_dz = -B_sign * (2.0 / 3.0) * trail.dc_dz * B_eff;
+  const double dBp_dlength = -B_sign * (2.0 / 3.0) * trail.dc_dlength * B_eff;
+  const double c_abs = std::abs(trail.c), c_sign = trail.c < 0.0 ? -1.0 : 1.0;
   const double c = std::cos(st.angle), sn = std::sin(st.angle);
   const double dw = model.width_max - model.width_min;
 
@@ -88,7 +91,7 @@ void build_footprint(const Stroke& st, const CanvasRaster& raster, const BrushMo
     const double bt = 3.0 * t * (1.0 - t) * dBp;
     g.dP[kPbend][i] = dir(-sn * bt, c * bt);
     // Through the off-tracking, the centreline's bend moves with z and length.
-    const double ly_z = 3.0 * tt * Bp_raw * trail.dshare_dz, ly_len = 3.0 * tt * Bp_raw * trail.dshare_dlength;
+    const double ly_z = 3.0 * tt * dBp_dz, ly_len = 3.0 * tt * dBp_dlength;
     g.dP[kPz][i] = dir(-sn * ly_z, c * ly_z);
     g.dP[kPlength][i].x += dir(-sn * ly_len, c * ly_len).x;
     g.dP[kPlength][i].y += dir(-sn * ly_len, c * ly_len).y;
@@ -113,15 +116,14 @@ void build_footprint(const Stroke& st, const CanvasRaster& raster, const BrushMo
     const double taper = in.value * out.value;
     const double dtaper_dLp = in.d_distance * t * out.value + in.value * out.d_distance * (1.0 - t);
     const double width = model.width_at(p);
-    // The inward (or outward) growth of the off-tracking: 2 |c| |B| t (1 - t).
-    const double B_abs = std::abs(Bp_raw), dB_abs = std::copysign(model.bend_gain, Bp_raw);
-    const double grow = 2.0 * trail.width_share * B_abs * tt;
+    // The inward (or outward) growth of the off-tracking: 2 |c| B_eff t (1 - t).
+    const double grow = 2.0 * c_abs * B_eff * tt;
     g.r[i] = (0.5 * width * taper + grow) * scale;
-    g.dr_dz[i] = (0.5 * dw_dp * dp_dz * taper + 2.0 * trail.dwidth_dz * B_abs * tt) * scale;
+    g.dr_dz[i] = (0.5 * dw_dp * dp_dz * taper + 2.0 * c_sign * trail.dc_dz * B_eff * tt) * scale;
     g.dr_dlength[i] = (0.5 * (dw_dp * dp_dtw * dtw_dlength * taper + width * dtaper_dLp * dLp) +
-                       2.0 * trail.dwidth_dlength * B_abs * tt) *
+                       2.0 * c_sign * trail.dc_dlength * B_eff * tt) *
                       scale;
-    g.dr_dbend[i] = Bp_raw == 0.0 ? 0.0 : 2.0 * trail.width_share * dB_abs * tt * scale;
+    g.dr_dbend[i] = 2.0 * c_abs * dBeff_dbend * tt * scale;
   }
 
   const double inf = std::numeric_limits<double>::infinity();

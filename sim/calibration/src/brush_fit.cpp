@@ -16,6 +16,14 @@ namespace sfrida::sim {
 namespace {
 
 constexpr int kParams = 18;
+/// The first kParamsV2 of kInfo are brush_model v2's; the rest came with v3.
+constexpr int kParamsV2 = 13;
+
+int fitted_params(int model_version) {
+  if (model_version == 2) return kParamsV2;
+  if (model_version == 3) return kParams;
+  throw InputError("calibrate", "model version", std::to_string(model_version) + ": must be 2 or 3");
+}
 
 /// One fitted parameter: its field, its range (brush_model.json's) and a
 /// typical step that makes the parameters comparable.
@@ -170,12 +178,21 @@ BrushFitResult fit_brush_model(const CalibrationData& data, const planner::Brush
   for (std::size_t i = 0; i < data.strokes.size(); ++i)
     if (!std::binary_search(res.heldout.begin(), res.heldout.end(), i)) res.fit.push_back(i);
   const auto& fit = res.fit;
+  // The drag is fitted on the set's bends only; the model keeps it at the
+  // largest of them for larger bends (BrushModel::trail_bend_limit).
+  planner::BrushModel base = initial;
+  base.trail_bend_limit = 0.0;
+  for (std::size_t i : fit) base.trail_bend_limit = std::max(base.trail_bend_limit, std::abs(data.strokes[i].bend));
 
   auto eval = [&](const Vec& p) {
     ++res.renders;
-    return residuals(data, render_with(data, model_of(initial, p), fit, options.threads), fit, options.loss);
+    return residuals(data, render_with(data, model_of(base, p), fit, options.threads), fit, options.loss);
   };
-  Vec p = project(params_of(initial));
+  // Parameters past `active` keep their initial value: their Jacobian
+  // columns stay zero, so the step leaves them.
+  const int active = fitted_params(options.model_version);
+  res.fitted_parameters = active;
+  Vec p = project(params_of(base));
   Eigen::VectorXd r = eval(p);
   double loss = r.squaredNorm();
   const double n = std::max<double>(1.0, static_cast<double>(r.size()));
@@ -185,8 +202,8 @@ BrushFitResult fit_brush_model(const CalibrationData& data, const planner::Brush
     res.iterations = it + 1;
     // Central differences in scaled coordinates q = p / scale; a step that
     // would leave the range is taken one-sided.
-    Eigen::MatrixXd J(r.size(), kParams);
-    for (int i = 0; i < kParams; ++i) {
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(r.size(), kParams);
+    for (int i = 0; i < active; ++i) {
       const auto& info = kInfo[static_cast<std::size_t>(i)];
       const double h = 0.25 * info.scale;
       Vec hi = p, lo = p;
@@ -221,7 +238,7 @@ BrushFitResult fit_brush_model(const CalibrationData& data, const planner::Brush
     if (!improved) break;
   }
   res.loss_after = loss / n;
-  res.model = model_of(initial, p);
+  res.model = model_of(base, p);
   res.heldout_before = score_strokes(data, initial, res.heldout, options.threads);
   res.heldout_after = score_strokes(data, res.model, res.heldout, options.threads);
   res.mean_iou_before = mean_of(res.heldout_before, &StrokeScore::iou);

@@ -204,7 +204,9 @@ nlohmann::json calibration_report(const CalibrationRun& run) {
   j["fit"] = {{"loss_before", f.loss_before}, {"loss_after", f.loss_after}, {"iterations", f.iterations},
               {"renders", f.renders},
               {"loss", f.loss == FitLoss::robust ? "robust" : "l2"},
-              {"method", "Levenberg-Marquardt, central-difference Jacobian over 18 parameters"}};
+              {"model_version", f.fitted_parameters == 13 ? 2 : 3},
+              {"method", "Levenberg-Marquardt, central-difference Jacobian over " +
+                             std::to_string(f.fitted_parameters) + " parameters"}};
   j["model_before"] = model_json(run.initial);
   j["model_after"] = model_json(f.model);
   j["registration_rms_m"] = run.registration_rms;

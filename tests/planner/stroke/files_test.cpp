@@ -165,7 +165,8 @@ TEST(BrushModelFile, RejectsOutOfRangeAndUnknown) {
   j = to_json(BrushModel{});
   j["version"] = 2;
   EXPECT_THROW((void)brush_model_from_json(j, "bm.json"), InputError);
-  for (const char* f : {"touchdown_width", "touchdown_length", "liftoff_width", "liftoff_length", "trail_length"})
+  for (const char* f :
+       {"touchdown_width", "touchdown_length", "liftoff_width", "liftoff_length", "trail_length", "trail_bend_limit"})
     j.erase(f);
   EXPECT_EQ(brush_model_from_json(j, "bm.json"), BrushModel{});
   j["version"] = 1;  // version 1 has no start_offset, start_depth, end_depth

@@ -198,6 +198,21 @@ TEST(RenderGradient, OffTrackingInwardsAndOutwards) {
   }
 }
 
+TEST(RenderGradient, OffTrackingBeyondItsBendLimit) {
+  // Bends of 3-20 mm against an 8 mm limit: some strokes follow the drag,
+  // the others keep the limit's.
+  BrushModel m = soft_brush();
+  m.trail_length = 0.007;
+  m.trail_bend_limit = 0.008;
+  auto strokes = short_bent_strokes(23);
+  int beyond = 0;
+  for (const Stroke& s : strokes) beyond += std::abs(s.bend) >= m.trail_bend_limit ? 1 : 0;
+  ASSERT_GE(beyond, 1);
+  ASSERT_LT(beyond, static_cast<int>(strokes.size()));
+  std::printf("%d of %zu strokes beyond the bend limit\n", beyond, strokes.size());
+  check_gradients(m, strokes, 108, 160);
+}
+
 TEST(RenderGradient, OverlappingStrokes) {
   // Eight strokes started within 1 cm of one point: each covers the others.
   std::mt19937_64 rng(13);

@@ -63,6 +63,10 @@ struct BrushModel {
   /// tuft off-tracks to the inside of a bend, as a trailer does: the paint
   /// fills the concave side of a short bent stroke (docs/stroke_model.md).
   double trail_length{0.0};
+  /// The largest planned |bend| [m] the off-tracking follows; beyond it the
+  /// drag stays at this bend's. `sfrida calibrate` sets it to the largest
+  /// |bend| of its stroke set, so the model does not extrapolate the drag.
+  double trail_bend_limit{0.03};
   std::optional<BrushCalibration> calibration{};
   bool operator==(const BrushModel&) const = default;
 

@@ -39,6 +39,10 @@ inline constexpr double kRobustLossScale = 0.02;
 
 struct BrushFitOptions {
   FitLoss loss{FitLoss::l2};  ///< what the fit minimises (docs/calibration.md#the-fit)
+  /// Which model form is fitted: 2 fits the thirteen parameters of
+  /// brush_model v2 (the tapers and the drag stay neutral), 3 all eighteen.
+  /// 2 is the default: it paints best (docs/calibration.md#model-forms).
+  int model_version{2};
   int max_iterations{30};         ///< Levenberg-Marquardt iterations
   double heldout_fraction{0.25};  ///< share of the strokes kept out of the fit
   std::uint64_t seed{1};          ///< picks the held-out strokes
@@ -62,6 +66,7 @@ struct BrushFitResult {
   FitLoss loss{};   ///< what was minimised
   int iterations{};
   int renders{};
+  int fitted_parameters{};  ///< 13 (model version 2) or 18 (3)
   double mean_iou_before{}, mean_iou_after{}, mean_ssim_before{}, mean_ssim_after{};
   double mean_soft_iou_before{}, mean_soft_iou_after{};
 };
