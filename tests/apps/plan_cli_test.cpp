@@ -49,7 +49,7 @@ TEST(PlanCli, BadInputsAreExit2WithAMessageAndNoOutput) {
   write_text(dir / "palette_bad.json", R"({"format": "sfrida.palette", "version": 1, "colors": [[1.5, 0, 0]]})");
   write_text(dir / "palette_empty.json", R"({"format": "sfrida.palette", "version": 1, "colors": []})");
   write_text(dir / "palette_notjson.json", "colors: red, green");
-  write_text(dir / "brush_v3.json", R"({"format": "sfrida.brush_model", "version": 3})");
+  write_text(dir / "brush_v4.json", R"({"format": "sfrida.brush_model", "version": 4})");
   const std::vector<BadCase> cases{
       {"missing target", {"--target", (dir / "nope.png").string(), "--out", "{OUT}"}, "no such file"},
       {"target not an image", {"--target", (dir / "text.png").string(), "--out", "{OUT}"}, "not a readable image"},
@@ -77,7 +77,7 @@ TEST(PlanCli, BadInputsAreExit2WithAMessageAndNoOutput) {
         "4"},
        "excludes"},
       {"brush model wrong version",
-       {"--target", kTarget, "--out", "{OUT}", "--brush-model", (dir / "brush_v3.json").string()},
+       {"--target", kTarget, "--out", "{OUT}", "--brush-model", (dir / "brush_v4.json").string()},
        "version"},
   };
   for (const auto& c : cases) expect_rejected("plan", c, dir / "out");
