@@ -10,7 +10,7 @@ namespace sfrida::planner {
 namespace {
 constexpr const char* kFormat = "sfrida.brush_model";
 // 2 added start_offset, start_depth, end_depth, depth_lead; 3 the touch-down
-// and lift-off tapers.
+// and lift-off tapers and the tuft's drag (trail_length, trail_bend_limit).
 constexpr int kVersion = 3;
 }  // namespace
 

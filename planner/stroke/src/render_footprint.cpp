@@ -88,13 +88,14 @@ void build_footprint(const Stroke& st, const CanvasRaster& raster, const BrushMo
     g.dP[kPangle][i] = dir(-sn * lx - c * ly, c * lx - sn * ly);
     g.dP[kPlength][i] = dir(c * t * dLp, sn * t * dLp);
     const double tt = t * (1.0 - t);
-    const double bt = 3.0 * t * (1.0 - t) * dBp;
+    const double bt = 3.0 * t * (1.0 - t) * dBp;  // not 3 tt dBp: the bits of a version 2 model stay
     g.dP[kPbend][i] = dir(-sn * bt, c * bt);
     // Through the off-tracking, the centreline's bend moves with z and length.
     const double ly_z = 3.0 * tt * dBp_dz, ly_len = 3.0 * tt * dBp_dlength;
     g.dP[kPz][i] = dir(-sn * ly_z, c * ly_z);
-    g.dP[kPlength][i].x += dir(-sn * ly_len, c * ly_len).x;
-    g.dP[kPlength][i].y += dir(-sn * ly_len, c * ly_len).y;
+    const V2 dP_len_trail = dir(-sn * ly_len, c * ly_len);
+    g.dP[kPlength][i].x += dP_len_trail.x;
+    g.dP[kPlength][i].y += dP_len_trail.y;
 
     // Width from the model's depth profile (start_depth, z, z, end_depth),
     // linear in t piecewise, read depth_lead further along the stroke:

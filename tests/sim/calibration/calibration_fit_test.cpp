@@ -3,6 +3,7 @@
 // tilted pinhole camera, registered, cut out and fitted. The fit must recover
 // the model well enough to beat the default model on held-out strokes.
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
@@ -97,6 +98,46 @@ TEST(CalibrationFit, RecoversAKnownModelThroughATiltedCamera) {
   EXPECT_NEAR(f.model.start_offset, truth_model().start_offset, 0.25e-3);
   EXPECT_NEAR(f.model.start_depth, truth_model().start_depth, 0.05);
   for (double rms : run.registration_rms) EXPECT_LT(rms, 0.3e-3);
+}
+
+TEST(CalibrationFit, ModelVersionThreeRecoversTheDragThatVersionTwoCannotFit) {
+  // A truth model with the version 3 terms: a drag that fills the inside of
+  // short bent strokes and a blob at touch-down. Version 3 fits them; version
+  // 2 leaves them neutral and matches the held-out strokes less well.
+  planner::BrushModel truth = truth_model();
+  truth.trail_length = 0.006;
+  truth.touchdown_width = 1.3;
+  truth.touchdown_length = 0.004;
+  CalibrationGrid grid;
+  grid.lengths = {0.015, 0.03, 0.045};
+  grid.depths = {0.2, 0.5, 0.8, 0.95};
+  const planner::Plan plan = make_calibration_plan(grid);
+  PinholeCamera cam;
+  cam.centre_C = {0.127, 0.1016, 0.36};
+  cam.focal_px = 900.0;
+  cam.width = 1000;
+  cam.height = 800;
+  ModelPainter painter(plan.canvas, truth, cam, 1016, 0.01, 3);
+  CalibrationOptions opt;
+  opt.width_px = 512;
+  opt.batch_size = 12;
+  opt.fit.model_version = 2;
+  const BrushFitResult v2 = run_calibration(painter, plan, planner::BrushModel{}, opt).fit;
+  opt.fit.model_version = 3;
+  const BrushFitResult v3 = run_calibration(painter, plan, planner::BrushModel{}, opt).fit;
+  std::printf("drag truth: held-out soft IoU version 2 %.3f (%d parameters), version 3 %.3f (%d); fitted trail %.4f m, "
+              "touch-down %.2f over %.4f m, bend limit %.4f m\n",
+              v2.mean_soft_iou_after, v2.fitted_parameters, v3.mean_soft_iou_after, v3.fitted_parameters,
+              v3.model.trail_length, v3.model.touchdown_width, v3.model.touchdown_length, v3.model.trail_bend_limit);
+  EXPECT_EQ(v2.fitted_parameters, 13);
+  EXPECT_EQ(v3.fitted_parameters, 18);
+  // Version 2 keeps the version 3 terms where they start.
+  EXPECT_EQ(v2.model.trail_length, 0.0);
+  EXPECT_EQ(v2.model.touchdown_width, 1.0);
+  // The drag is kept at the set's largest bend.
+  EXPECT_EQ(v3.model.trail_bend_limit, 0.006);
+  EXPECT_NEAR(v3.model.trail_length, truth.trail_length, 0.5e-3);  // measured 6.0 mm
+  EXPECT_GT(v3.mean_soft_iou_after, v2.mean_soft_iou_after + 0.015);  // measured 0.935 -> 0.971
 }
 
 }  // namespace

@@ -31,6 +31,7 @@ struct BrushCalibration {
 ///  touch-down / lift-off: the width is scaled by a taper that eases from
 ///  touchdown_width at the painted start to 1 over touchdown_length, and
 ///  likewise towards liftoff_width over liftoff_length before the end
+///  drag: the tuft dragged trail_length behind off-tracks into (or out of) a bend
 /// With start_depth = end_depth = 0.2 and start_offset = 0 (the defaults and
 /// what a v1 file means) this is FRIDA's press profile, anchored at the start.
 struct BrushModel {

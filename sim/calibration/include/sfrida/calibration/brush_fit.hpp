@@ -3,7 +3,8 @@
 /// Levenberg-Marquardt on the renderer's image residual inside the strokes'
 /// regions, with a quarter of the strokes held out to check the fit.
 /// The renderer differentiates the strokes, not the model's parameters, so
-/// the Jacobian is by central differences over the eighteen model parameters.
+/// the Jacobian is by central differences over the fitted model parameters
+/// (13, or 18 with BrushFitOptions::model_version 3).
 #include <cstdint>
 #include <vector>
 
