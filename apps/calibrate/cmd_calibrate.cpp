@@ -6,6 +6,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "common/cli_common.hpp"
 #include "common/commands.hpp"
@@ -33,9 +34,16 @@ namespace {
 namespace fs = std::filesystem;
 using sim::CalibrationGrid;
 
+/// The generated set's axes: --grid-size, or the values of --lengths/--bends/--depths.
+struct GridCli {
+  std::string grid_size{"4x3x4"};
+  std::vector<double> lengths_mm, bends_mm, depths;
+};
+
 struct CalibrateCli {
-  std::string brush, out, robot{"xarm7"}, models, set, grid_size{"4x3x4"}, initial_model, painter{"twin"},
-      truth_model, write_set, photos, scene, fit_loss{"l2"};
+  std::string brush, out, robot{"xarm7"}, models, set, initial_model, painter{"twin"}, truth_model, write_set, photos,
+      scene, fit_loss{"l2"};
+  GridCli grid;
   long long batch{16}, width{512}, iterations{30}, photo_width{1000}, model_version{2};
   double heldout{0.25};
   std::uint64_t seed{1};
@@ -59,10 +67,25 @@ CalibrationGrid grid_from_size(const std::string& text) {
   return sim::calibration_grid_of_size(lengths, bends, depths);
 }
 
-/// The calibration stroke set: --set's plan file, else the generated grid of --grid-size.
-planner::Plan calibration_set(const std::string& set, const std::string& grid_size) {
-  if (!set.empty()) return planner::read_plan(set);
-  return sim::make_calibration_plan(grid_from_size(grid_size));
+/// The calibration stroke set: --set's plan file, else the generated grid of
+/// --grid-size with the axes given by --lengths, --bends or --depths in place
+/// of its own (make_calibration_plan checks each stroke and the layout).
+planner::Plan calibration_set(const std::string& set, const GridCli& grid) {
+  const bool values_given = !grid.lengths_mm.empty() || !grid.bends_mm.empty() || !grid.depths.empty();
+  if (!set.empty()) {
+    if (values_given) bad("--set", set, "goes without --lengths, --bends and --depths (they make a generated set)");
+    return planner::read_plan(set);
+  }
+  CalibrationGrid g = grid_from_size(grid.grid_size);
+  const auto metres = [](const std::vector<double>& mm) {
+    std::vector<double> m;
+    for (double v : mm) m.push_back(v * 1e-3);
+    return m;
+  };
+  if (!grid.lengths_mm.empty()) g.lengths = metres(grid.lengths_mm);
+  if (!grid.bends_mm.empty()) g.bends = metres(grid.bends_mm);
+  if (!grid.depths.empty()) g.depths = grid.depths;
+  return sim::make_calibration_plan(g);
 }
 
 // report.html of a calibration: the set through the fitted model against the
@@ -121,7 +144,7 @@ void run_calibrate(const CalibrateCli& c, const CLI::App& cmd) {
   require_integer_in_range(c.photo_width, L::photo_width_px, who, "--photo-width");
   const fs::path models = c.models.empty() ? find_models_dir() : fs::path(c.models);
 
-  planner::Plan plan = calibration_set(c.set, c.grid_size);
+  planner::Plan plan = calibration_set(c.set, c.grid);
   if (!c.write_set.empty()) {  // the old spelling of `sfrida calibration-set`
     planner::write_plan(c.write_set, plan);
     return;
@@ -209,23 +232,31 @@ void run_calibrate(const CalibrateCli& c, const CLI::App& cmd) {
                 run.fit.fit.size(), run.fit.heldout.size(), c.out.c_str());
 }
 
-/// --set / --grid-size: the stroke set, shared by calibrate and calibration-set.
-void add_set_options(CLI::App* cmd, std::string& set, std::string& grid_size) {
+/// --set, --grid-size, --lengths, --bends, --depths: the stroke set, shared
+/// by calibrate and calibration-set.
+void add_set_options(CLI::App* cmd, std::string& set, GridCli& grid) {
   using G = sim::CalibrationGridLimits;
   cmd->add_option("--set", set, "calibration stroke set (a plan file, e.g. assets/calibration/grid48.json)");
-  cmd->add_option("--grid-size", grid_size,
+  cmd->add_option("--grid-size", grid.grid_size,
                   "generated set when no --set: lengths x bends x depths, " + G::lengths.help() + " x " +
-                      G::bends.help() + " x " + G::depths.help())
+                      G::bends.help() + " x " + G::depths.help() +
+                      ", spread over lengths 15..45 mm, bends -6..6 mm, depths 0.2..0.95")
       ->capture_default_str();
+  cmd->add_option("--lengths", grid.lengths_mm, "generated set: these stroke lengths [mm] instead (e.g. 12,30,50,70)")
+      ->delimiter(',');
+  cmd->add_option("--bends", grid.bends_mm, "generated set: these bends [mm] instead (|bend| <= length, <= 30)")
+      ->delimiter(',');
+  cmd->add_option("--depths", grid.depths, "generated set: these press depths instead (0.1..0.99)")->delimiter(',');
 }
 
 struct CalibrationSetCli {
-  std::string out, set, grid_size{"4x3x4"};
+  std::string out, set;
+  GridCli grid;
   bool quiet{false};
 };
 
 void run_calibration_set(const CalibrationSetCli& c) {
-  const planner::Plan plan = calibration_set(c.set, c.grid_size);
+  const planner::Plan plan = calibration_set(c.set, c.grid);
   planner::write_plan(c.out, plan);
   if (!c.quiet)
     std::printf("calibration set: %zu strokes; %s (its trajectory: sfrida trajectory --plan %s)\n", plan.strokes.size(),
@@ -239,7 +270,7 @@ void add_calibration_set_command(CLI::App& app) {
       "Write the calibration stroke set (a plan file) that `sfrida calibrate` paints: what a real robot\n"
       "paints for `calibrate --painter photos` (its joint trajectory: sfrida trajectory --plan SET).");
   cmd->add_option("--out", c->out, "plan file to write (sfrida.plan v1)")->required();
-  add_set_options(cmd, c->set, c->grid_size);
+  add_set_options(cmd, c->set, c->grid);
   add_quiet_flag(cmd, c->quiet);
   cmd->callback([c] { run_calibration_set(*c); });
 }
@@ -273,7 +304,7 @@ void add_calibrate_command(CLI::App& app) {
   add_robot_option(cmd, cal->robot);
   add_models_option(cmd, cal->models);
   add_scene_option(cmd, cal->scene);
-  add_set_options(cmd, cal->set, cal->grid_size);
+  add_set_options(cmd, cal->set, cal->grid);
   using L = sim::CalibrationLimits;
   cmd->add_option("--batch", cal->batch, "strokes painted between two photos, " + L::batch_size.help())
       ->capture_default_str();

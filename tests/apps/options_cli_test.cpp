@@ -5,6 +5,8 @@
 // the robot, --iters with calibrate's old --iterations kept as a hidden
 // alias that config.toml records under the new name, and calibration-set.
 #include <gtest/gtest.h>
+#include <algorithm>
+#include <utility>
 
 #include <filesystem>
 #include <string>
@@ -273,6 +275,51 @@ TEST(OptionsCli, CalibrationSetIsItsOwnCommandAndWriteSetStillWorks) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--brush"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "run"));
+}
+
+// --lengths/--bends/--depths replace the generated grid's axes (mm, mm, z);
+// a stroke outside the valid ranges or a set too large for the canvas is an
+// input error naming what is wrong, and nothing is written.
+TEST(OptionsCli, CalibrationSetAxesAreGivenInMillimetres) {
+  const fs::path dir = fresh_dir("options_set_axes");
+  auto r = run_sfrida({"calibration-set", "--out", (dir / "span.json").string(), "--lengths", "12,70", "--bends",
+                       "-12,0,12", "--depths", "0.3"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const planner::Plan span = planner::read_plan(dir / "span.json");
+  ASSERT_EQ(span.strokes.size(), 6u);
+  std::vector<double> lengths, bends;
+  for (const auto& s : span.strokes) {
+    lengths.push_back(s.length);
+    bends.push_back(s.bend);
+    EXPECT_EQ(s.z, 0.3);
+  }
+  EXPECT_DOUBLE_EQ(*std::min_element(lengths.begin(), lengths.end()), 0.012);
+  EXPECT_DOUBLE_EQ(*std::max_element(lengths.begin(), lengths.end()), 0.070);
+  EXPECT_DOUBLE_EQ(*std::min_element(bends.begin(), bends.end()), -0.012);
+  EXPECT_DOUBLE_EQ(*std::max_element(bends.begin(), bends.end()), 0.012);
+  // Only the axes given change: --grid-size 2x1x2's bend (0) is kept.
+  r = run_sfrida({"calibration-set", "--out", (dir / "l.json").string(), "--grid-size", "2x1x2", "--lengths", "60"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const planner::Plan l = planner::read_plan(dir / "l.json");
+  ASSERT_EQ(l.strokes.size(), 2u);
+  for (const auto& s : l.strokes) EXPECT_EQ(std::pair(s.length, s.bend), std::pair(0.060, 0.0));
+  // A bend larger than its stroke is not a valid stroke.
+  r = run_sfrida({"calibration-set", "--out", (dir / "x.json").string(), "--lengths", "8", "--bends", "12"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("bend 0.012 m"), std::string::npos) << r.err;
+  // 48 long, strongly bent strokes do not fit the canvas.
+  r = run_sfrida({"calibration-set", "--out", (dir / "x.json").string(), "--lengths", "12,30,50,70", "--bends",
+                  "-12,0,12"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("do not fit the canvas"), std::string::npos) << r.err;
+  r = run_sfrida({"calibration-set", "--out", (dir / "x.json").string(), "--set",
+                  source_path("assets/calibration/grid48.json").string(), "--depths", "0.5"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--set"), std::string::npos) << r.err;
+  r = run_sfrida({"calibration-set", "--out", (dir / "x.json").string(), "--depths", "0.5,deep"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--depths"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "x.json"));
 }
 
 // calibrate's old --iterations is the same option as --iters: config.toml
