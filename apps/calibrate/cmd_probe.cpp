@@ -35,6 +35,7 @@ nlohmann::json shape_json(const sim::ProbeStroke& p) {
   return {{"length_m", p.stroke.length}, {"bend_m", p.stroke.bend}, {"z", p.stroke.z},
           {"width_m", p.shape.width}, {"continuity", p.shape.continuity}, {"coverage_sum_m2", p.shape.coverage_sum},
           {"peak_coverage", p.shape.peak_coverage}, {"dots", p.shape.dots}, {"offset_m", p.shape.offset},
+          {"offset_along_m", p.shape.offset_along}, {"offset_across_m", p.shape.offset_across},
           {"centerline_offset_m", p.shape.centerline_offset}};
 }
 

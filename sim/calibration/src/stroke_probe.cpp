@@ -208,7 +208,15 @@ StrokeShape measure_stroke_shape(const CoverageMap& map, const planner::Stroke& 
   planned_centroid /= static_cast<double>(line.size());
   s.continuity = static_cast<double>(seen) / static_cast<double>(line.size());
   s.centerline_offset = s.coverage_sum > 0.0 ? (painted_centroid - planned_centroid).norm() : INFINITY;
-  s.offset = s.coverage_sum > 0.0 ? (painted_centroid - footprint_centroid(map.raster, model, planned)).norm() : INFINITY;
+  if (s.coverage_sum > 0.0) {
+    const Eigen::Vector2d miss = painted_centroid - footprint_centroid(map.raster, model, planned);
+    const Eigen::Vector2d chord(std::cos(planned.angle), std::sin(planned.angle));
+    s.offset = miss.norm();
+    s.offset_along = miss.dot(chord);
+    s.offset_across = miss.dot(Eigen::Vector2d(-chord.y(), chord.x()));
+  } else {
+    s.offset = s.offset_along = s.offset_across = INFINITY;
+  }
   // Width: the seen span across the stroke at 21 points of its middle 60%.
   std::vector<double> widths;
   for (int i = 0; i <= 20; ++i) {

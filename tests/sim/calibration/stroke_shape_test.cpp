@@ -5,8 +5,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <span>
 
+#include "sfrida/calibration/cutout.hpp"
 #include "sfrida/calibration/stroke_probe.hpp"
+#include "sfrida/stroke/render.hpp"
 #include "sfrida/render/mujoco_runtime.hpp"
 #include "sfrida/robot/robot_model.hpp"
 
@@ -116,6 +119,34 @@ TEST(StrokeShape, AStrokeAcrossWetPaintCarriesItsColorOn) {
   // films were stirred together (0.361).
   EXPECT_GT(c_alone[2], 0.5);
   EXPECT_LT(c_crossed[2], c_alone[2] - 0.02);
+}
+
+// The placement offset is split along the planned chord and across it (+:
+// the chord's left). Paint laid as the model's own footprint moved 2 mm
+// ahead and 1 mm to the right of a slanted stroke reads back as +2 / -1 mm.
+TEST(StrokeShape, PlacementOffsetIsSplitAlongAndAcrossTheChord) {
+  const planner::BrushModel model;
+  const planner::Stroke planned = centred(0.03, 0.6, 2.0);
+  const Eigen::Vector2d chord(std::cos(planned.angle), std::sin(planned.angle)), left(-chord.y(), chord.x());
+  planner::Stroke moved = planned;
+  const Eigen::Vector2d shift = 0.002 * chord - 0.001 * left;
+  moved.x += shift.x();
+  moved.y += shift.y();
+  CoverageMap map{CanvasRaster::with_width(planner::Plan{}.canvas, 512), {}};
+  const planner::StrokeRenderer renderer(map.raster, model, planner::RenderOptions{1});
+  const Image white(map.raster.width_px, map.raster.height_px);
+  const PixelRect all{0, 0, map.raster.width_px, map.raster.height_px};
+  const auto coverage_of = [&](const planner::Stroke& s) {
+    return paint_alpha(white, renderer.render(std::span(&s, 1), white), all, s.color);
+  };
+  map.coverage = coverage_of(moved);
+  const StrokeShape s = measure_stroke_shape(map, planned, model);
+  EXPECT_NEAR(s.offset_along, 0.002, 2e-5);
+  EXPECT_NEAR(s.offset_across, -0.001, 2e-5);
+  EXPECT_NEAR(s.offset, std::hypot(0.002, 0.001), 2e-5);
+  // Unmoved, the paint is where the model puts it.
+  map.coverage = coverage_of(planned);
+  EXPECT_LT(measure_stroke_shape(map, planned, model).offset, 2e-5);
 }
 
 }  // namespace

@@ -41,6 +41,8 @@ struct StrokeShape {
   /// Placement: coverage centroid to the centroid of the planner's footprint
   /// of the stroke (alpha-weighted, rendered with the probe's model) [m].
   double offset{};
+  double offset_along{};   ///< the offset's component along the chord (+: ahead, towards the end) [m]
+  double offset_across{};  ///< ... across it (+: to the chord's left, the side of a positive bend) [m]
   double centerline_offset{};  ///< coverage centroid to the planned centreline's centroid (uniform in t) [m]
 };
 /// `model` predicts the footprint the placement is measured against.
