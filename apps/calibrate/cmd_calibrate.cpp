@@ -230,6 +230,9 @@ void run_calibrate(const CalibrateCli& c, const CLI::App& cmd) {
                 run.fit.mean_iou_before, run.fit.mean_iou_after, run.fit.mean_soft_iou_before, run.fit.mean_soft_iou_after,
                 run.fit.mean_ssim_before, run.fit.mean_ssim_after,
                 run.fit.fit.size(), run.fit.heldout.size(), c.out.c_str());
+  if (!c.quiet)
+    std::printf("held-out placement (paint's centroid to the model's): mean %.2f -> %.2f mm, largest %.2f mm\n",
+                run.fit.mean_offset_before * 1e3, run.fit.mean_offset_after * 1e3, run.fit.max_offset_after * 1e3);
 }
 
 /// --set, --grid-size, --lengths, --bends, --depths: the stroke set, shared

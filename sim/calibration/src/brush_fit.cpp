@@ -11,6 +11,7 @@
 #include "sfrida/core/error.hpp"
 #include "sfrida/objective/image_losses.hpp"
 #include "sfrida/stroke/render.hpp"
+#include "sfrida/stroke/stroke.hpp"
 
 namespace sfrida::sim {
 namespace {
@@ -120,6 +121,33 @@ void check_data(const CalibrationData& data) {
     throw InputError("calibration data", "", "photos must be raster-sized");
 }
 
+/// Coverage-weighted centroid of `alpha` (row-major over `region`) [m, frame C];
+/// `fallback` when nothing is covered.
+Eigen::Vector2d coverage_centroid(const std::vector<double>& alpha, const PixelRect& region, const CanvasRaster& raster,
+                                  const Eigen::Vector2d& fallback) {
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  double total = 0.0;
+  std::size_t k = 0;
+  for (int v = region.v0; v < region.v1; ++v)
+    for (int u = region.u0; u < region.u1; ++u, ++k) {
+      sum += alpha[k] * raster.to_canvas({u + 0.5, v + 0.5});
+      total += alpha[k];
+    }
+  return total > 0.0 ? Eigen::Vector2d(sum / total) : fallback;
+}
+
+/// Where the paint lies against where the model puts it, along and across the chord.
+void score_placement(StrokeScore& s, const std::vector<double>& planned, const StrokeCutout& cut,
+                     const planner::Stroke& stroke, const CanvasRaster& raster) {
+  const Eigen::Vector2d middle = planner::centerline_point(stroke, 0.5);
+  const Eigen::Vector2d miss = coverage_centroid(cut.alpha, cut.region, raster, middle) -
+                               coverage_centroid(planned, cut.region, raster, middle);
+  const Eigen::Vector2d chord(std::cos(stroke.angle), std::sin(stroke.angle));
+  s.offset = miss.norm();
+  s.offset_along = miss.dot(chord);
+  s.offset_across = miss.dot(Eigen::Vector2d(-chord.y(), chord.x()));
+}
+
 double mean_of(const std::vector<StrokeScore>& s, double StrokeScore::*f) {
   double sum = 0.0;
   for (const auto& x : s) sum += x.*f;
@@ -157,6 +185,7 @@ std::vector<StrokeScore> score_strokes(const CalibrationData& data, const planne
     const Image a = crop(rendered, cut.region), b = crop(data.after, cut.region);
     s.ssim = planner::ssim(a, b);
     s.l1 = planner::mean_l1(a, b);
+    score_placement(s, planned_alpha, cut, data.strokes[i], data.raster);
     out.push_back(s);
   }
   return out;
@@ -247,6 +276,9 @@ BrushFitResult fit_brush_model(const CalibrationData& data, const planner::Brush
   res.mean_soft_iou_before = mean_of(res.heldout_before, &StrokeScore::soft_iou);
   res.mean_soft_iou_after = mean_of(res.heldout_after, &StrokeScore::soft_iou);
   res.mean_ssim_after = mean_of(res.heldout_after, &StrokeScore::ssim);
+  res.mean_offset_before = mean_of(res.heldout_before, &StrokeScore::offset);
+  res.mean_offset_after = mean_of(res.heldout_after, &StrokeScore::offset);
+  for (const auto& s : res.heldout_after) res.max_offset_after = std::max(res.max_offset_after, s.offset);
   res.model.calibration = planner::BrushCalibration{"", static_cast<int>(res.fit.size()), static_cast<int>(res.heldout.size()),
                                            res.mean_iou_before, res.mean_iou_after};
   return res;

@@ -174,7 +174,9 @@ nlohmann::json calibration_report(const CalibrationRun& run) {
   const auto& f = run.fit;
   j["heldout"] = {{"mean_iou_before", f.mean_iou_before}, {"mean_iou_after", f.mean_iou_after},
                   {"mean_soft_iou_before", f.mean_soft_iou_before}, {"mean_soft_iou_after", f.mean_soft_iou_after},
-                  {"mean_ssim_before", f.mean_ssim_before}, {"mean_ssim_after", f.mean_ssim_after}};
+                  {"mean_ssim_before", f.mean_ssim_before}, {"mean_ssim_after", f.mean_ssim_after},
+                  {"mean_offset_m_before", f.mean_offset_before}, {"mean_offset_m_after", f.mean_offset_after},
+                  {"max_offset_m_after", f.max_offset_after}};
   auto per = nlohmann::json::array();
   for (std::size_t k = 0; k < f.heldout.size(); ++k) {
     const planner::Stroke& s = run.plan.strokes[f.heldout[k]];
@@ -189,7 +191,11 @@ nlohmann::json calibration_report(const CalibrationRun& run) {
                    {"ssim_before", f.heldout_before[k].ssim},
                    {"ssim_after", f.heldout_after[k].ssim},
                    {"l1_before", f.heldout_before[k].l1},
-                   {"l1_after", f.heldout_after[k].l1}});
+                   {"l1_after", f.heldout_after[k].l1},
+                   {"offset_m_before", f.heldout_before[k].offset},
+                   {"offset_m_after", f.heldout_after[k].offset},
+                   {"offset_along_m_after", f.heldout_after[k].offset_along},
+                   {"offset_across_m_after", f.heldout_after[k].offset_across}});
   }
   j["heldout_per_stroke"] = per;
   auto cuts = nlohmann::json::array();

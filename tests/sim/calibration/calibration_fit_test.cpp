@@ -98,6 +98,16 @@ TEST(CalibrationFit, RecoversAKnownModelThroughATiltedCamera) {
   EXPECT_NEAR(f.model.start_offset, truth_model().start_offset, 0.25e-3);
   EXPECT_NEAR(f.model.start_depth, truth_model().start_depth, 0.05);
   for (double rms : run.registration_rms) EXPECT_LT(rms, 0.3e-3);
+  // Placement: the truth's footprint starts 1 mm early (and differs in width
+  // and press), so the default model's lies ahead of the paint; the fitted
+  // one's on it. Measured 0.692 -> 0.023 mm, along -0.237 mm before.
+  double along_before = 0.0;
+  for (const auto& s : f.heldout_before) along_before += s.offset_along / static_cast<double>(f.heldout_before.size());
+  std::printf("held-out placement mean %.3f -> %.3f mm (along %.3f mm before)\n", f.mean_offset_before * 1e3,
+              f.mean_offset_after * 1e3, along_before * 1e3);
+  EXPECT_LT(along_before, -0.1e-3);
+  EXPECT_GT(f.mean_offset_before, 0.4e-3);
+  EXPECT_LT(f.mean_offset_after, 0.1e-3);
 }
 
 TEST(CalibrationFit, ModelVersionThreeRecoversTheDragThatVersionTwoCannotFit) {

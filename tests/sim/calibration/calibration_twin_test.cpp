@@ -66,6 +66,13 @@ TEST_P(CalibrationTwinBrush, FittedModelBeatsTheDefaultOnHeldOutStrokes) {
   // 0.880 while the servos rang; 0.700 / 0.876 with version 1's nine parameters).
   EXPECT_GE(f.mean_soft_iou_after, spec.name == "round_8mm_stiff" ? 0.85 : 0.77);
   EXPECT_LT(f.loss_after, f.loss_before);
+  // Placement on the held-out strokes (docs/twin.md#stroke-shape): the paint's
+  // centroid against the fitted model's, the issue's <= 1 mm on average. Measured
+  // 3.05 -> 0.42 mm (soft; largest 1.17) and 0.87 -> 0.29 mm (stiff; largest 0.34).
+  std::printf("%s: held-out placement mean %.2f -> %.2f mm, largest %.2f mm\n", GetParam(), f.mean_offset_before * 1e3,
+              f.mean_offset_after * 1e3, f.max_offset_after * 1e3);
+  EXPECT_LT(f.mean_offset_after, f.mean_offset_before);
+  EXPECT_LE(f.mean_offset_after, 1.0e-3);
 
   // The same photos fitted with the robust loss (docs/calibration.md#the-fit),
   // which sharpens the edges that the squares blur: measured 0.860 (soft)

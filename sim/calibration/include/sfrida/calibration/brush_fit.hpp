@@ -57,6 +57,10 @@ struct StrokeScore {
   double soft_iou{};  ///< coverages: sum min / sum max
   double ssim{};  ///< over the stroke's region
   double l1{};    ///< mean absolute difference over the region
+  /// Placement: the painted coverage's centroid to the model's (both
+  /// coverage-weighted over the region) [m]; along the stroke's chord
+  /// (+: ahead) and across it (+: the chord's left).
+  double offset{}, offset_along{}, offset_across{};
 };
 
 struct BrushFitResult {
@@ -70,6 +74,7 @@ struct BrushFitResult {
   int fitted_parameters{};  ///< 13 (model version 2) or 18 (3)
   double mean_iou_before{}, mean_iou_after{}, mean_ssim_before{}, mean_ssim_after{};
   double mean_soft_iou_before{}, mean_soft_iou_after{};
+  double mean_offset_before{}, mean_offset_after{}, max_offset_after{};  ///< held-out placement [m]
 };
 
 /// The indices held out of the fit: a seeded shuffle's first round(n * fraction)
