@@ -121,31 +121,15 @@ void check_data(const CalibrationData& data) {
     throw InputError("calibration data", "", "photos must be raster-sized");
 }
 
-/// Coverage-weighted centroid of `alpha` (row-major over `region`) [m, frame C];
-/// `fallback` when nothing is covered.
-Eigen::Vector2d coverage_centroid(const std::vector<double>& alpha, const PixelRect& region, const CanvasRaster& raster,
-                                  const Eigen::Vector2d& fallback) {
-  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
-  double total = 0.0;
-  std::size_t k = 0;
-  for (int v = region.v0; v < region.v1; ++v)
-    for (int u = region.u0; u < region.u1; ++u, ++k) {
-      sum += alpha[k] * raster.to_canvas({u + 0.5, v + 0.5});
-      total += alpha[k];
-    }
-  return total > 0.0 ? Eigen::Vector2d(sum / total) : fallback;
-}
-
-/// Where the paint lies against where the model puts it, along and across the chord.
+/// Where the paint lies against where the model puts it.
 void score_placement(StrokeScore& s, const std::vector<double>& planned, const StrokeCutout& cut,
                      const planner::Stroke& stroke, const CanvasRaster& raster) {
   const Eigen::Vector2d middle = planner::centerline_point(stroke, 0.5);
-  const Eigen::Vector2d miss = coverage_centroid(cut.alpha, cut.region, raster, middle) -
-                               coverage_centroid(planned, cut.region, raster, middle);
-  const Eigen::Vector2d chord(std::cos(stroke.angle), std::sin(stroke.angle));
-  s.offset = miss.norm();
-  s.offset_along = miss.dot(chord);
-  s.offset_across = miss.dot(Eigen::Vector2d(-chord.y(), chord.x()));
+  const Placement p = placement_of(coverage_centroid(cut.alpha, cut.region, raster, middle),
+                                   coverage_centroid(planned, cut.region, raster, middle), stroke);
+  s.offset = p.offset;
+  s.offset_along = p.along;
+  s.offset_across = p.across;
 }
 
 double mean_of(const std::vector<StrokeScore>& s, double StrokeScore::*f) {

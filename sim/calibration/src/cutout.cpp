@@ -97,4 +97,23 @@ Image crop(const Image& image, const PixelRect& r) {
   return out;
 }
 
+Eigen::Vector2d coverage_centroid(const std::vector<double>& alpha, const PixelRect& region, const CanvasRaster& raster,
+                                  const Eigen::Vector2d& fallback) {
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  double total = 0.0;
+  std::size_t k = 0;
+  for (int v = region.v0; v < region.v1; ++v)
+    for (int u = region.u0; u < region.u1; ++u, ++k) {
+      sum += alpha[k] * raster.to_canvas({u + 0.5, v + 0.5});
+      total += alpha[k];
+    }
+  return total > 0.0 ? Eigen::Vector2d(sum / total) : fallback;
+}
+
+Placement placement_of(const Eigen::Vector2d& painted, const Eigen::Vector2d& modelled, const planner::Stroke& stroke) {
+  const Eigen::Vector2d miss = painted - modelled;
+  const Eigen::Vector2d chord(std::cos(stroke.angle), std::sin(stroke.angle));
+  return {miss.norm(), miss.dot(chord), miss.dot(Eigen::Vector2d(-chord.y(), chord.x()))};
+}
+
 }  // namespace sfrida::sim

@@ -170,15 +170,7 @@ Eigen::Vector2d footprint_centroid(const CanvasRaster& raster, const planner::Br
   const planner::StrokeRenderer renderer(raster, model, planner::RenderOptions{1});
   const planner::Stroke one[] = {stroke};
   const auto alpha = planned_alpha(renderer.render(one, Image(raster.width_px, raster.height_px)), stroke.color);
-  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
-  double total = 0.0;
-  for (int v = 0; v < raster.height_px; ++v)
-    for (int u = 0; u < raster.width_px; ++u) {
-      const double a = alpha[static_cast<std::size_t>(v) * raster.width_px + u];
-      sum += a * raster.to_canvas({u + 0.5, v + 0.5});
-      total += a;
-    }
-  return total > 0.0 ? Eigen::Vector2d(sum / total) : Eigen::Vector2d::Zero();
+  return coverage_centroid(alpha, PixelRect{0, 0, raster.width_px, raster.height_px}, raster, Eigen::Vector2d::Zero());
 }
 }  // namespace
 
@@ -209,11 +201,10 @@ StrokeShape measure_stroke_shape(const CoverageMap& map, const planner::Stroke& 
   s.continuity = static_cast<double>(seen) / static_cast<double>(line.size());
   s.centerline_offset = s.coverage_sum > 0.0 ? (painted_centroid - planned_centroid).norm() : INFINITY;
   if (s.coverage_sum > 0.0) {
-    const Eigen::Vector2d miss = painted_centroid - footprint_centroid(map.raster, model, planned);
-    const Eigen::Vector2d chord(std::cos(planned.angle), std::sin(planned.angle));
-    s.offset = miss.norm();
-    s.offset_along = miss.dot(chord);
-    s.offset_across = miss.dot(Eigen::Vector2d(-chord.y(), chord.x()));
+    const Placement p = placement_of(painted_centroid, footprint_centroid(map.raster, model, planned), planned);
+    s.offset = p.offset;
+    s.offset_along = p.along;
+    s.offset_across = p.across;
   } else {
     s.offset = s.offset_along = s.offset_across = INFINITY;
   }

@@ -5,6 +5,8 @@
 #include <cstddef>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "sfrida/core/canvas.hpp"
 #include "sfrida/core/image.hpp"
 #include "sfrida/stroke/stroke.hpp"
@@ -57,5 +59,19 @@ double soft_coverage_iou(const std::vector<double>& a, const std::vector<double>
 
 /// The region's pixels of `image` as an image of their own.
 Image crop(const Image& image, const PixelRect& region);
+
+/// Coverage-weighted centroid of `alpha` (row-major over `region`) [m, frame
+/// C]; `fallback` when nothing is covered.
+Eigen::Vector2d coverage_centroid(const std::vector<double>& alpha, const PixelRect& region, const CanvasRaster& raster,
+                                  const Eigen::Vector2d& fallback);
+
+/// Where paint lies against where a model puts it: the distance between
+/// their centroids and its components along a stroke's chord (+: ahead,
+/// towards the end) and across it (+: the chord's left, the side a positive
+/// bend bulges to) [m].
+struct Placement {
+  double offset{}, along{}, across{};
+};
+Placement placement_of(const Eigen::Vector2d& painted, const Eigen::Vector2d& modelled, const planner::Stroke& stroke);
 
 }  // namespace sfrida::sim
