@@ -182,8 +182,16 @@ void TwinRun::save_checkpoint(std::size_t next_segment) {
   extra["strokes_done"] = twin_.stats().strokes.size();
   // joints.csv so far beside the state: only ever appended to, so a copy
   // newer than state.bin (a kill between the two writes) still holds the
-  // rows state.bin counts as its first joints_bytes.
-  write_file_atomic(out_ / "checkpoint" / "joints.csv", joints_csv_);
+  // rows state.bin counts as its first joints_bytes. Written whole at a
+  // run's first checkpoint, then only the rows since (it grows to ~10 MB at
+  // 400 strokes, and rewriting it cost most of the checkpoints' time,
+  // docs/performance.md#the-painting-run).
+  const fs::path joints = out_ / "checkpoint" / "joints.csv";
+  if (checkpoint_joints_bytes_ == 0 || checkpoint_joints_bytes_ > joints_csv_.size())
+    write_file_atomic(joints, joints_csv_);
+  else
+    append_file_durably(joints, std::string_view(joints_csv_).substr(checkpoint_joints_bytes_));
+  checkpoint_joints_bytes_ = joints_csv_.size();
   extra["joint_rows"] = joint_rows_;
   extra["joints_bytes"] = joints_csv_.size();
   twin_.save_checkpoint(out_ / "checkpoint" / "state.bin", extra.dump());
@@ -227,6 +235,7 @@ void TwinRun::restore_joints(const fs::path& file, const nlohmann::json& where) 
   text.resize(bytes);
   joints_csv_ = std::move(text);
   joint_rows_ = where["joint_rows"].get<long>();
+  checkpoint_joints_bytes_ = 0;  // the next checkpoint writes the file whole
 }
 
 std::size_t TwinRun::next_segment(const nlohmann::json& where, std::size_t segments) const {

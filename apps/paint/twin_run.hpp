@@ -121,6 +121,7 @@ class TwinRun {
   std::vector<std::string> pending_log_;  // lines noted before open_outputs()
   std::string joints_csv_;                 // joints.csv as recorded so far (rows of sim time and arm joints)
   long joint_rows_{0};
+  std::size_t checkpoint_joints_bytes_{0};  // of joints_csv_ in checkpoint/joints.csv by this process (0: none yet)
   nlohmann::json fingerprint_;
   nlohmann::json checkpoint_extra_ = nlohmann::json::object();
   std::string resumed_file_;  // the checkpoint resume() restored, for messages

@@ -180,6 +180,7 @@ void expect_clean_stop(const fs::path& plan, const fs::path& reference, int sign
   const auto resumed = run_sfrida(resume);
   ASSERT_EQ(resumed.status, 0) << resumed.err;
   EXPECT_TRUE(slurp(reference / "canvas.png") == slurp(out / "canvas.png")) << name << ": resumed canvas differs";
+  EXPECT_TRUE(slurp(reference / "joints.csv") == slurp(out / "joints.csv")) << name << ": resumed joints differ";
   EXPECT_EQ(report_without_video(reference), report_without_video(out)) << name << ": resumed report differs";
 }
 
@@ -203,6 +204,9 @@ TEST_F(ExecuteRun, SigkillAtSeededMomentsThenResumeIsByteIdentical) {
     const auto r2 = run_sfrida(resumable ? with(a, {"--resume", out.string()}) : a);
     ASSERT_EQ(r2.status, 0) << "after a SIGKILL at " << at << " s: " << r2.err;
     EXPECT_TRUE(slurp(*reference_ / "canvas.png") == slurp(out / "canvas.png")) << "kill at " << at << " s";
+    // The checkpoint's joints.csv grows by appends (twin_run.cpp): the resumed
+    // run's rows are the uninterrupted run's.
+    EXPECT_TRUE(slurp(*reference_ / "joints.csv") == slurp(out / "joints.csv")) << "kill at " << at << " s";
     EXPECT_EQ(report_without_video(*reference_), report_without_video(out)) << "kill at " << at << " s";
     EXPECT_TRUE(temporaries_in(out).empty()) << temporaries_in(out).front();
   }

@@ -103,10 +103,14 @@ void BM_TwinCheckpointLoad(benchmark::State& state) {
 }
 // Frames as the run writes them: rendered at the state reached mid-stroke,
 // captioned (default), piped to ffmpeg; the time includes ffmpeg finishing.
-void video_frames(benchmark::State& state, bool legacy, bool antialiased) {
+void video_frames(benchmark::State& state, bool legacy, bool antialiased, bool fine) {
   install_mujoco_handlers();
   Setup s;
   if (antialiased) s.config.scene.video_multisamples = s.config.scene.multisamples;
+  if (fine || legacy) {  // MuJoCo's default tessellation, as the photos are drawn
+    s.config.scene.video_slices = 28;
+    s.config.scene.video_stacks = 16;
+  }
   if (legacy) {
     s.config.video_width = 640;
     s.config.video_height = 480;
@@ -138,13 +142,15 @@ void video_frames(benchmark::State& state, bool legacy, bool antialiased) {
   state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
 }
 
-void BM_VideoFrame(benchmark::State& state) { video_frames(state, state.range(0) == 0, state.range(0) == 2); }
+void BM_VideoFrame(benchmark::State& state) {
+  video_frames(state, state.range(0) == 0, state.range(0) == 2, state.range(0) == 3);
+}
 
 BENCHMARK(BM_TwinPressingStroke)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_TwinCheckpointSave)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TwinCheckpointLoad)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TwinOneStrokeRoutine)->Unit(benchmark::kMillisecond)->Iterations(2);
-BENCHMARK(BM_VideoFrame)->ArgName("legacy0_default1_aa2")->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
+BENCHMARK(BM_VideoFrame)->ArgName("legacy0_default1_aa2_fine3")->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
 
 }  // namespace
 }  // namespace sfrida::sim

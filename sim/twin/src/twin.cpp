@@ -501,17 +501,42 @@ TwinStageTimes Twin::stage_times() const {
   return t;
 }
 
-OffscreenRenderer& Twin::renderer(RenderView& view, int width, int height, int samples) {
+Twin::ContextVisual Twin::photo_visual() const {
+  const int h = static_cast<int>(std::lround(config_.photo_width * config_.layout.canvas.size.height /
+                                             config_.layout.canvas.size.width));
+  return {config_.photo_width, h, m_->vis.quality.offsamples, m_->vis.quality.numslices, m_->vis.quality.numstacks};
+}
+
+Twin::ContextVisual Twin::video_visual() const {
+  const SceneOptions& s = config_.scene;
+  return {config_.video_width, config_.video_height, s.video_multisamples, s.video_slices, s.video_stacks};
+}
+
+template <class Make>
+auto Twin::with_context_visual(const ContextVisual& v, Make&& make) {
+  // mjr_makeContext sizes the buffer, its anti-aliasing and the capsules'
+  // display lists from the model's <visual>: one context each for the photos
+  // and the video (docs/twin.md#video).
+  const mjVisual saved = m_->vis;
+  m_->vis.global.offwidth = v.width;
+  m_->vis.global.offheight = v.height;
+  m_->vis.quality.offsamples = v.samples;
+  m_->vis.quality.numslices = v.slices;
+  m_->vis.quality.numstacks = v.stacks;
+  try {
+    auto made = make();
+    m_->vis = saved;
+    return made;
+  } catch (...) {
+    m_->vis = saved;
+    throw;
+  }
+}
+
+OffscreenRenderer& Twin::renderer(RenderView& view, const ContextVisual& v) {
   upload_paint();
   if (!view.renderer) {
-    // mjr_makeContext sizes the buffer and its anti-aliasing from the model's
-    // <visual>: one context each for the photos and the video (docs/twin.md#video).
-    const mjVisual saved = m_->vis;
-    m_->vis.global.offwidth = width;
-    m_->vis.global.offheight = height;
-    m_->vis.quality.offsamples = samples;
-    view.renderer = std::make_unique<OffscreenRenderer>(m_);
-    m_->vis = saved;
+    view.renderer = with_context_visual(v, [&] { return std::make_unique<OffscreenRenderer>(m_); });
     view.texture_stale = {};  // the context was made from the texture as it is now
   }
   if (!view.texture_stale.empty()) {
@@ -536,7 +561,7 @@ void Twin::set_bristle_colors() {
 
 RgbFrame Twin::render_overview() {
   set_bristle_colors();
-  OffscreenRenderer& r = renderer(video_view_, config_.video_width, config_.video_height, config_.scene.video_multisamples);
+  OffscreenRenderer& r = renderer(video_view_, video_visual());
   RgbFrame f;
   r.render(m_, d_, overview_cam_, f, config_.video_width, config_.video_height);
   if (config_.video_inset_width > 0) {
@@ -574,9 +599,7 @@ void Twin::start_video(std::function<void(const RgbFrame& frame)> sink) {
   video_pipeline_.reset();
   // The photo context first: contexts are made one at a time, never while
   // the video thread draws (MuJoCo loads its GL entry points as it makes one).
-  const int photo_h = static_cast<int>(std::lround(config_.photo_width * config_.layout.canvas.size.height /
-                                                   config_.layout.canvas.size.width));
-  renderer(photo_view_, config_.photo_width, photo_h, m_->vis.quality.offsamples);
+  renderer(photo_view_, photo_visual());
   upload_paint();  // the video context is made from the texture as it is now
   video_stale_ = {};
   VideoLayout layout;
@@ -587,18 +610,8 @@ void Twin::start_video(std::function<void(const RgbFrame& frame)> sink) {
     const CanvasSize& cs = config_.layout.canvas.size;
     layout.inset = top_right_inset(layout.width, layout.height, config_.video_inset_width, cs.width / cs.height);
   }
-  // As renderer(): the video context's buffer and anti-aliasing from <visual>.
-  const mjVisual saved = m_->vis;
-  m_->vis.global.offwidth = config_.video_width;
-  m_->vis.global.offheight = config_.video_height;
-  m_->vis.quality.offsamples = config_.scene.video_multisamples;
-  try {
-    video_pipeline_ = std::make_unique<VideoPipeline>(m_, layout, std::move(sink));
-  } catch (...) {
-    m_->vis = saved;
-    throw;
-  }
-  m_->vis = saved;
+  video_pipeline_ =
+      with_context_visual(video_visual(), [&] { return std::make_unique<VideoPipeline>(m_, layout, std::move(sink)); });
 }
 
 void Twin::finish_video() {
@@ -634,11 +647,10 @@ void Twin::submit_video_frame(const TwinCallbacks& cb) {
 }
 
 RgbFrame Twin::photograph_top() {
-  const int h = static_cast<int>(std::lround(config_.photo_width * config_.layout.canvas.size.height /
-                                             config_.layout.canvas.size.width));
+  const ContextVisual v = photo_visual();
   // The photo shows the canvas, not the arm and brush above it.
   RgbFrame f;
-  render_top(renderer(photo_view_, config_.photo_width, h, m_->vis.quality.offsamples), f, config_.photo_width, h, false);
+  render_top(renderer(photo_view_, v), f, v.width, v.height, false);
   return f;
 }
 

@@ -46,6 +46,22 @@ TEST(AtomicFile, WritesTheBytesAndLeavesNoTemporary) {
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
 }
 
+TEST(AtomicFile, AppendsToTheEndOfAnExistingFileOnly) {
+  const fs::path dir = fresh("append");
+  write_file_atomic(dir / "rows.csv", "1,2\n");
+  append_file_durably(dir / "rows.csv", "3,4\n");
+  append_file_durably(dir / "rows.csv", "");
+  append_file_durably(dir / "rows.csv", "5,6\n");
+  EXPECT_EQ(read_file(dir / "rows.csv"), "1,2\n3,4\n5,6\n");
+  try {
+    append_file_durably(dir / "missing.csv", "x");
+    ADD_FAILURE() << "appended to a file that does not exist";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing.csv"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir / "missing.csv"));
+}
+
 TEST(AtomicFile, RemovesOnlyTheTemporariesOfDeadProcesses) {
   const fs::path dir = fresh("stale");
   const pid_t dead = dead_pid();

@@ -14,6 +14,12 @@ namespace sfrida {
 /// folder is missing or unwritable; never leaves the temporary behind.
 void write_file_atomic(const std::filesystem::path& path, std::string_view bytes);
 
+/// Appends `bytes` to the existing file `path` and fsyncs it: for a file that
+/// only ever grows, whose readers take a prefix of known length (the
+/// checkpoint's joints.csv). A crash mid-append leaves that prefix intact.
+/// Throws InputError naming the path when it is missing or unwritable.
+void append_file_durably(const std::filesystem::path& path, std::string_view bytes);
+
 /// The temporary a writer of `path` in this process uses: `path.tmp-<pid><extension>`.
 std::filesystem::path temporary_path(const std::filesystem::path& path, std::string_view extension = "");
 

@@ -35,6 +35,12 @@ struct SceneOptions {
   /// Anti-aliasing of the video frames (their own context): none, as at
   /// 1280 x 720 it cost half the frame rate (docs/twin.md#video).
   int video_multisamples{0};
+  /// How finely the video context draws capsules, spheres and cylinders
+  /// (<quality numslices, numstacks>, whose defaults 28 x 16 the photos
+  /// keep): 16 x 8 draws a frame in about 0.68x the time, most of it the
+  /// tuft's bristles, which are a few pixels across (docs/twin.md#video).
+  int video_slices{16};
+  int video_stacks{8};
   /// A neutral backdrop for the overview camera (docs/twin.md#video): a grey
   /// floor under the table and a light grey gradient sky, instead of black.
   /// Visual only (no contacts); the top camera sees the table alone.

@@ -202,6 +202,11 @@ class Twin {
                               const std::function<void(const std::string& extra)>& accept = {});
 
  private:
+  /// What a GL context is made with (mjr_makeContext reads it from the
+  /// model's <visual>): its buffer, anti-aliasing and capsule tessellation.
+  struct ContextVisual {
+    int width{}, height{}, samples{}, slices{}, stacks{};
+  };
   struct RenderView {
     std::unique_ptr<OffscreenRenderer> renderer;
     TexelRect texture_stale{};  // the texels of the paint texture changed since its last upload
@@ -248,9 +253,13 @@ class Twin {
   template <class Draw>
   void with_top_view_groups(bool show_brush, Draw&& draw);
   void set_bristle_colors();
-  /// `view`'s renderer (made at width x height, `samples` anti-aliasing, on
-  /// first use), with the paint texture up to date.
-  OffscreenRenderer& renderer(RenderView& view, int width, int height, int samples);
+  ContextVisual photo_visual() const;  ///< the photos: <visual>'s anti-aliasing and tessellation
+  ContextVisual video_visual() const;  ///< the video frames: SceneOptions' video_* fields
+  /// `make()` with the model's <visual> set to `v`, restored afterwards (also when it throws).
+  template <class Make>
+  auto with_context_visual(const ContextVisual& v, Make&& make);
+  /// `view`'s renderer (made with `v` on first use), with the paint texture up to date.
+  OffscreenRenderer& renderer(RenderView& view, const ContextVisual& v);
   /// The top camera at width x height; the arm hidden, and the brush too unless `show_brush`.
   void render_top(OffscreenRenderer& r, RgbFrame& frame, int width, int height, bool show_brush);
 
