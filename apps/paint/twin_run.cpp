@@ -381,7 +381,18 @@ nlohmann::json TwinRun::timings() const {
           {"physics_wall_s", st.wall_physics},
           {"real_time_factor", wall > 0 ? st.sim_time / wall : 0.0},
           {"physics_real_time_factor", st.wall_physics > 0 ? st.sim_time / st.wall_physics : 0.0},
-          {"breakdown_s", breakdown()}};
+          {"breakdown_s", breakdown()},
+          {"physics_solver", solver_counts()}};
+}
+
+nlohmann::json TwinRun::solver_counts() const {
+  // How hard MuJoCo's Newton solver worked per step (docs/performance.md#the-painting-run).
+  const sim::TwinStageTimes t = twin_.stage_times();
+  const double steps = static_cast<double>(std::max(t.solver_steps, 1L));
+  return {{"steps", t.solver_steps},
+          {"iteration_limit", twin_.config().scene.solver_iterations},
+          {"mean_iterations", static_cast<double>(t.solver_iterations) / steps},
+          {"share_at_limit", static_cast<double>(t.solver_steps_at_limit) / steps}};
 }
 
 nlohmann::json TwinRun::breakdown() const {

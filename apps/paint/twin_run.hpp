@@ -135,6 +135,8 @@ class TwinRun {
   std::vector<std::string> caption() const;
   /// The wall time of each stage (timings.json "breakdown_s").
   nlohmann::json breakdown() const;
+  /// The Newton solver's iterations per step (timings.json "physics_solver").
+  nlohmann::json solver_counts() const;
   /// joints.csv as it was at the checkpoint `where` describes (checkpoint/joints.csv).
   void restore_joints(const std::filesystem::path& file, const nlohmann::json& where);
 };

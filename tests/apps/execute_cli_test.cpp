@@ -84,6 +84,11 @@ TEST_F(ExecuteRun, EveryOutputIsByteIdenticalRunToRun) {
   EXPECT_FALSE(report.contains("wall_time_s"));
   const auto timings = nlohmann::json::parse(slurp(*reference_ / "timings.json"));
   EXPECT_GT(timings.at("wall_time_s").get<double>(), 0.0);
+  // The solver's counts cover every step of the run (docs/performance.md#the-painting-run).
+  const auto& solver = timings.at("physics_solver");
+  EXPECT_EQ(solver.at("steps").get<long>(), report.at("steps").get<long>());
+  EXPECT_EQ(solver.at("iteration_limit").get<int>(), 12);
+  EXPECT_LE(solver.at("mean_iterations").get<double>(), 12.0);
   EXPECT_TRUE(temporaries_in(*reference_).empty());
 }
 

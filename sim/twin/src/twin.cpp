@@ -298,6 +298,9 @@ std::optional<std::pair<TwinStatus, std::string>> Twin::step_and_check(const int
   stats_.wall_physics += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
   ++stats_.steps;
   stats_.sim_time = d_->time;
+  ++times_.solver_steps;
+  times_.solver_iterations += d_->solver_iter;
+  if (d_->solver_iter >= m_->opt.iterations) ++times_.solver_steps_at_limit;
   const auto grew = [&](int w) { return d_->warning[w].number > warn_before[w]; };
   if (grew(mjWARN_CONTACTFULL) || grew(mjWARN_CNSTRFULL))
     return std::pair{TwinStatus::contact_full, std::string("the contact buffer is full (raise nconmax/njmax)")};

@@ -118,6 +118,10 @@ struct TwinStageTimes {
   double video_wait{};    ///< the simulation waiting for the video thread to free a frame
   double video_scene{};   ///< filling a frame's scenes and texels (simulation thread)
   RenderTimes video, photo;  ///< the video's and the photos' upload, draw and read-back (video: on its thread)
+  /// mj_step's Newton solver, beside `physics` (counts, not times): steps,
+  /// iterations summed over them, and steps that used every iteration of
+  /// <option iterations> (its tolerance not reached).
+  long solver_steps{}, solver_iterations{}, solver_steps_at_limit{};
 };
 
 /// The result of run(): status, and where it stopped.
