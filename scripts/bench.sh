@@ -2,13 +2,17 @@
 # Runs every benchmark program and the three reference runs of
 # docs/performance.md, and prints one table: figure, value, goal.
 #
-#   scripts/bench.sh [--out DIR] [--baseline-rev REV] [--quick] [--no-paint]
+#   scripts/bench.sh [--out DIR] [--baseline-rev REV] [--rounds N] [--quick] [--no-paint]
 #
 #   --out DIR           where the runs and the raw results go (default build/bench)
 #   --baseline-rev REV  also builds REV (a commit of this repository) into
 #                       DIR/baseline and runs the same commands with it, one
 #                       after the other on this machine, for the before/after
 #                       ratios the goals are stated in
+#   --rounds N          runs the reference runs N times (default 1), current
+#                       and baseline alternately (A B A B ...), and gives each
+#                       ratio per round and their mean: this machine's speed
+#                       drifts from minute to minute (docs/performance.md)
 #   --quick             fewer repetitions and a 100-stroke painting run (a smoke
 #                       run of the script, not the reported figures)
 #   --no-paint          skips the painting run (the longest: minutes per binary)
@@ -21,18 +25,21 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${SFRIDA_BUILD_DIR:-$root/build}"
 out="$build/bench"
 baseline_rev=""
+rounds=1
 quick=0
 paint=1
 while [ $# -gt 0 ]; do
   case "$1" in
     --out) out="${2:?--out needs a folder}"; shift 2 ;;
     --baseline-rev) baseline_rev="${2:?--baseline-rev needs a commit}"; shift 2 ;;
+    --rounds) rounds="${2:?--rounds needs a count}"; shift 2 ;;
     --quick) quick=1; shift ;;
     --no-paint) paint=0; shift ;;
-    -h | --help) sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h | --help) awk 'NR > 1 && !/^#/ {exit} NR > 1' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "bench: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
+[[ "$rounds" =~ ^[1-9][0-9]?$ ]] || { echo "bench: --rounds must be a whole number from 1 to 99, not '$rounds'" >&2; exit 2; }
 python=/usr/bin/python3
 [ -x "$python" ] || { echo "bench: Debian's python3 (/usr/bin/python3) is needed to collect the results" >&2; exit 2; }
 [ -x /usr/bin/time ] || { echo "bench: /usr/bin/time is needed (apt-get install time)" >&2; exit 2; }
@@ -99,16 +106,19 @@ plan_args=(plan --target "$root/assets/targets/sunset.png" --strokes 400 --iters
 paint_args=(paint --target "$root/assets/targets/sunset.png" --strokes "$strokes" --iters 400
   --video-fps 25 --video-speed 16 --quiet)
 cal_args=(calibrate --brush "$root/models/brushes/round_8mm.json" --quiet)
-for who in current baseline; do
-  bin="$sfrida"
-  if [ "$who" = baseline ]; then
-    [ -n "$base_sfrida" ] || continue
-    bin="$base_sfrida"
-  fi
-  timed "plan_$who" "$bin" "${plan_args[@]}"
-  timed "calibrate_$who" "$bin" "${cal_args[@]}"
-  if [ "$paint" = 1 ]; then timed "paint_$who" "$bin" "${paint_args[@]}"; fi
+rm -rf "$out"/{plan,calibrate,paint}_{current,baseline}_r*
+for ((r = 1; r <= rounds; r++)); do
+  for who in current baseline; do
+    bin="$sfrida"
+    if [ "$who" = baseline ]; then
+      [ -n "$base_sfrida" ] || continue
+      bin="$base_sfrida"
+    fi
+    timed "plan_${who}_r$r" "$bin" "${plan_args[@]}"
+    timed "calibrate_${who}_r$r" "$bin" "${cal_args[@]}"
+    if [ "$paint" = 1 ]; then timed "paint_${who}_r$r" "$bin" "${paint_args[@]}"; fi
+  done
 done
 
-"$python" "$root/scripts/bench_table.py" "$out" --strokes "$strokes" --quick "$quick" \
+"$python" "$root/scripts/bench_table.py" "$out" --strokes "$strokes" --quick "$quick" --rounds "$rounds" \
   ${baseline_rev:+--baseline-rev "$baseline_rev"}

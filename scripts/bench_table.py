@@ -71,6 +71,7 @@ def main():
     ap.add_argument("--strokes", type=int, default=400)
     ap.add_argument("--quick", type=int, default=0)
     ap.add_argument("--baseline-rev", default="")
+    ap.add_argument("--rounds", type=int, default=1)
     a = ap.parse_args()
     d = a.dir
     rows = []
@@ -100,55 +101,72 @@ def main():
         if img and alls:
             r = alls[0] / img[0]
             row(f"iteration with all guidance / image only, {n} strokes", fmt(r), f"<= {goal}", r <= goal)
-    plan_now, plan_old = time_v(d, "plan_current"), time_v(d, "plan_baseline")
-    if plan_now:
+    # The reference runs, round by round (bench.sh --rounds: current and
+    # baseline alternately); a ratio is given per round and as their mean.
+    rounds = range(1, a.rounds + 1)
+
+    def ratio_row(figure, now, old, key, goal, below=True, unit=" s"):
+        pairs = [(n[key], o[key]) for n, o in zip(now, old) if n and o]
+        if not pairs:
+            return
+        ratios = [n / o for n, o in pairs]
+        mean = sum(ratios) / len(ratios)
+        before = ", ".join(f"{o:.{1 if o < 100 else 0}f}" for _, o in pairs)
+        per = "" if len(ratios) == 1 else "; rounds " + ", ".join(f"{r:.3f}" for r in ratios)
+        met = None if goal is None else (mean <= goal if below else mean >= goal)
+        row(figure, f"{mean:.3f} ({before}{unit} before{per})",
+            "" if goal is None else (f"<= {goal}" if below else f">= {goal}"), met)
+
+    plan_now = [time_v(d, f"plan_current_r{r}") for r in rounds]
+    plan_old = [time_v(d, f"plan_baseline_r{r}") for r in rounds]
+    if plan_now[0]:
         row("plan 400 strokes x 400 iterations, 256 px: wall, peak RSS",
-            f"{plan_now['wall']:.1f} s, {plan_now['rss_mb']:.0f} MB")
-    if plan_now and plan_old:
-        r = plan_now["wall"] / plan_old["wall"]
-        row("plan 400 x 400: wall, current / baseline", f"{r:.3f} ({plan_old['wall']:.1f} s before)", "<= 0.4", r <= 0.4)
+            ", ".join(f"{t['wall']:.1f} s" for t in plan_now if t) + f", {plan_now[0]['rss_mb']:.0f} MB")
+    ratio_row("plan 400 x 400: wall, current / baseline", plan_now, plan_old, "wall", 0.4)
 
     # 3. The painting run
-    def paint_figures(who):
-        t = time_v(d, "paint_" + who)
-        tj = load(os.path.join(d, "paint_" + who, "timings.json"))
+    def paint_figures(who, r):
+        t = time_v(d, f"paint_{who}_r{r}")
+        tj = load(os.path.join(d, f"paint_{who}_r{r}", "timings.json"))
         if not t or not tj:
             return None
         ex = tj.get("execute", tj)
-        return {"time": t, "timings": tj, "execute": ex}
-    pn, po = paint_figures("current"), paint_figures("baseline")
-    if pn:
-        ex = pn["execute"]
+        return {"wall": t["wall"], "time": t, "execute": ex, "rtf": ex.get("real_time_factor")}
+    pn = [paint_figures("current", r) for r in rounds]
+    po = [paint_figures("baseline", r) for r in rounds]
+    now = [p for p in pn if p]
+    if now:
+        peak = max(p["time"]["rss_mb"] for p in now)
         row(f"paint {a.strokes} strokes with video: wall, peak RSS",
-            f"{pn['time']['wall']:.0f} s, {pn['time']['rss_mb']:.0f} MB", "peak <= 1024 MB",
-            pn["time"]["rss_mb"] <= 1024)
-        rtf = ex.get("real_time_factor")
-        prtf = ex.get("physics_real_time_factor")
-        row("paint: physics real-time factor", fmt(prtf), ">= 12", prtf is not None and prtf >= 12)
-        row("paint: whole-run real-time factor (execution)", fmt(rtf))
-        b = ex.get("breakdown_s")
+            ", ".join(f"{p['wall']:.0f} s" for p in now) + f", {peak:.0f} MB", "peak <= 1024 MB", peak <= 1024)
+        prtf = [p["execute"].get("physics_real_time_factor") for p in now]
+        ok = all(x is not None and x >= 12 for x in prtf)
+        row("paint: physics real-time factor", ", ".join(fmt(x) for x in prtf), ">= 12", ok)
+        row("paint: whole-run real-time factor (execution)", ", ".join(fmt(p["rtf"]) for p in now))
+        b = now[0]["execute"].get("breakdown_s")
         if b:
             parts = []
             for k, v in b.items():
                 if isinstance(v, dict):
                     v = sum(v.values())
                 parts.append(f"{k} {v:.1f}")
-            row("paint: execution breakdown [s]", ", ".join(parts))
-    if pn and po:
-        r = pn["time"]["wall"] / po["time"]["wall"]
-        row("paint: wall, current / baseline", f"{r:.3f} ({po['time']['wall']:.0f} s before)", "<= 0.5", r <= 0.5)
-        rn, ro = pn["execute"].get("real_time_factor"), po["execute"].get("real_time_factor")
-        if rn and ro:
-            row("paint: whole-run real-time factor, current / baseline", fmt(rn / ro), ">= 2", rn / ro >= 2)
+            row("paint: execution breakdown [s] (round 1)", ", ".join(parts))
+    ratio_row("paint: wall, current / baseline", pn, po, "wall", 0.5)
+    ratios = [n["rtf"] / o["rtf"] for n, o in zip(pn, po) if n and o and n["rtf"] and o["rtf"]]
+    if ratios:
+        mean = sum(ratios) / len(ratios)
+        per = "" if len(ratios) == 1 else " (rounds " + ", ".join(f"{r:.2f}" for r in ratios) + ")"
+        row("paint: whole-run real-time factor, current / baseline", fmt(mean) + per, ">= 2", mean >= 2)
 
     # 4. Sweep throughput
-    cal_now, cal_old = time_v(d, "calibrate_current"), time_v(d, "calibrate_baseline")
-    if cal_now:
+    cal_now = [time_v(d, f"calibrate_current_r{r}") for r in rounds]
+    cal_old = [time_v(d, f"calibrate_baseline_r{r}") for r in rounds]
+    if cal_now[0]:
+        cpu = [t["cpu"] for t in cal_now if t]
         row("calibrate (48-stroke default set): wall, CPU",
-            f"{cal_now['wall']:.1f} s, {cal_now['cpu']:.1f} s")
-        row("calibrations per hour per core (3600 / CPU s)", f"{3600 / cal_now['cpu']:.0f}")
-    if cal_now and cal_old:
-        row("calibrate: CPU, current / baseline", f"{cal_now['cpu'] / cal_old['cpu']:.3f}")
+            f"{cal_now[0]['wall']:.1f} s, " + ", ".join(f"{c:.1f} s" for c in cpu))
+        row("calibrations per hour per core (3600 / CPU s)", f"{3600 * len(cpu) / sum(cpu):.0f}")
+    ratio_row("calibrate: CPU, current / baseline", cal_now, cal_old, "cpu", None)
 
     # Context
     load_avg = os.getloadavg()
