@@ -33,7 +33,7 @@ add_library(sfrida_app_commands OBJECT
   plan/cmd_plan.cpp plan/cmd_render.cpp
   encode/cmd_encode.cpp
   motion/cmd_kin.cpp motion/cmd_otg.cpp motion/cmd_trajectory.cpp
-  paint/twin_run.cpp paint/run_fingerprint.cpp paint/manual_run.cpp paint/batch_checkpoint.cpp paint/cmd_execute.cpp
+  paint/twin_run.cpp paint/checkpoint_writer.cpp paint/run_fingerprint.cpp paint/manual_run.cpp paint/batch_checkpoint.cpp paint/cmd_execute.cpp
   calibrate/cmd_calibrate.cpp calibrate/cmd_probe.cpp calibrate/cmd_sweep.cpp
   calibrate/sweep_grid.cpp calibrate/sweep_json.cpp calibrate/sweep_folder.cpp calibrate/sweep_process.cpp
   calibrate/sweep_local.cpp calibrate/sweep_slurm.cpp calibrate/sweep_collect.cpp calibrate/sweep_plot.cpp

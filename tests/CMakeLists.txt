@@ -80,6 +80,10 @@ sfrida_add_test(real_canvas_cli_test SOURCES apps/real_canvas_cli_test.cpp apps/
 sfrida_add_test(plan_e2e_test SOURCES apps/plan_e2e_test.cpp apps/cli_test_util.cpp LIBS sfrida::core RUNS_CLI)
 sfrida_add_test(check_cli_test SOURCES apps/check_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::core RUNS_CLI)
 sfrida_add_test(config_cli_test SOURCES apps/config_cli_test.cpp apps/cli_test_util.cpp apps/run_folder_util.cpp LIBS sfrida::core RUNS_CLI)
+# The run's checkpoint writer thread (apps/paint), compiled in: the CLI tests cover its use.
+sfrida_add_test(checkpoint_writer_test SOURCES apps/checkpoint_writer_test.cpp
+  ${PROJECT_SOURCE_DIR}/apps/paint/checkpoint_writer.cpp LIBS sfrida::core)
+target_include_directories(checkpoint_writer_test PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 sfrida_add_test(options_cli_test SOURCES apps/options_cli_test.cpp apps/cli_test_util.cpp apps/run_folder_util.cpp apps/plan_fixture.cpp LIBS sfrida::stroke RUNS_CLI)
 # `cmake --install` into a fresh prefix, then the installed program (docs/cli.md#install).
 sfrida_add_test(install_cli_test SOURCES apps/install_cli_test.cpp apps/cli_test_util.cpp LIBS sfrida::core RUNS_CLI

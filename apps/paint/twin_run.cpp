@@ -175,26 +175,36 @@ void TwinRun::note(const std::string& line) {
 }
 
 void TwinRun::save_checkpoint(std::size_t next_segment) {
+  queue_checkpoint(next_segment);
+  checkpoint_writer_.wait();  // on disk when this returns
+}
+
+void TwinRun::queue_checkpoint(std::size_t next_segment) {
   const auto t = Clock::now();
   nlohmann::json extra = checkpoint_extra_;
   extra["fingerprint"] = fingerprint_;
   extra["next_segment"] = next_segment;
   extra["strokes_done"] = twin_.stats().strokes.size();
+  extra["joint_rows"] = joint_rows_;
+  extra["joints_bytes"] = joints_csv_.size();
   // joints.csv so far beside the state: only ever appended to, so a copy
   // newer than state.bin (a kill between the two writes) still holds the
   // rows state.bin counts as its first joints_bytes. Written whole at a
-  // run's first checkpoint, then only the rows since (it grows to ~10 MB at
-  // 400 strokes, and rewriting it cost most of the checkpoints' time,
-  // docs/performance.md#the-painting-run).
-  const fs::path joints = out_ / "checkpoint" / "joints.csv";
-  if (checkpoint_joints_bytes_ == 0 || checkpoint_joints_bytes_ > joints_csv_.size())
-    write_file_atomic(joints, joints_csv_);
-  else
-    append_file_durably(joints, std::string_view(joints_csv_).substr(checkpoint_joints_bytes_));
+  // run's first checkpoint, then only the rows since (it grows to 8 MB at
+  // 400 strokes; docs/reliability.md#atomic-writes). Both writes, and the
+  // compression of the state, run on the writer's thread, in this order.
+  const bool whole = checkpoint_joints_bytes_ == 0 || checkpoint_joints_bytes_ > joints_csv_.size();
+  std::string rows = whole ? joints_csv_ : joints_csv_.substr(checkpoint_joints_bytes_);
   checkpoint_joints_bytes_ = joints_csv_.size();
-  extra["joint_rows"] = joint_rows_;
-  extra["joints_bytes"] = joints_csv_.size();
-  twin_.save_checkpoint(out_ / "checkpoint" / "state.bin", extra.dump());
+  sim::CheckpointFile state = twin_.checkpoint(extra.dump());
+  const fs::path folder = out_ / "checkpoint";
+  checkpoint_writer_.submit([folder, whole, rows = std::move(rows), state = std::move(state)] {
+    if (whole)
+      write_file_atomic(folder / "joints.csv", rows);
+    else
+      append_file_durably(folder / "joints.csv", rows);
+    write_file_atomic(folder / "state.bin", sim::encode_checkpoint(state));
+  });
   checkpoint_seconds_ += seconds_since(t);
 }
 
@@ -278,7 +288,7 @@ bool TwinRun::run(const sim::TwinTrajectory& traj, std::size_t first, double t0,
     const long done = seg.stroke + 1;
     progress_.update(done, "stroke " + std::to_string(done) + " of " + std::to_string(total_strokes_));
     if (checkpoints && cli_.checkpoint_every > 0 && done % cli_.checkpoint_every == 0) {
-      save_checkpoint(si + 1);
+      queue_checkpoint(si + 1);
       note("checkpoint after stroke " + std::to_string(seg.stroke));
     }
     if (cli_.stop_after > 0 && done >= cli_.stop_after) stop = true;
@@ -302,6 +312,7 @@ bool TwinRun::run(const sim::TwinTrajectory& traj, std::size_t first, double t0,
       throw Interrupted(signal, "stopped by " + signal_name(signal) + " " + where);
     }
     if (stop && si + 1 < traj.segments.size()) {
+      checkpoint_writer_.wait();
       note("stopped after stroke " + std::to_string(cli_.stop_after - 1) + " (--stop-after)");
       abandon_video();  // the partial video
       return false;
@@ -317,6 +328,7 @@ void TwinRun::abandon_video() {
 }
 
 nlohmann::json TwinRun::finish(const nlohmann::json& inputs) {
+  checkpoint_writer_.wait();
   progress_.finish();
   long frames = 0;
   if (video_) {
@@ -412,7 +424,8 @@ nlohmann::json TwinRun::breakdown() const {
                       {"photo_render", renderer(t.photo)},
                       {"encode_write", encode_seconds_},
                       {"joint_samples", sample_seconds_},
-                      {"checkpoints", checkpoint_seconds_}};
+                      {"checkpoints", checkpoint_seconds_},
+                      {"checkpoint_write", checkpoint_writer_.write_seconds()}};
   // The video thread's stages (video_render, encode_write) overlap the
   // simulation's: "other" is what the simulation thread spent elsewhere.
   const double counted = t.physics + t.control + t.contacts + t.paint + t.texture_copy + t.video_wait + t.video_scene +

@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/cli_common.hpp"
+#include "paint/checkpoint_writer.hpp"
 #include "sfrida/core/range.hpp"
 #include "sfrida/stroke/plan.hpp"
 #include "sfrida/twin/twin.hpp"
@@ -96,6 +97,9 @@ class TwinRun {
   /// Writes checkpoint/state.bin now, to go on at segment `next_segment`
   /// of the trajectory being run (when checkpoints are on, --checkpoint-every > 0).
   void save_checkpoint(std::size_t next_segment);
+  /// The same, written on the checkpoint writer's thread while the run goes
+  /// on; on disk by the next checkpoint, finish() or a stop.
+  void queue_checkpoint(std::size_t next_segment);
   /// Runs segments [first, end) of `traj`, whose time origin is `t0` [s sim].
   /// Writes a checkpoint every --checkpoint-every strokes when `checkpoints`.
   /// Returns false when --stop-after cut the run. Throws RuntimeFailure
@@ -129,6 +133,7 @@ class TwinRun {
   // Wall time of the run's own stages (the twin keeps its own): handing
   // frames to ffmpeg (on the twin's video thread), the joint samples, checkpoints.
   double encode_seconds_{0.0}, sample_seconds_{0.0}, checkpoint_seconds_{0.0};
+  CheckpointWriter checkpoint_writer_;  // its writes hold copies of what they write
   ProgressBar progress_;
   long total_strokes_;
   std::chrono::steady_clock::time_point start_;

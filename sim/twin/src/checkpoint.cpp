@@ -303,8 +303,12 @@ void Twin::restore_checkpoint_state(std::string_view state) {
   stats_ = std::move(stats);
 }
 
+CheckpointFile Twin::checkpoint(const std::string& extra) const {
+  return {extra, content_hash(xml_), checkpoint_state()};
+}
+
 void Twin::save_checkpoint(const std::filesystem::path& path, const std::string& extra) const {
-  write_file_atomic(path, encode_checkpoint({extra, content_hash(xml_), checkpoint_state()}));
+  write_file_atomic(path, encode_checkpoint(checkpoint(extra)));
 }
 
 std::string Twin::load_checkpoint(const std::filesystem::path& path,

@@ -17,6 +17,7 @@
 #include "sfrida/robot/brush_spec.hpp"
 #include "sfrida/capture/markers.hpp"
 #include "sfrida/render/offscreen_renderer.hpp"
+#include "sfrida/twin/checkpoint.hpp"
 #include "sfrida/twin/contact_patch.hpp"
 #include "sfrida/twin/paint_buffer.hpp"
 #include "sfrida/twin/paint_load.hpp"
@@ -198,6 +199,9 @@ class Twin {
   /// Writes what resuming needs (integration state, paint, loads, stats) and
   /// the caller's `extra` text to `path` atomically (checkpoint.hpp).
   void save_checkpoint(const std::filesystem::path& path, const std::string& extra) const;
+  /// What save_checkpoint writes, before it is encoded (compressed): taken
+  /// now, so that encode_checkpoint and the write can run on another thread.
+  CheckpointFile checkpoint(const std::string& extra) const;
   /// Restores a checkpoint written by a twin of the same scene; returns `extra`.
   /// `accept` sees `extra` first and may refuse it by throwing. Throws
   /// InputError naming the file when it is corrupt or from another scene;
