@@ -132,7 +132,8 @@ void OffscreenRenderer::upload_texture_region(const mjModel* m, int texid, int x
   x1 = std::min(x1, tw);
   y1 = std::min(y1, th);
   if (x1 <= x0 || y1 <= y0) return;
-  upload_texels(texid, x0, y0, x1, y1, m->tex_rgb + m->tex_adr[texid], tw);
+  const std::size_t first = 3 * (static_cast<std::size_t>(y0) * tw + static_cast<std::size_t>(x0));
+  upload_texels(texid, x0, y0, x1, y1, m->tex_rgb + m->tex_adr[texid] + first, tw);
 }
 
 void OffscreenRenderer::upload_texels(int texid, int x0, int y0, int x1, int y1, const unsigned char* rgb,
@@ -144,13 +145,12 @@ void OffscreenRenderer::upload_texels(int texid, int x0, int y0, int x1, int y1,
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, impl_->con.texture[texid]);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  // `rgb` is the region's first texel: no skipped pixels or rows. (Telling
+  // the two layouts apart by row_texels == x1 - x0 read a full-width region
+  // of the whole texture from its row 0: a wrong photo after a resume.)
   glPixelStorei(GL_UNPACK_ROW_LENGTH, row_texels);
-  glPixelStorei(GL_UNPACK_SKIP_PIXELS, row_texels == x1 - x0 ? 0 : x0);
-  glPixelStorei(GL_UNPACK_SKIP_ROWS, row_texels == x1 - x0 ? 0 : y0);
   glTexSubImage2D(GL_TEXTURE_2D, 0, x0, y0, x1 - x0, y1 - y0, GL_RGB, GL_UNSIGNED_BYTE, rgb);
   glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
-  glPixelStorei(GL_UNPACK_SKIP_PIXELS, 0);
-  glPixelStorei(GL_UNPACK_SKIP_ROWS, 0);
   glGenerateMipmap(GL_TEXTURE_2D);
   impl_->times.upload += seconds_since(t0);
 }

@@ -85,11 +85,34 @@ TEST(OffscreenRenderer, RegionUploadGivesTheFullUploadsFrame) {
     for (int u = 50; u < 56; ++u) std::memcpy(tex + 3 * (v * tw + u), rows.data(), 3);
   region.upload_texture_region(s.m, 0, 50, 2, 56, 10);
   packed.upload_texels(0, 50, 2, 56, 10, rows.data(), 6);
-  packed.upload_texels(0, 20, 10, 44, 30, tex, tw);
+  packed.upload_texels(0, 20, 10, 44, 30, tex + 3 * (10 * tw + 20), tw);
   RgbFrame by_packed;
   region.render(s.m, s.d, 0, by_region);
   packed.render(s.m, s.d, 0, by_packed);
   EXPECT_EQ(differing_bytes(by_region, by_packed), 0);
+}
+
+// A region as wide as the texture that starts below row 0: the twin's
+// photo context after a resume, when the strokes since touched both side
+// edges of the canvas. It was read from row 0 of the texture.
+TEST(OffscreenRenderer, AFullWidthRegionBelowTheFirstRowIsReadFromItsOwnRows) {
+  Model s;
+  OffscreenRenderer region(s.m), full(s.m);
+  const int tw = s.m->tex_width[0];
+  unsigned char* tex = s.m->tex_rgb + s.m->tex_adr[0];
+  for (int v = 12; v < 40; ++v)
+    for (int u = 0; u < tw; ++u) {
+      unsigned char* t = tex + 3 * (v * tw + u);
+      t[0] = static_cast<unsigned char>(20 + 5 * v);
+      t[1] = static_cast<unsigned char>(u % 200);
+      t[2] = 30;
+    }
+  region.upload_texture_region(s.m, 0, 0, 12, tw, 40);
+  full.upload_texture(s.m, 0);
+  RgbFrame by_region, by_full;
+  region.render(s.m, s.d, 0, by_region);
+  full.render(s.m, s.d, 0, by_full);
+  EXPECT_EQ(differing_bytes(by_region, by_full), 0);
 }
 
 TEST(OffscreenRenderer, RegionUploadRefusesATextureThatIsNot2D) {

@@ -69,10 +69,10 @@ class OffscreenRenderer {
   /// the texture. Throws RuntimeFailure when `texid` is not a 2D texture.
   void upload_texture_region(const mjModel* m, int texid, int x0, int y0, int x1, int y1);
 
-  /// Pushes texels [x0, x1) x [y0, y1) of 2D texture `texid` from `rgb`, whose
-  /// rows are `row_texels` wide: the whole texture's rows (then `rgb` is the
-  /// texture's first texel), or exactly the region's (then `rgb` is the
-  /// region's first texel). The region must lie inside the texture.
+  /// Pushes texels [x0, x1) x [y0, y1) of 2D texture `texid` from `rgb`, the
+  /// region's first texel (column x0, row y0), whose rows are `row_texels`
+  /// apart (>= x1 - x0: the region's own rows, or a whole texture's).
+  /// The region must lie inside the texture.
   void upload_texels(int texid, int x0, int y0, int x1, int y1, const unsigned char* rgb, int row_texels);
 
   /// Where this renderer's time went so far.
