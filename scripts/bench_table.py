@@ -106,7 +106,7 @@ def main():
     rounds = range(1, a.rounds + 1)
 
     def ratio_row(figure, now, old, key, goal, below=True, unit=" s"):
-        pairs = [(n[key], o[key]) for n, o in zip(now, old) if n and o]
+        pairs = [(n[key], o[key]) for n, o in zip(now, old) if n and o and n[key] and o[key]]
         if not pairs:
             return
         ratios = [n / o for n, o in pairs]
@@ -152,11 +152,7 @@ def main():
                 parts.append(f"{k} {v:.1f}")
             row("paint: execution breakdown [s] (round 1)", ", ".join(parts))
     ratio_row("paint: wall, current / baseline", pn, po, "wall", 0.5)
-    ratios = [n["rtf"] / o["rtf"] for n, o in zip(pn, po) if n and o and n["rtf"] and o["rtf"]]
-    if ratios:
-        mean = sum(ratios) / len(ratios)
-        per = "" if len(ratios) == 1 else " (rounds " + ", ".join(f"{r:.2f}" for r in ratios) + ")"
-        row("paint: whole-run real-time factor, current / baseline", fmt(mean) + per, ">= 2", mean >= 2)
+    ratio_row("paint: whole-run real-time factor, current / baseline", pn, po, "rtf", 2, below=False, unit="")
 
     # 4. Sweep throughput
     cal_now = [time_v(d, f"calibrate_current_r{r}") for r in rounds]

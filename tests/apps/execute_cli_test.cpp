@@ -88,7 +88,9 @@ TEST_F(ExecuteRun, EveryOutputIsByteIdenticalRunToRun) {
   const auto& solver = timings.at("physics_solver");
   EXPECT_EQ(solver.at("steps").get<long>(), report.at("steps").get<long>());
   EXPECT_EQ(solver.at("iteration_limit").get<int>(), 12);
-  EXPECT_LE(solver.at("mean_iterations").get<double>(), 12.0);
+  // 0.53 and 0.54 Newton iterations a step measured on 400- and 20-stroke runs.
+  EXPECT_GT(solver.at("mean_iterations").get<double>(), 0.1);
+  EXPECT_LT(solver.at("mean_iterations").get<double>(), 3.0);
   EXPECT_TRUE(temporaries_in(*reference_).empty());
 }
 

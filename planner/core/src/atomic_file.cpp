@@ -110,10 +110,12 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view bytes
 void append_file_durably(const std::filesystem::path& path, std::string_view bytes) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
   if (fd < 0) throw InputError(path.string(), "", std::string("cannot append: ") + std::strerror(errno));
-  const bool written = write_all(fd, bytes) && ::fsync(fd) == 0;
-  const std::string why = written ? "" : std::strerror(errno);
-  if (::close(fd) != 0 || !written)
-    throw InputError(path.string(), "", "cannot append: " + (why.empty() ? std::string(std::strerror(errno)) : why));
+  if (!write_all(fd, bytes) || ::fsync(fd) != 0) {
+    const std::string why = std::strerror(errno);
+    ::close(fd);
+    throw InputError(path.string(), "", "cannot append: " + why);
+  }
+  if (::close(fd) != 0) throw InputError(path.string(), "", std::string("cannot append: ") + std::strerror(errno));
 }
 
 void write_json_atomic(const std::filesystem::path& path, const nlohmann::json& value) {

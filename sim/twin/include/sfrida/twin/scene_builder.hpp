@@ -37,7 +37,7 @@ struct SceneOptions {
   int video_multisamples{0};
   /// How finely the video context draws capsules, spheres and cylinders
   /// (<quality numslices, numstacks>, whose defaults 28 x 16 the photos
-  /// keep): 16 x 8 draws a frame in about 0.68x the time, most of it the
+  /// keep): 16 x 8 draws a frame in 0.71x the time, most of it the
   /// tuft's bristles, which are a few pixels across (docs/twin.md#video).
   int video_slices{16};
   int video_stacks{8};
