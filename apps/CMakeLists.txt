@@ -28,7 +28,7 @@ add_custom_target(sfrida_build_info
 # execute and calibrate through the same command line, common/sfrida_app.hpp).
 add_library(sfrida_app_commands OBJECT
   common/sfrida_app.cpp
-  common/run_report.cpp common/provenance.cpp ${sfrida_build_info_cpp}
+  common/run_report.cpp common/provenance.cpp common/canvas_metrics.cpp ${sfrida_build_info_cpp}
   check/cmd_check.cpp check/report_bounds.cpp check/junit_xml.cpp
   plan/cmd_plan.cpp plan/cmd_render.cpp
   encode/cmd_encode.cpp

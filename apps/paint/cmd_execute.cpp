@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "common/canvas_metrics.hpp"
 #include "common/cli_common.hpp"
 #include "common/commands.hpp"
 #include "common/provenance.hpp"
@@ -26,10 +27,8 @@
 #include "paint/run_fingerprint.hpp"
 #include "paint/twin_run.hpp"
 #include "sfrida/core/atomic_file.hpp"
-#include "sfrida/core/color_difference.hpp"
 #include "sfrida/core/error.hpp"
 #include "sfrida/core/range.hpp"
-#include "sfrida/objective/image_losses.hpp"
 #include "sfrida/stroke/brush_model.hpp"
 #include "sfrida/stroke/plan.hpp"
 #include "sfrida/stroke/render.hpp"
@@ -275,16 +274,6 @@ std::pair<Executed, planner::Plan> execute_in_batches(const ExecuteCli& cli, con
   }
   report["batches"] = {{"count", list.size()}, {"replan_iterations", bcli.replan_iterations}, {"list", list}};
   return {Executed{std::move(report), run.timings()}, res.executed};
-}
-
-nlohmann::json canvas_metrics(const Image& reference, const Image& canvas_at_raster) {
-  double de = 0.0;
-  for (int v = 0; v < reference.height; ++v)
-    for (int u = 0; u < reference.width; ++u) de += ciede2000(reference.pixel(u, v), canvas_at_raster.pixel(u, v));
-  de /= static_cast<double>(reference.width) * reference.height;
-  return {{"ssim", planner::ssim(reference, canvas_at_raster)},
-          {"l1", planner::mean_l1(reference, canvas_at_raster)},
-          {"mean_delta_e2000", de}};
 }
 
 // Which stroke model the plan was made with, and whether it was calibrated

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -190,6 +191,47 @@ TEST(RenderCli, RendersAGoodPlan) {
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(fs::exists(dir / "x.png"));
   EXPECT_GT(fs::file_size(dir / "x.png"), 50u);
+}
+
+// `--compare` scores the render against an image of the canvas with the
+// figures of `sfrida paint`: its own PNG scores as the same picture (8-bit
+// rounding only), a plan with the stroke elsewhere scores far lower, and a
+// picture of another shape is refused before anything is written.
+TEST(RenderCli, ComparesTheRenderWithAnImageOfTheCanvas) {
+  const auto dir = fresh_dir("render_compare");
+  write_text(dir / "plan.json", plan_text());
+  write_text(dir / "moved.json", plan_text(R"("x": 0.2, "y": 0.15, "angle": 0.5, "length": 0.02, "bend": 0,
+      "z": 0.5, "color": [0.1, 0.2, 0.8])"));
+  const auto plan = (dir / "plan.json").string();
+  ASSERT_EQ(run_sfrida({"render", "--plan", plan, "--out", (dir / "a.png").string(), "--width", "128"}).status, 0);
+  auto score = [&](const std::string& other_plan, const fs::path& image) {
+    const auto r = run_sfrida({"render", "--plan", other_plan, "--out", (dir / "b.png").string(), "--width", "64",
+                               "--compare", image.string()});
+    EXPECT_EQ(r.status, 0) << r.err;
+    return nlohmann::json::parse(r.out);
+  };
+  // a.png at 128 px, area-resized to the 64 px render.
+  const auto same = score(plan, dir / "a.png");
+  EXPECT_EQ(same["width"], 64);
+  EXPECT_EQ(same["compare"], (dir / "a.png").string());
+  // Measured: SSIM 0.9991, mean dE2000 0.025 (itself); 0.952 and L1 9x (moved).
+  EXPECT_GT(same["ssim"].get<double>(), 0.995);
+  EXPECT_LT(same["mean_delta_e2000"].get<double>(), 0.1);
+  const auto moved = score((dir / "moved.json").string(), dir / "a.png");
+  EXPECT_LT(moved["ssim"].get<double>(), same["ssim"].get<double>() - 0.03);
+  EXPECT_GT(moved["l1"].get<double>(), 4.0 * same["l1"].get<double>());
+
+  // A 4:3 image is not this canvas (254 x 203.2 mm, 5:4); a missing one is named.
+  const auto wrong = run_sfrida({"render", "--plan", plan, "--out", (dir / "c.png").string(), "--width", "64",
+                                 "--compare", source_path("tests/fuzz/corpus/image/small.png").string()});
+  EXPECT_EQ(wrong.status, 2) << wrong.err;
+  EXPECT_NE(wrong.err.find("not the shape of the plan's canvas"), std::string::npos) << wrong.err;
+  EXPECT_FALSE(fs::exists(dir / "c.png"));
+  const auto missing = run_sfrida({"render", "--plan", plan, "--out", (dir / "c.png").string(), "--compare",
+                                   (dir / "nothing.png").string()});
+  EXPECT_EQ(missing.status, 2) << missing.err;
+  EXPECT_NE(missing.err.find("nothing.png"), std::string::npos) << missing.err;
+  EXPECT_FALSE(fs::exists(dir / "c.png"));
 }
 
 }  // namespace
