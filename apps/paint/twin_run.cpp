@@ -417,6 +417,8 @@ nlohmann::json TwinRun::breakdown() const {
                       {"control", t.control},
                       {"contacts", t.contacts},
                       {"paint", t.paint},
+                      {"paint_thread", t.paint_thread},
+                      {"paint_handoff", t.paint_handoff},
                       {"texture_copy", t.texture_copy},
                       {"video_wait", t.video_wait},
                       {"video_scene", t.video_scene},
@@ -426,9 +428,10 @@ nlohmann::json TwinRun::breakdown() const {
                       {"joint_samples", sample_seconds_},
                       {"checkpoints", checkpoint_seconds_},
                       {"checkpoint_write", checkpoint_writer_.write_seconds()}};
-  // The video thread's stages (video_render, encode_write) overlap the
+  // The video thread's stages (video_render, encode_write), the paint
+  // thread's (paint_thread) and the checkpoint writer's overlap the
   // simulation's: "other" is what the simulation thread spent elsewhere.
-  const double counted = t.physics + t.control + t.contacts + t.paint + t.texture_copy + t.video_wait + t.video_scene +
+  const double counted = t.physics + t.control + t.contacts + t.paint + t.paint_handoff + t.texture_copy + t.video_wait + t.video_scene +
                          t.photo.upload + t.photo.draw + t.photo.readback + sample_seconds_ + checkpoint_seconds_;
   b["other"] = std::max(0.0, wall_seconds_ - counted);
   return b;

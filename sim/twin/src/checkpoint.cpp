@@ -216,7 +216,7 @@ std::size_t Twin::checkpoint_state_size(std::size_t stroke_records) const {
   for_each_state_array(m_, d_, array);
   for_each_forward_result(m_, d_, array);
   bytes += paint_.saved_size() + load_.saved_size();
-  bytes += bristle_touched_.size() * sizeof(char) + bristle_contact_.size() * 2 * sizeof(double);
+  bytes += deposition_.touched().size() * sizeof(char) + deposition_.centroid().size() * 2 * sizeof(double);
   for_each_stat(stats_, [&](const auto& field) { bytes += sizeof field; });
   return bytes + sizeof(std::uint64_t) + stroke_records * kRecordBytes;
 }
@@ -236,8 +236,8 @@ std::string Twin::checkpoint_state() const {
   std::ostream paint(&append);
   paint_.save(paint);
   load_.save(paint);
-  for (char t : bristle_touched_) put(s, t);
-  for (const auto& p : bristle_contact_) {
+  for (char t : deposition_.touched()) put(s, t);
+  for (const auto& p : deposition_.centroid()) {
     put(s, p.x());
     put(s, p.y());
   }
@@ -290,8 +290,8 @@ void Twin::restore_checkpoint_state(std::string_view state) {
   paint_.load(paint);
   load_.load(paint);
   in = Reader(state.substr(at_load + load_.saved_size()));
-  for (char& t : bristle_touched_) t = in.get<char>();
-  for (auto& p : bristle_contact_) {
+  for (char& t : deposition_.touched()) t = in.get<char>();
+  for (auto& p : deposition_.centroid()) {
     p.x() = in.get<double>();
     p.y() = in.get<double>();
   }

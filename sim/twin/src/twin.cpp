@@ -16,11 +16,18 @@
 #include "sfrida/render/mujoco_runtime.hpp"
 #include "sfrida/render/video_overlay.hpp"
 #include "sfrida/twin/paint_transfer.hpp"
+#include "paint_thread.hpp"
 #include "video_pipeline.hpp"
 
 namespace sfrida::sim {
 namespace {
 using Clock = SteadyClock;
+
+std::vector<KsColor> well_ks_from(const std::vector<Rgb>& colors) {
+  std::vector<KsColor> ks;
+  for (const Rgb& c : colors) ks.push_back(ks_from_rgb(c));
+  return ks;
+}
 
 mjModel* compile_xml(const std::string& xml) {
   mjVFS vfs;
@@ -116,7 +123,9 @@ Twin::Twin(TwinConfig config)
     : config_(std::move(config)),
       sim_brush_(sfrida::sim::simulated_brush(config_.brush, config_.budget)),
       paint_(config_.layout.canvas.size, config_.paint.texel_size, config_.paint.hiding),
-      load_(sim_brush_.bristle_count, config_.brush.paint_capacity / config_.paint.coat_thickness, config_.paint) {
+      load_(sim_brush_.bristle_count, config_.brush.paint_capacity / config_.paint.coat_thickness, config_.paint),
+      // The film reaches past the outermost contact points by a bristle radius.
+      deposition_(paint_, load_, config_.paint, well_ks_from(config_.well_colors), 0.5 * sim_brush_.bristle_diameter) {
   install_mujoco_handlers();
   SceneOptions scene = config_.scene;
   scene.texture_width = paint_.width();
@@ -130,13 +139,8 @@ Twin::Twin(TwinConfig config)
   m_ = compile_xml(xml_);
   d_ = mj_makeData(m_);
   classify_geoms();
-  for (const Rgb& c : config_.well_colors) well_ks_.push_back(ks_from_rgb(c));
-  // The film reaches past the outermost contact points by a bristle radius.
-  patch_margin_ = 0.5 * sim_brush_.bristle_diameter;
   const auto nb = static_cast<std::size_t>(sim_brush_.bristle_count);
   step_.resize(arm_qpos_.size(), static_cast<std::size_t>(m_->nv), nb);
-  bristle_touched_.assign(nb, 0);
-  bristle_contact_.assign(nb, Eigen::Vector2d::Zero());
   if (config_.canvas_markers) {
     Image ground(paint_.width(), paint_.height());
     std::fill(ground.rgb.begin(), ground.rgb.end(), 1.0);
@@ -148,6 +152,7 @@ Twin::Twin(TwinConfig config)
 }
 
 Twin::~Twin() {
+  paint_thread_.reset();
   video_pipeline_.reset();
   photo_view_.renderer.reset();
   video_view_.renderer.reset();
@@ -313,13 +318,8 @@ std::optional<std::pair<TwinStatus, std::string>> Twin::step_and_check(const int
 }
 
 std::optional<std::string> Twin::gather_contacts() {
-  StepWorkspace& w = step_;
-  std::fill(w.f_canvas.begin(), w.f_canvas.end(), 0.0);
-  std::fill(w.p_canvas.begin(), w.p_canvas.end(), Eigen::Vector2d::Zero());
-  std::fill(w.in_well.begin(), w.in_well.end(), -1);
-  std::fill(w.in_water.begin(), w.in_water.end(), 0);
-  std::fill(w.on_rag.begin(), w.on_rag.end(), 0);
-  w.touch_points.clear();
+  TuftContacts& w = step_.contacts;
+  w.clear(w.f_canvas.size());
   stats_.max_contacts = std::max(stats_.max_contacts, d_->ncon);
   const Eigen::Isometry3d X_CW = config_.layout.canvas.X_WC().inverse();
   for (int c = 0; c < d_->ncon; ++c) {
@@ -362,53 +362,49 @@ std::optional<std::string> Twin::gather_contacts() {
   return std::nullopt;
 }
 
-double Twin::tuft_slide() {
-  // How far the touching bristles slid over the canvas this step: the mean
-  // displacement of the force centroids of the bristles that touched in both
-  // steps (a bristle that sticks while the tip moves on slides 0).
-  StepWorkspace& w = step_;
-  double sum = 0.0;
-  int sliding = 0;
-  for (std::size_t k = 0; k < w.f_canvas.size(); ++k) {
-    const bool touching = w.f_canvas[k] > 0.0;
-    Eigen::Vector2d p = Eigen::Vector2d::Zero();
-    if (touching) p = w.p_canvas[k] / w.f_canvas[k];
-    if (touching && bristle_touched_[k]) {
-      sum += (p - bristle_contact_[k]).norm();
-      ++sliding;
-    }
-    bristle_touched_[k] = touching ? 1 : 0;
-    bristle_contact_[k] = p;
+void Twin::deposit(double h, double pass_start, SegmentPaint& segment) {
+  if (paint_thread_) {
+    auto t = Clock::now();
+    paint_thread_->push(step_.contacts, h, d_->time, pass_start);
+    lap(t, times_.paint_handoff);
+    return;
   }
-  return sliding > 0 ? sum / sliding : 0.0;
+  const double before = segment.seconds;
+  deposition_.step(step_.contacts, h, d_->time, pass_start, segment);
+  times_.paint += segment.seconds - before;
 }
 
-void Twin::apply_paint(double h, StrokeRecord& rec) {
-  StepWorkspace& w = step_;
-  double total_force = 0.0;
-  for (std::size_t k = 0; k < w.f_canvas.size(); ++k) {
-    const int bristle = static_cast<int>(k);
-    total_force += w.f_canvas[k];
-    if (w.in_well[k] >= 0 && static_cast<std::size_t>(w.in_well[k]) < well_ks_.size())
-      load_.reload(bristle, well_ks_[static_cast<std::size_t>(w.in_well[k])], h);
-    if (w.in_water[k]) load_.rinse(bristle, h);
-    if (w.on_rag[k]) load_.wipe(bristle, h);
-  }
-  const double slide = tuft_slide();
-  if (w.touch_points.empty()) return;
-  ++rec.contact_steps;
-  rec.max_force = std::max(rec.max_force, total_force);
-  const ContactPatch patch(w.touch_points, patch_margin_);
-  patch.texels(paint_.raster(), w.patch_texels);
-  const TransferAmounts moved =
-      transfer_paint(w.patch_texels, transfer_exposure(slide, h, config_.paint), d_->time, rec.t_start,
-                     config_.paint, paint_, load_);
-  rec.deposited += moved.deposited;
-  rec.picked_up += moved.picked_up;
+void Twin::settle_paint(SegmentPaint& segment) {
+  if (!paint_thread_) return;
+  auto t = Clock::now();
+  const double before = segment.seconds;
+  // The thread's sums run over the whole segment, so that they add up in
+  // the steps' order, as in line.
+  segment = paint_thread_->settle();
+  lap(t, times_.paint_handoff);
+  times_.paint_thread += segment.seconds - before;
 }
 
 TwinRunResult Twin::run(const TwinTrajectory& traj, std::size_t first, std::size_t last, double t0,
                         const TwinCallbacks& cb) {
+  if (config_.paint_thread && !paint_thread_)
+    paint_thread_ = std::make_unique<PaintThread>(deposition_, static_cast<std::size_t>(sim_brush_.bristle_count));
+  try {
+    return run_segments(traj, first, last, t0, cb);
+  } catch (...) {
+    // Whoever catches this may read the paint: no step may still be applying.
+    // A paint failure is the lesser news here.
+    SegmentPaint ignored;
+    try {
+      settle_paint(ignored);
+    } catch (...) {
+    }
+    throw;
+  }
+}
+
+TwinRunResult Twin::run_segments(const TwinTrajectory& traj, std::size_t first, std::size_t last, double t0,
+                                 const TwinCallbacks& cb) {
   if (traj.dof != static_cast<int>(arm_qpos_.size()))
     throw std::invalid_argument("Twin::run: the trajectory has " + std::to_string(traj.dof) + " DoFs, the arm " +
                                 std::to_string(arm_qpos_.size()));
@@ -428,7 +424,10 @@ TwinRunResult Twin::run(const TwinTrajectory& traj, std::size_t first, std::size
     rec.stroke = seg.stroke;
     rec.t_start = d_->time;
     rec.load_before = load_.total_volume();
+    SegmentPaint painted;
+    if (paint_thread_) paint_thread_->restart();  // settled at the last segment's end
     auto fail = [&](TwinStatus status, const std::string& what) {
+      settle_paint(painted);
       TwinRunResult r;
       r.status = status;
       r.segment = si;
@@ -441,6 +440,7 @@ TwinRunResult Twin::run(const TwinTrajectory& traj, std::size_t first, std::size
       return r;
     };
     // Paint left alone for the open time has dried (docs/twin.md#paint-transfer).
+    // (The paint thread has settled at the last segment's end.)
     auto t_dry = Clock::now();
     paint_.dry(d_->time - config_.paint.open_time);
     lap(t_dry, times_.paint);
@@ -453,17 +453,23 @@ TwinRunResult Twin::run(const TwinTrajectory& traj, std::size_t first, std::size
       lap(t, times_.physics);
       if (const auto arm = gather_contacts()) return fail(TwinStatus::arm_contact, *arm);
       lap(t, times_.contacts);
-      apply_paint(h, rec);
-      lap(t, times_.paint);
+      deposit(h, rec.t_start, painted);
       if (cb.video_period > 0 && video_pipeline_ && d_->time + 1e-9 >= next_frame) {
+        settle_paint(painted);  // the frame shows the paint and the tips' load
         submit_video_frame(cb);
         next_frame += cb.video_period;
       }
       if (cb.sample_period > 0 && cb.sample && d_->time + 1e-9 >= next_sample * cb.sample_period) {
+        if (cb.sample_reads_paint) settle_paint(painted);
         cb.sample(d_->time);
         ++next_sample;
       }
     }
+    settle_paint(painted);
+    rec.contact_steps = painted.contact_steps;
+    rec.max_force = painted.max_force;
+    rec.deposited = painted.deposited;
+    rec.picked_up = painted.picked_up;
     if (seg.kind == SegmentKind::stroke && rec.contact_steps == 0)
       return fail(TwinStatus::no_contact, "the brush never touched the canvas");
     rec.t_end = d_->time;

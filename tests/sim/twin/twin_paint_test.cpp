@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 
 #include "sfrida/stroke/brush_model.hpp"
 #include "sfrida/stroke/stroke.hpp"
@@ -174,6 +175,77 @@ TEST_F(TwinTest, DipColoursTheBristlesAndCleaningRemovesIt) {
   EXPECT_GT(twin.stats().rag_contacts, 0);
   EXPECT_LT(twin.brush_load().total_volume(), 0.02 * twin.brush_load().capacity_per_bristle() * twin.brush_load().size())
       << "water and rag remove the paint";
+}
+
+// The paint thread applies the steps' paint in order, beside the physics:
+// the canvas, the load, the stroke records, the video frames and the
+// checkpoint state are those of the paint applied in line. Two crossing
+// strokes of two colours, so the second picks up the first's wet paint.
+TEST_F(TwinTest, PaintThreadGivesTheBitsOfThePaintInLine) {
+  planner::Plan plan = one_stroke_plan(0.12, 0.10, 0.0, 0.05, 0.7, {0.9, 0.2, 0.1});
+  planner::Stroke across = plan.strokes[0];
+  across.x = 0.145;
+  across.y = 0.075;
+  across.angle = 1.5707963267948966;
+  across.color = {0.1, 0.2, 0.9};
+  plan.strokes.push_back(across);
+  plan.palette = {{0.9, 0.2, 0.1}, {0.1, 0.2, 0.9}};
+  struct Outcome {
+    std::vector<double> canvas;
+    std::string paint, load;  // their saved forms: every texel's layers and every bristle's load
+    std::vector<StrokeRecord> strokes;
+    std::vector<std::vector<unsigned char>> frames;
+    TwinStageTimes times;
+  };
+  const auto paint_with = [&](bool thread) {
+    TwinConfig config = config_for(plan);
+    config.paint_thread = thread;
+    config.video_width = 160;
+    config.video_height = 90;
+    config.video_inset_width = 48;
+    Twin twin(config);
+    const TwinTrajectory traj = routine_for(twin, plan, Motion::cartesian_min_jerk);
+    Outcome o;
+    twin.start_video([&](const RgbFrame& f) { o.frames.push_back(f.rgb); });
+    TwinCallbacks cb;
+    cb.video_period = 0.2;
+    const TwinRunResult r = twin.run(traj, 0, traj.segments.size(), 0.0, cb);
+    EXPECT_EQ(r.status, TwinStatus::ok) << r.message;
+    twin.finish_video();
+    o.canvas = twin.canvas_image().rgb;
+    std::ostringstream paint, load;
+    twin.paint().save(paint);
+    twin.brush_load().save(load);
+    o.paint = paint.str();
+    o.load = load.str();
+    o.strokes = twin.stats().strokes;
+    o.times = twin.stage_times();
+    return o;
+  };
+  const Outcome in_line = paint_with(false), threaded = paint_with(true);
+  // The thread did the work, and the work is the same.
+  EXPECT_EQ(in_line.times.paint_thread, 0.0);
+  EXPECT_GT(threaded.times.paint_thread, 0.0);
+  EXPECT_LT(threaded.times.paint, in_line.times.paint);
+  EXPECT_EQ(threaded.canvas, in_line.canvas);
+  EXPECT_TRUE(threaded.paint == in_line.paint);
+  EXPECT_TRUE(threaded.load == in_line.load);
+  EXPECT_EQ(threaded.frames, in_line.frames);
+  ASSERT_EQ(threaded.strokes.size(), 2U);
+  ASSERT_EQ(in_line.strokes.size(), 2U);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(threaded.strokes[k].contact_steps, in_line.strokes[k].contact_steps);
+    EXPECT_EQ(threaded.strokes[k].max_force, in_line.strokes[k].max_force);
+    EXPECT_EQ(threaded.strokes[k].deposited, in_line.strokes[k].deposited);
+    EXPECT_EQ(threaded.strokes[k].picked_up, in_line.strokes[k].picked_up);
+    EXPECT_EQ(threaded.strokes[k].load_after, in_line.strokes[k].load_after);
+  }
+  // What the comparison is about: paint laid, wet paint picked up by the
+  // second stroke, and frames that change as the strokes appear.
+  EXPECT_GT(in_line.strokes[0].deposited, 0.0);
+  EXPECT_GT(in_line.strokes[1].picked_up, 0.0);
+  ASSERT_GT(in_line.frames.size(), 20U);
+  EXPECT_NE(in_line.frames.front(), in_line.frames.back());
 }
 
 }  // namespace

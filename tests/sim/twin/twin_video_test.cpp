@@ -35,6 +35,7 @@ TEST_F(TwinVideo, ThreadedFramesAreTheInLineFrames) {
   std::vector<RgbFrame> expected;
   TwinCallbacks at;
   at.sample_period = kPeriod;
+  at.sample_reads_paint = true;
   at.sample = [&](double t) {
     RgbFrame f = in_line.render_overview();
     draw_caption(f, caption(t));

@@ -20,6 +20,7 @@
 #include "sfrida/twin/checkpoint.hpp"
 #include "sfrida/twin/contact_patch.hpp"
 #include "sfrida/twin/paint_buffer.hpp"
+#include "sfrida/twin/paint_deposition.hpp"
 #include "sfrida/twin/paint_load.hpp"
 #include "sfrida/robot/robot_model.hpp"
 #include "sfrida/twin/scene_builder.hpp"
@@ -32,6 +33,7 @@ struct mjData_;
 namespace sfrida::sim {
 
 class VideoPipeline;  // src/video_pipeline.hpp
+class PaintThread;    // src/paint_thread.hpp
 
 /// Physics budget of the twin's tuft: the spec's chains are replaced by an
 /// equivalent tuft of at most this many chains and segments (same tip
@@ -59,6 +61,9 @@ struct TwinConfig {
   /// inset in the overview frames' top-right corner, this wide [px]; 0: none.
   int video_inset_width{400};
   int photo_width{800};                     ///< top photo width [px]; height from the canvas aspect
+  /// Apply each step's paint on a thread beside the physics (the same bits
+  /// as in line; docs/performance.md#the-painting-run).
+  bool paint_thread{true};
   /// ArUco markers printed at the canvas corners, under the paint (the
   /// canvas's texture shows them, canvas.png does not); nullopt: plain white.
   std::optional<MarkerLayout> canvas_markers{MarkerLayout{}};
@@ -114,7 +119,9 @@ struct TwinStageTimes {
   double physics{};       ///< mj_step
   double control{};       ///< the desired state and the tracking torques
   double contacts{};      ///< sorting the contacts, the arm-contact check
-  double paint{};         ///< contact patch, transfer, drying, the dirty texels' colours
+  double paint{};         ///< drying, and the steps' paint (contact patch, transfer) when in line (simulation thread)
+  double paint_thread{};  ///< the steps' paint on the paint thread (TwinConfig::paint_thread)
+  double paint_handoff{}; ///< the simulation queuing steps for the paint thread and waiting for it
   double texture_copy{};  ///< the paint buffer into the model's texture
   double video_wait{};    ///< the simulation waiting for the video thread to free a frame
   double video_scene{};   ///< filling a frame's scenes and texels (simulation thread)
@@ -134,6 +141,7 @@ struct TwinRunResult {
 };
 
 /// Called after each completed segment (index) and for each video frame due.
+/// segment_done and video_caption see the paint settled: they may read it.
 struct TwinCallbacks {
   std::function<void(std::size_t segment)> segment_done;
   /// Sim seconds between video frames (0: no frames). Frames go to the sink
@@ -142,9 +150,12 @@ struct TwinCallbacks {
   /// The caption of a frame due now (on the simulation thread; empty: none).
   std::function<std::vector<std::string>()> video_caption;
   /// Called every sample_period sim seconds (at multiples of it), with the
-  /// sim time [s], e.g. to record arm_positions() (joints.csv).
+  /// sim time [s], e.g. to record arm_positions() (joints.csv). It may read
+  /// the paint or the brush load (paint(), brush_load(), a render) only with
+  /// `sample_reads_paint`: the paint thread may be applying steps meanwhile.
   std::function<void(double t)> sample;
   double sample_period{0.0};  ///< [s] (0: no samples)
+  bool sample_reads_paint{false};  ///< settle the paint before each sample
 };
 
 class Twin {
@@ -224,23 +235,14 @@ class Twin {
   struct StepWorkspace {
     std::vector<double> q_des, qd_des, qdd_des;  // per arm joint
     std::vector<double> acc, tau;                // per DoF of the model
-    std::vector<double> f_canvas;                // per bristle: normal force on the canvas [N]
-    std::vector<Eigen::Vector2d> p_canvas;       // per bristle: force-weighted sum of contact points [N m]
-    std::vector<int> in_well;                    // per bristle: well index or -1
-    std::vector<char> in_water, on_rag;          // per bristle
-    std::vector<Eigen::Vector2d> touch_points;   // bristle-canvas contact points in C [m]
-    std::vector<TexelSpan> patch_texels;
+    TuftContacts contacts;                       // the tuft's, gathered after each step
     void resize(std::size_t dof, std::size_t nv, std::size_t bristles) {
       q_des.assign(dof, 0.0);
       qd_des.assign(dof, 0.0);
       qdd_des.assign(dof, 0.0);
       acc.assign(nv, 0.0);
       tau.assign(nv, 0.0);
-      f_canvas.assign(bristles, 0.0);
-      p_canvas.assign(bristles, Eigen::Vector2d::Zero());
-      in_well.assign(bristles, -1);
-      in_water.assign(bristles, 0);
-      on_rag.assign(bristles, 0);
+      contacts.clear(bristles);
     }
   };
   std::string checkpoint_state() const;                  // checkpoint.cpp
@@ -251,8 +253,12 @@ class Twin {
   double actuator_force(int actuator) const;  // the force mj_step will give actuator `actuator` now [N m]
   std::optional<std::pair<TwinStatus, std::string>> step_and_check(const int* warn_before);
   std::optional<std::string> gather_contacts();  ///< the failure when an arm link touched
-  double tuft_slide();
-  void apply_paint(double h, StrokeRecord& rec);
+  /// This step's paint: queued for the paint thread, or applied in line.
+  void deposit(double h, double pass_start, SegmentPaint& segment);
+  /// Waits for the paint thread's queued steps; adds what they did to `segment`.
+  void settle_paint(SegmentPaint& segment);
+  TwinRunResult run_segments(const TwinTrajectory& traj, std::size_t first, std::size_t last, double t0,
+                             const TwinCallbacks& cb);
   void classify_geoms();
   void upload_paint();
   void submit_video_frame(const TwinCallbacks& cb);
@@ -296,11 +302,10 @@ class Twin {
   std::vector<int> arm_qpos_, arm_dof_, pos_act_, vel_act_;
   std::vector<double> arm_effort_;             // per arm joint: the URDF torque limit [N m]
   std::vector<int> bristle_hinge_qpos_;        // qpos address of every bristle hinge
-  std::vector<KsColor> well_ks_;
-  double patch_margin_{};                     // [m]
   StepWorkspace step_;
-  std::vector<char> bristle_touched_;          // per bristle: touched the canvas in the last step
-  std::vector<Eigen::Vector2d> bristle_contact_;  // per bristle: its force centroid then [m]
+  PaintDeposition deposition_;  // changes paint_ and load_
+  // Declared last, so destroyed first: it holds deposition_ (made at the first run).
+  std::unique_ptr<PaintThread> paint_thread_;
 };
 
 }  // namespace sfrida::sim
