@@ -57,7 +57,7 @@ sfrida_add_test(painting_routine_test SOURCES sim/motion/painting_routine_test.c
 # sim: render, capture, twin, calibration
 sfrida_add_test(sim_runtime_test SOURCES sim/render/mujoco_runtime_test.cpp sim/render/offscreen_renderer_test.cpp LIBS sfrida::render)
 sfrida_add_test(calibration_registration_test SOURCES sim/capture/calibration_registration_test.cpp LIBS sfrida::capture)
-sfrida_add_test(twin_paint_test SOURCES sim/twin/twin_paint_test.cpp sim/twin/paint_buffer_test.cpp LIBS sfrida::twin LABELS sanitized_ci twin)
+sfrida_add_test(twin_paint_test SOURCES sim/twin/twin_paint_test.cpp sim/twin/paint_buffer_test.cpp sim/twin/paint_thread_test.cpp LIBS sfrida::twin LABELS sanitized_ci twin)
 sfrida_add_test(twin_control_test SOURCES sim/twin/twin_control_test.cpp LIBS sfrida::twin LABELS twin)
 sfrida_add_test(twin_video_test SOURCES sim/twin/twin_video_test.cpp LIBS sfrida::twin LABELS twin)
 sfrida_add_test(calibration_fit_test SOURCES sim/calibration/calibration_fit_test.cpp LIBS sfrida::calibration)

@@ -1,4 +1,4 @@
-#include "paint_thread.hpp"
+#include "sfrida/twin/paint_thread.hpp"
 
 namespace sfrida::sim {
 namespace {

@@ -16,7 +16,7 @@
 #include "sfrida/render/mujoco_runtime.hpp"
 #include "sfrida/render/video_overlay.hpp"
 #include "sfrida/twin/paint_transfer.hpp"
-#include "paint_thread.hpp"
+#include "sfrida/twin/paint_thread.hpp"
 #include "video_pipeline.hpp"
 
 namespace sfrida::sim {

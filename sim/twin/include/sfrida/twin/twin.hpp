@@ -33,7 +33,7 @@ struct mjData_;
 namespace sfrida::sim {
 
 class VideoPipeline;  // src/video_pipeline.hpp
-class PaintThread;    // src/paint_thread.hpp
+class PaintThread;    // paint_thread.hpp
 
 /// Physics budget of the twin's tuft: the spec's chains are replaced by an
 /// equivalent tuft of at most this many chains and segments (same tip
