@@ -53,6 +53,19 @@ nlohmann::json strokes_json(const sim::TwinStats& s) {
   return a;
 }
 
+// The paint thread pays where the second core has room beside the video's
+// drawing: without a video, or with frames at least this far apart in sim
+// time. Measured on a 100-stroke execute (docs/performance.md#the-painting-run):
+// frames every 0.64 s (--video-fps 25 --video-speed 16), 0.89-0.985x the wall
+// time in line over five pairs; every 0.32 s (the demo's 25 and 8), 1.03-1.04x:
+// the video's thread then fills that core, and a third busy thread slows both.
+constexpr double kPaintThreadMinFramePeriod = 0.5;  // [s]
+
+sim::TwinConfig with_paint_thread_choice(sim::TwinConfig config, const ExecuteCli& cli) {
+  config.paint_thread = cli.no_video || cli.video_speed / cli.video_fps >= kPaintThreadMinFramePeriod;
+  return config;
+}
+
 }  // namespace
 
 void add_execute_options(CLI::App* cmd, ExecuteCli& cli) {
@@ -128,11 +141,12 @@ sim::TwinTrajectory routine_trajectory(const ExecuteCli& cli, const planner::Pla
   return traj;
 }
 
+
 TwinRun::TwinRun(const ExecuteCli& cli, std::string command, sim::TwinConfig config, long total_strokes)
     : cli_(cli),
       command_(std::move(command)),
       out_(cli.out),
-      twin_(std::move(config)),
+      twin_(with_paint_thread_choice(std::move(config), cli)),
       progress_(command_, total_strokes, progress_wanted(cli.quiet)),
       total_strokes_(total_strokes),
       start_(Clock::now()) {}
@@ -394,6 +408,7 @@ nlohmann::json TwinRun::timings() const {
           {"real_time_factor", wall > 0 ? st.sim_time / wall : 0.0},
           {"physics_real_time_factor", st.wall_physics > 0 ? st.sim_time / st.wall_physics : 0.0},
           {"breakdown_s", breakdown()},
+          {"paint_on_its_thread", twin_.config().paint_thread},
           {"physics_solver", solver_counts()}};
 }
 

@@ -85,6 +85,9 @@ TEST_F(ExecuteRun, EveryOutputIsByteIdenticalRunToRun) {
   const auto timings = nlohmann::json::parse(slurp(*reference_ / "timings.json"));
   EXPECT_GT(timings.at("wall_time_s").get<double>(), 0.0);
   // The solver's counts cover every step of the run (docs/performance.md#the-painting-run).
+  // Frames 0.8 s of sim time apart: the steps' paint goes to its own thread.
+  EXPECT_TRUE(timings.at("paint_on_its_thread").get<bool>());
+  EXPECT_GT(timings.at("breakdown_s").at("paint_thread").get<double>(), 0.0);
   const auto& solver = timings.at("physics_solver");
   EXPECT_EQ(solver.at("steps").get<long>(), report.at("steps").get<long>());
   EXPECT_EQ(solver.at("iteration_limit").get<int>(), 12);
