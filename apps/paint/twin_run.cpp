@@ -141,7 +141,6 @@ sim::TwinTrajectory routine_trajectory(const ExecuteCli& cli, const planner::Pla
   return traj;
 }
 
-
 TwinRun::TwinRun(const ExecuteCli& cli, std::string command, sim::TwinConfig config, long total_strokes)
     : cli_(cli),
       command_(std::move(command)),
@@ -446,8 +445,8 @@ nlohmann::json TwinRun::breakdown() const {
   // The video thread's stages (video_render, encode_write), the paint
   // thread's (paint_thread) and the checkpoint writer's overlap the
   // simulation's: "other" is what the simulation thread spent elsewhere.
-  const double counted = t.physics + t.control + t.contacts + t.paint + t.paint_handoff + t.texture_copy + t.video_wait + t.video_scene +
-                         t.photo.upload + t.photo.draw + t.photo.readback + sample_seconds_ + checkpoint_seconds_;
+  const double counted = t.physics + t.control + t.contacts + t.paint + t.paint_handoff + t.texture_copy +
+                         t.video_wait + t.video_scene + t.photo.upload + t.photo.draw + t.photo.readback + sample_seconds_ + checkpoint_seconds_;
   b["other"] = std::max(0.0, wall_seconds_ - counted);
   return b;
 }

@@ -11,9 +11,8 @@ constexpr long kWakeAfter = 32;
 
 }  // namespace
 
-PaintThread::PaintThread(PaintDeposition& deposition, std::size_t bristles)
+PaintThread::PaintThread(PaintDeposition& deposition)
     : deposition_(deposition), slots_(static_cast<std::size_t>(kSlots)) {
-  for (Slot& s : slots_) s.contacts.clear(bristles);
   thread_ = std::thread([this] { apply_steps(); });
 }
 
@@ -41,12 +40,7 @@ void PaintThread::push(const TuftContacts& contacts, double h, double now, doubl
     rethrow_failure();
   }
   Slot& s = slots_[static_cast<std::size_t>(k % kSlots)];
-  s.contacts.f_canvas = contacts.f_canvas;
-  s.contacts.p_canvas = contacts.p_canvas;
-  s.contacts.in_well = contacts.in_well;
-  s.contacts.in_water = contacts.in_water;
-  s.contacts.on_rag = contacts.on_rag;
-  s.contacts.touch_points = contacts.touch_points;
+  s.contacts = contacts;  // into the slot's vectors: no allocation once they have grown
   s.h = h;
   s.now = now;
   s.pass_start = pass_start;

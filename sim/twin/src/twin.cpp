@@ -388,15 +388,14 @@ void Twin::settle_paint(SegmentPaint& segment) {
 TwinRunResult Twin::run(const TwinTrajectory& traj, std::size_t first, std::size_t last, double t0,
                         const TwinCallbacks& cb) {
   if (config_.paint_thread && !paint_thread_)
-    paint_thread_ = std::make_unique<PaintThread>(deposition_, static_cast<std::size_t>(sim_brush_.bristle_count));
+    paint_thread_ = std::make_unique<PaintThread>(deposition_);
   try {
     return run_segments(traj, first, last, t0, cb);
   } catch (...) {
     // Whoever catches this may read the paint: no step may still be applying.
     // A paint failure is the lesser news here.
-    SegmentPaint ignored;
     try {
-      settle_paint(ignored);
+      if (paint_thread_) paint_thread_->settle();
     } catch (...) {
     }
     throw;

@@ -72,7 +72,7 @@ TEST(PaintThread, RandomSettlesGiveTheBitsOfThePaintInLine) {
   constexpr int kSteps = 6000;
   constexpr double h = 0.002;
   PaintedCanvas in_line, threaded;
-  PaintThread thread(threaded.deposition, kBristles);
+  PaintThread thread(threaded.deposition);
   std::mt19937 rng(7);
   std::uniform_int_distribution<int> gap(1, 400);
   int next_settle = gap(rng), next_segment = 3 * gap(rng);

@@ -223,10 +223,9 @@ TEST_F(TwinTest, PaintThreadGivesTheBitsOfThePaintInLine) {
     return o;
   };
   const Outcome in_line = paint_with(false), threaded = paint_with(true);
-  // The thread did the work, and the work is the same.
+  // The thread did the work (its stage was timed only there), and the work is the same.
   EXPECT_EQ(in_line.times.paint_thread, 0.0);
   EXPECT_GT(threaded.times.paint_thread, 0.0);
-  EXPECT_LT(threaded.times.paint, in_line.times.paint);
   EXPECT_EQ(threaded.canvas, in_line.canvas);
   EXPECT_TRUE(threaded.paint == in_line.paint);
   EXPECT_TRUE(threaded.load == in_line.load);

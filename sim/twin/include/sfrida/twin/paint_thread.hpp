@@ -7,9 +7,10 @@
 // settles first.
 //
 // No lock is taken per step: the thread may be kept off the cores by the
-// video's drawing, and the simulation must never wait for a thread that
+// video's drawing, and the simulation should not wait for a thread that
 // holds a lock while it is not running. The counts below are atomics, and a
-// settle() applies on the calling thread the steps the thread has not taken.
+// settle() applies on the calling thread the steps the thread has not taken,
+// so it waits at most for the one step in hand.
 #include <atomic>
 #include <exception>
 #include <mutex>
@@ -23,7 +24,7 @@ namespace sfrida::sim {
 class PaintThread {
  public:
   /// `deposition` (and the paint and load it changes) must outlive this.
-  PaintThread(PaintDeposition& deposition, std::size_t bristles);
+  explicit PaintThread(PaintDeposition& deposition);
   ~PaintThread();  ///< abandons the steps not yet applied
   PaintThread(const PaintThread&) = delete;
   PaintThread& operator=(const PaintThread&) = delete;

@@ -121,7 +121,7 @@ struct TwinStageTimes {
   double contacts{};      ///< sorting the contacts, the arm-contact check
   double paint{};         ///< drying, and the steps' paint (contact patch, transfer) when in line (simulation thread)
   double paint_thread{};  ///< the steps' paint on the paint thread (TwinConfig::paint_thread)
-  double paint_handoff{}; ///< the simulation queuing steps for the paint thread and waiting for it
+  double paint_handoff{}; ///< the simulation queuing steps for the paint thread, waiting for it, applying those it had not taken
   double texture_copy{};  ///< the paint buffer into the model's texture
   double video_wait{};    ///< the simulation waiting for the video thread to free a frame
   double video_scene{};   ///< filling a frame's scenes and texels (simulation thread)
@@ -255,7 +255,8 @@ class Twin {
   std::optional<std::string> gather_contacts();  ///< the failure when an arm link touched
   /// This step's paint: queued for the paint thread, or applied in line.
   void deposit(double h, double pass_start, SegmentPaint& segment);
-  /// Waits for the paint thread's queued steps; adds what they did to `segment`.
+  /// Applies the paint thread's queued steps; `segment` becomes the thread's
+  /// sums over the segment so far (in line: nothing to do).
   void settle_paint(SegmentPaint& segment);
   TwinRunResult run_segments(const TwinTrajectory& traj, std::size_t first, std::size_t last, double t0,
                              const TwinCallbacks& cb);
