@@ -41,6 +41,16 @@ nlohmann::json sample_json(const planner::LossSample& s, const std::vector<std::
 
 }  // namespace
 
+BendLimit max_bend_for(const PlanCli& cli, const planner::BrushModel& model) {
+  if (cli.max_bend_mm) return {*cli.max_bend_mm * 1e-3, "--max-bend"};
+  // A calibrated model was fitted on bends up to trail_bend_limit; past them
+  // it extrapolates, and the twin's strongly bent strokes do not follow it
+  // (docs/planner.md#the-strokes-the-model-knows).
+  if (model.calibration)
+    return {std::min(model.trail_bend_limit, planner::StrokeLimits::max_bend), "the calibrated stroke model's bends"};
+  return {planner::StrokeLimits::max_bend, "the stroke limits"};
+}
+
 std::shared_ptr<PlanCli> add_plan_options(CLI::App* cmd) {
   auto cli = std::make_shared<PlanCli>();
   cmd->add_option("--target", cli->target, "target image (PNG, JPEG, ...), resized to the planner raster");
@@ -66,6 +76,10 @@ std::shared_ptr<PlanCli> add_plan_options(CLI::App* cmd) {
       ->capture_default_str();
   cmd->add_option("--lr-scale", cli->lr_scale, "factor on every learning rate (FRIDA's 0.2), " + L::lr_scale.help())
       ->capture_default_str();
+  cmd->add_option("--max-bend", cli->max_bend_mm,
+                  "largest |bend| of a planned stroke [mm], 0..30 (and at most its length); default: the largest bend "
+                  "a calibrated --brush-model was fitted on, else 30")
+      ->check(CLI::Range(0.0, 1e3 * planner::StrokeLimits::max_bend));
   cmd->add_option("--threads", cli->threads, "renderer threads, 0 = all (results do not depend on it)")
       ->capture_default_str();
   cli->guidance = add_guidance_options(cmd);
@@ -103,6 +117,8 @@ PlanSetup prepare_plan(const PlanCli& cli, const std::string& command) {
   if (!cli.brush_model_file.empty())
     s.model = read_json_input(cli.brush_model_file, [&] { return planner::read_brush_model(cli.brush_model_file); });
   s.options.brush = s.model.brush;
+  s.bend_limit = max_bend_for(cli, s.model);
+  s.options.max_bend = s.bend_limit.max_bend;
   if (!cli.palette_file.empty())
     s.options.fixed_palette = read_json_input(cli.palette_file, [&] { return planner::read_palette(cli.palette_file); });
   if (!cli.target.empty()) {
@@ -156,6 +172,7 @@ nlohmann::json plan_report(const PlanCli& cli, const PlanSetup& setup, const pla
                        {"palette_size", opt.palette_size}, {"fixed_palette", !opt.fixed_palette.empty()},
                        {"width_px", setup.raster.width_px}, {"height_px", setup.raster.height_px},
                        {"lr_scale", opt.lr_scale},     {"threads", opt.threads},
+                       {"max_bend_m", opt.max_bend},   {"max_bend_from", setup.bend_limit.from},
                        {"w_target", cli.w_target},     {"w_structure", cli.w_structure}};
   auto objectives = nlohmann::json::array();
   for (std::size_t i = 0; i < keys.size(); ++i) {

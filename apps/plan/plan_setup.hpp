@@ -25,8 +25,18 @@ struct PlanCli {
   long long strokes{400}, iterations{400}, palette_size{12}, width{256}, threads{0};
   std::uint64_t seed{0};
   double w_target{1.0}, w_structure{0.02}, lr_scale{0.2};
+  std::optional<double> max_bend_mm;  ///< --max-bend; unset: the stroke model's fitted bends
   std::shared_ptr<GuidanceCli> guidance;
 };
+
+/// The largest |bend| the planner may give a stroke [m], and where it comes
+/// from: --max-bend, else a calibrated model's fitted range
+/// (BrushModel::trail_bend_limit), else StrokeLimits::max_bend.
+struct BendLimit {
+  double max_bend{planner::StrokeLimits::max_bend};
+  std::string from{"the stroke limits"};
+};
+BendLimit max_bend_for(const PlanCli& cli, const planner::BrushModel& model);
 
 /// Adds the planner options (and the guidance options) to `cmd`.
 std::shared_ptr<PlanCli> add_plan_options(CLI::App* cmd);
@@ -40,6 +50,7 @@ struct PlanSetup {
   Image background;             ///< --init or white
   CanvasRaster raster;
   GuidanceRecord guidance;      ///< what the guidance inputs were (for report.html)
+  BendLimit bend_limit;         ///< options.max_bend and where it comes from
   double read_seconds{};        ///< time to read and check the inputs
 };
 

@@ -77,6 +77,8 @@ TEST(PlanCli, BadInputsAreExit2WithAMessageAndNoOutput) {
        {"--target", kTarget, "--out", "{OUT}", "--palette", (dir / "palette_bad.json").string(), "--palette-size",
         "4"},
        "excludes"},
+      {"max bend past 30 mm", {"--target", kTarget, "--out", "{OUT}", "--max-bend", "31"}, "--max-bend"},
+      {"negative max bend", {"--target", kTarget, "--out", "{OUT}", "--max-bend", "-1"}, "--max-bend"},
       {"brush model wrong version",
        {"--target", kTarget, "--out", "{OUT}", "--brush-model", (dir / "brush_v4.json").string()},
        "version"},
@@ -96,6 +98,52 @@ TEST(PlanCli, UnwritableOutputFolderIsExit2) {
                              "--iters", "1", "--quiet"});
   EXPECT_EQ(f.status, 2) << f.err;
   EXPECT_NE(f.err.find("not a folder"), std::string::npos) << f.err;
+}
+
+// A calibrated stroke model was fitted on bends up to its trail_bend_limit:
+// the planner keeps every stroke within it, unless --max-bend says otherwise,
+// and the report says which limit applied. The built-in model allows 30 mm.
+TEST(PlanCli, KeepsStrokesWithinTheBendsTheModelWasCalibratedOn) {
+  const auto dir = fresh_dir("plan_max_bend");
+  write_text(dir / "calibrated.json", R"({"format": "sfrida.brush_model", "version": 3, "brush": "round_8mm",
+    "width_min": 0.0015, "width_max": 0.009, "width_gamma": 1.0, "edge_softness": 0.0004, "opacity": 0.9,
+    "depletion": 4.0, "length_gain": 1.0, "length_offset": 0.0, "bend_gain": 1.0, "start_offset": 0.0,
+    "start_depth": 0.2, "end_depth": 0.2, "depth_lead": 0.0, "touchdown_width": 1.0, "touchdown_length": 0.003,
+    "liftoff_width": 1.0, "liftoff_length": 0.003, "trail_length": 0.0, "trail_bend_limit": 0.004,
+    "calibration": {"run": "test", "fitted_strokes": 36, "heldout_strokes": 12, "heldout_iou_before": 0.6,
+                    "heldout_iou_after": 0.8}})");
+  struct Case {
+    std::string name;
+    std::vector<std::string> extra;
+    double limit;
+    std::string from;
+  };
+  const std::vector<Case> cases{
+      {"built-in", {}, 0.03, "the stroke limits"},
+      {"calibrated", {"--brush-model", (dir / "calibrated.json").string()}, 0.004,
+       "the calibrated stroke model's bends"},
+      {"flag wins", {"--brush-model", (dir / "calibrated.json").string(), "--max-bend", "2"}, 0.002, "--max-bend"},
+  };
+  double free_largest = 0.0;
+  for (const auto& c : cases) {
+    const auto out = dir / c.name;
+    std::vector<std::string> args{"plan", "--target", kTarget, "--out", out.string(), "--strokes", "40",
+                                  "--iters", "30", "--width", "64", "--lr-scale", "2", "--quiet"};
+    args.insert(args.end(), c.extra.begin(), c.extra.end());
+    const auto r = run_sfrida(args);
+    ASSERT_EQ(r.status, 0) << c.name << ": " << r.err;
+    const auto report = nlohmann::json::parse(slurp(out / "report.json"));
+    EXPECT_DOUBLE_EQ(report["options"]["max_bend_m"].get<double>(), c.limit) << c.name;
+    EXPECT_EQ(report["options"]["max_bend_from"].get<std::string>(), c.from) << c.name;
+    double largest = 0.0;
+    const auto plan = nlohmann::json::parse(slurp(out / "plan.json"));
+    for (const auto& st : plan["strokes"])
+      largest = std::max(largest, std::abs(st["bend"].get<double>()));
+    EXPECT_LE(largest, c.limit) << c.name;
+    if (c.name == "built-in") free_largest = largest;
+  }
+  // Free, the strokes bend past both caps, so the caps were what held them.
+  EXPECT_GT(free_largest, 0.004);
 }
 
 TEST(RenderCli, BadInputsAreExit2WithAMessageAndNoOutput) {

@@ -206,6 +206,7 @@ class Optimizer {
       st.z = p[kZ];
       if (!frozen_) st.color = {p[kR], p[kG], p[kB]};
       clamp_to_valid(st);
+      st.bend = std::clamp(st.bend, -options_.max_bend, options_.max_bend);
     }
   }
 
@@ -244,6 +245,7 @@ void validate(const PlanOptions& o) {
   require_in_range(o.canvas.width, L::canvas_side, kOptionsName, "canvas.width", " m");
   require_in_range(o.canvas.height, L::canvas_side, kOptionsName, "canvas.height", " m");
   require_integer_in_range(o.threads, L::threads, kOptionsName, "threads");
+  require_in_range(o.max_bend, L::max_bend, kOptionsName, "max_bend", " m");
   if (o.brush.empty()) throw InputError(kOptionsName, "brush", "must not be empty");
 }
 
@@ -256,6 +258,7 @@ PlanResult optimize_plan(const Objective& objective, const PlanOptions& options,
     throw InputError(kOptionsName, "color_source", "must have the planner raster's size");
   std::mt19937_64 init_rng(options.seed);
   auto strokes = detail::initial_grid(options.strokes, raster, model, options.color_source, kInitialCoverage, init_rng);
+  for (Stroke& s : strokes) s.bend = std::clamp(s.bend, -options.max_bend, options.max_bend);
   Optimizer opt(objective, options, model, background, options.fixed_palette, progress);
   return opt.run(std::move(strokes), options.iterations);
 }

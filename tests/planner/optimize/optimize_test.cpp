@@ -102,6 +102,28 @@ TEST(Optimize, StrokesStayInTheirValidRanges) {
   EXPECT_NO_THROW(plan_from_json(to_json(r.plan), "optimized"));
 }
 
+TEST(Optimize, MaxBendKeepsEveryStrokeWithinIt) {
+  auto s = small_setup(30, 30);
+  s.options.lr_scale = 5.0;  // large steps, so that bends grow past the cap without it
+  const auto free = optimize_plan(s.objective, s.options, BrushModel{}, s.background);
+  double largest = 0.0;
+  for (const auto& st : free.plan.strokes) largest = std::max(largest, std::abs(st.bend));
+  const double cap = 0.5 * largest;  // half of what the strokes take when free
+  ASSERT_GT(cap, 1e-4);
+  s.options.max_bend = cap;
+  const auto capped = optimize_plan(s.objective, s.options, BrushModel{}, s.background);
+  int at_cap = 0;
+  for (const auto& st : capped.plan.strokes) {
+    EXPECT_LE(std::abs(st.bend), cap);
+    if (std::abs(st.bend) == cap) ++at_cap;
+  }
+  EXPECT_GE(at_cap, 1) << "no stroke reached the cap: the test does not exercise it";
+  s.options.max_bend = -1e-3;
+  EXPECT_THROW(validate(s.options), InputError);
+  s.options.max_bend = 0.031;
+  EXPECT_THROW(validate(s.options), InputError);
+}
+
 TEST(Optimize, IdenticalPlansForOneAndTwoThreads) {
   auto s = small_setup(40, 20, 96);
   s.objective.add(std::make_shared<TargetStructureTerm>(s.target), 0.1, "test target");

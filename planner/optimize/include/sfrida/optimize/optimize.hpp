@@ -13,6 +13,7 @@
 #include "sfrida/core/range.hpp"
 #include "sfrida/objective/objective.hpp"
 #include "sfrida/stroke/palette.hpp"
+#include "sfrida/stroke/stroke.hpp"
 #include "sfrida/stroke/plan.hpp"
 
 namespace sfrida::planner {
@@ -43,6 +44,7 @@ struct PlanLimits {
   static constexpr Range learning_rate{0.0, 1.0};
   static constexpr Range canvas_side{0.01, 2.0};  ///< canvas width and height [m]
   static constexpr Range threads{0, 256};
+  static constexpr Range max_bend{0.0, StrokeLimits::max_bend};  ///< [m]
 };
 
 struct PlanOptions {
@@ -57,6 +59,10 @@ struct PlanOptions {
   CanvasSize canvas{};
   std::string brush{"round_8mm"};
   int threads{0};               ///< renderer threads, 0 = all
+  /// Largest |bend| a planned stroke may take [m], on top of StrokeLimits'
+  /// min(length, 0.03): a calibrated stroke model predicts only the bends it
+  /// was fitted on (docs/planner.md#the-strokes-the-model-knows).
+  double max_bend{StrokeLimits::max_bend};
   /// When not empty (raster size), each stroke's initial color is this
   /// image's color under its start point (e.g. the target image); otherwise
   /// a deterministic draw around mid-grey.
