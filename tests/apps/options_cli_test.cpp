@@ -96,6 +96,38 @@ TEST(OptionsCli, HiddenTestOnlyOptionsStillWork) {
   EXPECT_TRUE(fs::exists(dir / "b" / "checkpoint" / "state.bin"));
 }
 
+// `probe --plan`: the plan's strokes (or those --stroke names), each alone on
+// a fresh twin where it lies, measured as the grid's; a stroke the plan does
+// not have is named (exit 2, nothing written).
+TEST(OptionsCli, ProbeMeasuresTheStrokesOfAPlan) {
+  const fs::path dir = fresh_dir("options_probe_plan");
+  const fs::path plan = small_plan(dir);
+  const auto planned = nlohmann::json::parse(slurp(plan));
+  const CliResult r = run_sfrida({"probe", "--plan", plan.string(), "--stroke", "2,0", "--out", (dir / "p").string(), "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto probe = nlohmann::json::parse(slurp(dir / "p" / "probe.json"));
+  ASSERT_EQ(probe["strokes"].size(), 2u);
+  EXPECT_EQ(probe["strokes"][0]["index"], 2);
+  EXPECT_EQ(probe["strokes"][1]["index"], 0);
+  EXPECT_DOUBLE_EQ(probe["strokes"][0]["x_m"].get<double>(), planned["strokes"][2]["x"].get<double>());
+  EXPECT_DOUBLE_EQ(probe["strokes"][1]["length_m"].get<double>(), planned["strokes"][0]["length"].get<double>());
+  for (const auto& s : probe["strokes"]) {
+    EXPECT_GE(s["continuity"].get<double>(), 0.7) << s.dump();
+    EXPECT_LT(s["offset_m"].get<double>(), 0.003) << s.dump();
+  }
+  EXPECT_TRUE(fs::exists(dir / "p" / "strokes.png"));
+  EXPECT_FALSE(fs::exists(dir / "p" / "grid.png"));
+  for (const std::vector<std::string>& bad :
+       {std::vector<std::string>{"--plan", plan.string(), "--stroke", "3"}, std::vector<std::string>{"--stroke", "0"}}) {
+    std::vector<std::string> args{"probe", "--out", (dir / "bad").string()};
+    args.insert(args.end(), bad.begin(), bad.end());
+    const CliResult b = run_sfrida(args);
+    EXPECT_EQ(b.status, 2) << b.err;
+    EXPECT_NE(b.err.find("--stroke"), std::string::npos) << b.err;
+    EXPECT_FALSE(fs::exists(dir / "bad"));
+  }
+}
+
 TEST(OptionsCli, RobotIsCheckedTheSameWayOnEveryCommand) {
   const fs::path dir = fresh_dir("options_robot");
   const std::string plan = small_plan(dir).string(), out = (dir / "out").string();

@@ -244,9 +244,34 @@ std::vector<planner::Stroke> probe_grid(const CanvasSize& canvas, const Rgb& col
   return grid;
 }
 
+namespace {
+const Rgb kProbeColor{0.12, 0.12, 0.45};
+}  // namespace
+
+ProbedStrokes probe_strokes(const ProbeOptions& options, std::span<const planner::Stroke> strokes) {
+  if (strokes.empty()) throw std::invalid_argument("probe_strokes: no strokes");
+  planner::Plan palette;
+  palette.palette = {kProbeColor};
+  ProbedStrokes out;
+  std::vector<Image> cells;
+  for (std::size_t i = 0; i < strokes.size(); ++i) {
+    if (options.progress) options.progress("probe: stroke " + std::to_string(i + 1) + "/" + std::to_string(strokes.size()));
+    planner::Stroke s = strokes[i];
+    s.color = kProbeColor;
+    s.palette_index = 0;
+    const Painted p = paint_alone(options, palette, s, 1.0);
+    out.strokes.push_back({s, measure_stroke_shape(p.map, s, options.model)});
+    cells.push_back(crop(p.canvas, p.map.raster, planner::centerline_point(s, 0.5)));
+  }
+  std::vector<const Image*> cell_ptrs;
+  for (const Image& c : cells) cell_ptrs.push_back(&c);
+  out.image = tile_images(cell_ptrs, 4);
+  return out;
+}
+
 ProbeReport probe_brush(const ProbeOptions& options) {
   if (options.repeats < 2 || options.repeats > 9) throw std::invalid_argument("probe_brush: repeats must be in [2, 9]");
-  const Rgb color{0.12, 0.12, 0.45};
+  const Rgb color = kProbeColor;
   planner::Plan palette;
   palette.palette = {color};
   const auto say = [&](const std::string& line) {

@@ -5,6 +5,7 @@
 /// repeated, and at half speed (docs/twin.md#stroke-shape).
 #include <filesystem>
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -78,5 +79,14 @@ struct ProbeReport {
 /// The 27 strokes of the grid, centred on the canvas, in one color.
 std::vector<planner::Stroke> probe_grid(const CanvasSize& canvas, const Rgb& color);
 ProbeReport probe_brush(const ProbeOptions& options);
+
+/// Given strokes (e.g. a plan's), each painted alone on a fresh twin where
+/// it lies, in the probe's color, and measured as the grid's are: how the
+/// twin paints the strokes a planner chose, one by one.
+struct ProbedStrokes {
+  std::vector<ProbeStroke> strokes;
+  Image image;  ///< each stroke's canvas crop, side by side
+};
+ProbedStrokes probe_strokes(const ProbeOptions& options, std::span<const planner::Stroke> strokes);
 
 }  // namespace sfrida::sim
