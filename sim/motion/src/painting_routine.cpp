@@ -237,12 +237,15 @@ class Builder {
     std::vector<Eigen::VectorXd> qs;
     s.reserve(pts.size());
     qs.reserve(pts.size());
+    // Knots at equal steps: the IK's null-space pull moves each solution by
+    // an amount that depends on the step from the last one, so uneven knots
+    // put kinks into the joint path, and the timing's jerk bound pays for a
+    // kink on the whole piece (docs/trajectory.md#timing-a-path).
+    const std::vector<Vec3> knots = evenly_spaced(pts);
     JointVector q = q_now_;
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      const double ds = s.empty() ? 0.0 : (pts[i] - pts[i - 1]).norm();
-      if (!s.empty() && ds < 1e-9) continue;
-      q = solve(pts[i], q, what);
-      s.push_back(s.empty() ? 0.0 : s.back() + ds);
+    for (std::size_t i = 0; i < knots.size(); ++i) {
+      q = solve(knots[i], q, what);
+      s.push_back(i == 0 ? 0.0 : s.back() + (knots[i] - knots[i - 1]).norm());
       qs.emplace_back(q);
     }
     if (s.size() < 2) return;
@@ -356,7 +359,11 @@ class Builder {
     for (const BrushPathPiece& piece : path.pieces) {
       const bool contact = piece.kind != BrushPieceKind::descend;
       const double t0 = out_.trajectory.duration();
-      cartesian(to_w(piece.points_C), label, contact, what);
+      // Paint pieces with their corners blended (the press profile's knees):
+      // the timing's jerk bound would hold the whole piece to the speed a corner allows.
+      const bool blend = piece.kind == BrushPieceKind::paint && options_.paint_blend_radius > 0.0;
+      cartesian(to_w(blend ? blend_corners(piece.points_C, options_.paint_blend_radius) : piece.points_C), label, contact,
+                what);
       if (piece.kind == BrushPieceKind::paint) out_.paint_times.emplace_back(t0, out_.trajectory.duration());
     }
   }

@@ -23,19 +23,24 @@ TimedPath::TimedPath(std::vector<double> s, const std::vector<Eigen::VectorXd>& 
     if (q[k].size() != dofs_) throw InputError("path", "q[" + std::to_string(k) + "]", "wrong size");
     for (int j = 0; j < dofs_; ++j) q_[k * dofs_ + j] = q[k][j];
   }
-  // Natural cubic spline per joint: tridiagonal system for the second derivatives.
+  // Cubic spline per joint with parabolic run-out ends (m0 = m1, m[n-1] =
+  // m[n-2]): tridiagonal system for the second derivatives m at the knots.
+  // Not the natural ends (m = 0): those force the curvature to zero within
+  // the first and last interval, a third derivative of m/h there that bounded
+  // the timing's speed on most pieces (docs/trajectory.md#timing-a-path).
   m_.assign(n * dofs_, 0.0);
   if (n > 2) {
     std::vector<double> c(n), d(n);
     for (int j = 0; j < dofs_; ++j) {
-      c[0] = 0.0;
+      c[0] = -1.0;  // m0 = m1
       d[0] = 0.0;
       for (std::size_t k = 1; k + 1 < n; ++k) {
         const double h0 = s_[k] - s_[k - 1], h1 = s_[k + 1] - s_[k];
         const double rhs = 6.0 * ((q_[(k + 1) * dofs_ + j] - q_[k * dofs_ + j]) / h1 -
                                   (q_[k * dofs_ + j] - q_[(k - 1) * dofs_ + j]) / h0);
-        const double diag = 2.0 * (h0 + h1) - h0 * c[k - 1];
-        c[k] = h1 / diag;
+        const double last_row = k + 2 == n ? h1 : 0.0;  // m[n-1] = m[n-2] folded in
+        const double diag = 2.0 * (h0 + h1) + last_row - h0 * c[k - 1];
+        c[k] = k + 2 == n ? 0.0 : h1 / diag;
         d[k] = (rhs - h0 * d[k - 1]) / diag;
       }
       double next = 0.0;
@@ -43,6 +48,8 @@ TimedPath::TimedPath(std::vector<double> s, const std::vector<Eigen::VectorXd>& 
         next = d[k] - c[k] * next;
         m_[k * dofs_ + j] = next;
       }
+      m_[j] = m_[dofs_ + j];
+      m_[(n - 1) * dofs_ + j] = m_[(n - 2) * dofs_ + j];
     }
   }
   // Bounds of |q'|, |q''|, |q'''| over the spline, per joint.

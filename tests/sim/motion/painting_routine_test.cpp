@@ -197,6 +197,39 @@ TEST(PaintingRoutine, TwentyStrokesWithinLimitsAboveTheCanvasOnTheCentreline) {
   std::filesystem::remove(path);
 }
 
+TEST(PaintingRoutine, PaintPiecesRunAtTheBrushSpeed) {
+  // Each paint piece is timed rest to rest; its speed limit is the brush
+  // speed unless the joints' jerk through the path's corners holds it lower.
+  // With even knots, blended corners and parabolic spline ends none does, so
+  // a piece takes its length at the brush speed plus the ramps. Without the
+  // blend (paint_blend_radius 0) the press profile's knees hold it lower.
+  const RoutineSetup st = make_setup();
+  planner::Plan plan = make_plan(20);
+  for (planner::Stroke& s : plan.strokes) {
+    s.z = std::max(s.z, 0.8);              // deep: steep knees
+    s.length = std::max(s.length, 0.04);   // long: the ramps take little of the time
+  }
+  auto slowest = [&](double blend) {
+    PaintingRoutineOptions opt;
+    opt.paint_blend_radius = blend;
+    const PaintingRoutine r = build_painting_routine(plan, st.robot, st.scene, st.brush, st.home, opt);
+    double worst = 0.0;
+    for (std::size_t k = 0; k < plan.strokes.size(); ++k) {
+      const std::vector<Eigen::Vector3d> p = drag_led_paint_points(plan.strokes[k], st.brush, DragLead{}, 5e-4);
+      double length = 0.0;
+      for (std::size_t i = 1; i < p.size(); ++i) length += (p[i] - p[i - 1]).norm();
+      const auto [t0, t1] = r.paint_times[k];
+      worst = std::max(worst, (t1 - t0) / (length / opt.max_brush_speed));
+    }
+    return worst;
+  };
+  const double blended = slowest(0.0015), sharp = slowest(0.0);
+  std::printf("paint piece duration / (length / brush speed), slowest of 20: blended %.3f, sharp corners %.3f\n", blended,
+              sharp);
+  EXPECT_LT(blended, 1.2);
+  EXPECT_GT(sharp, 1.3 * blended);
+}
+
 // The patch, dragged like a trailer at the trail distance behind the tip,
 // runs along the centreline at the planned press depth.
 TEST(PaintingRoutine, DragLedPathKeepsThePatchOnTheCentreline) {

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "sfrida/motion/brush_path.hpp"
 #include "sfrida/core/error.hpp"
@@ -34,6 +35,70 @@ TEST(BrushPath, HoverPressFollowLift) {
       EXPECT_LE((paint[i] - paint[i - 1]).norm(), 0.0005 + 1e-12);
     }
   }
+}
+
+TEST(BrushPath, EvenlySpacedStepsEquallyAlongThePolyline) {
+  // An L of 3 mm then 1 mm, points 1 mm and then 0.25 mm apart, one repeated.
+  std::vector<Eigen::Vector3d> p;
+  for (int i = 0; i <= 3; ++i) p.emplace_back(1e-3 * i, 0.0, 0.0);
+  p.emplace_back(3e-3, 0.0, 0.0);
+  for (int i = 1; i <= 4; ++i) p.emplace_back(3e-3, 0.25e-3 * i, 0.0);
+  const std::vector<Eigen::Vector3d> e = evenly_spaced(p);
+  ASSERT_EQ(e.size(), 5U);  // 4 mm in steps of the longest segment, 1 mm
+  EXPECT_EQ(e.front(), p.front());
+  EXPECT_EQ(e.back(), p.back());
+  for (std::size_t i = 1; i < e.size(); ++i) {
+    const double along = e[i].x() + e[i].y();  // arc length on this L
+    EXPECT_NEAR(along, 1e-3 * static_cast<double>(i), 1e-15);
+    EXPECT_TRUE(std::abs(e[i].y()) < 1e-18 || std::abs(e[i].x() - 3e-3) < 1e-18) << "off the polyline at " << i;
+  }
+  EXPECT_EQ(evenly_spaced({p.front(), p.front()}).size(), 1U);
+}
+
+TEST(BrushPath, BlendCornersRoundsACornerAndKeepsEndsAndLines) {
+  // A straight run stays put; a corner of 0.3 rad in the middle moves inwards
+  // by about 0.3 * radius / 6 and its curvature spreads over the radius.
+  const double radius = 0.0015, h = 0.0005, angle = 0.3;
+  std::vector<Eigen::Vector3d> line, corner;
+  for (int i = 0; i <= 40; ++i) line.emplace_back(h * i, 0.5 * h * i, 0.0);
+  for (int i = -20; i <= 20; ++i)
+    corner.emplace_back(h * i, 0.0, i < 0 ? 0.0 : h * i * std::tan(angle));  // z bends up by `angle` at x = 0
+  const std::vector<Eigen::Vector3d> l = blend_corners(line, radius);
+  for (std::size_t i = 0; i < line.size(); ++i) EXPECT_NEAR((l[i] - line[i]).norm(), 0.0, 1e-15) << i;
+  const std::vector<Eigen::Vector3d> c = blend_corners(corner, radius);
+  ASSERT_EQ(c.size(), corner.size());
+  EXPECT_EQ(c.front(), corner.front());
+  EXPECT_EQ(c.back(), corner.back());
+  double moved = 0.0, sharpest_before = 0.0, sharpest_after = 0.0;
+  for (std::size_t i = 1; i + 1 < c.size(); ++i) {
+    moved = std::max(moved, (c[i] - corner[i]).norm());
+    sharpest_before = std::max(sharpest_before, (corner[i + 1] - 2.0 * corner[i] + corner[i - 1]).norm());
+    sharpest_after = std::max(sharpest_after, (c[i + 1] - 2.0 * c[i] + c[i - 1]).norm());
+  }
+  EXPECT_NEAR(moved, angle * radius / 6.0, 0.2 * angle * radius / 6.0);
+  // The kink's second difference (curvature times h^2) spread over the kernel:
+  // its peak is the kernel's largest weight, 1/3 for a radius of 3 knots.
+  EXPECT_LT(sharpest_after, 0.4 * sharpest_before);
+  EXPECT_EQ(blend_corners(corner, 0.0), corner);
+}
+
+TEST(PathTiming, ParabolicEndsLeaveTheSpeedToTheLimits) {
+  // A joint path of constant curvature, q = 30 s^2: the spline's ends run out
+  // parabolically, so it is the parabola itself (no third derivative), and the
+  // jerk bound does not hold the speed below the path limit. With natural
+  // ends (second derivative 0 there) the end intervals would carry a third
+  // derivative of 60 / h.
+  std::vector<double> s;
+  std::vector<Eigen::VectorXd> q;
+  const double h = 0.0005;
+  for (int i = 0; i <= 100; ++i) {
+    s.push_back(h * i);
+    q.push_back(Eigen::VectorXd::Constant(1, 30.0 * h * i * h * i));
+  }
+  PathTimingLimits lim{{10.0}, {100.0}, {500.0}, 0.05, 1.0, 50.0};
+  const TimedPath path(s, q, lim);
+  EXPECT_EQ(path.path_speed_limit(), 0.05);
+  for (double x : {0.25 * h, 17.5 * h, 99.5 * h}) EXPECT_NEAR(path.at_path(x)[0], 30.0 * x * x, 1e-15) << x;
 }
 
 TEST(PathTiming, JointLimitsHoldAlongACurvedPath) {

@@ -49,4 +49,17 @@ StrokeBrushPath stroke_brush_path(const planner::Stroke& stroke, double press_ra
 /// Points from a to b, consecutive ones at most `spacing` apart (both ends included).
 std::vector<Eigen::Vector3d> straight_path(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double spacing);
 
+/// The polyline through `points` resampled at equal arc-length steps, none
+/// longer than its longest segment; the ends are kept, repeated points dropped
+/// (a single point if all are the same).
+std::vector<Eigen::Vector3d> evenly_spaced(const std::vector<Eigen::Vector3d>& points);
+
+/// The polyline with its corners blended: each point becomes the
+/// triangle-weighted mean (weights 1 − d/radius over arc-length distance d) of
+/// the polyline within `radius` of it, the polyline extended by point
+/// reflection through its ends. The ends stay where they are, straight runs
+/// stay straight, and a corner of small angle θ moves inwards by about
+/// θ·radius/6 (docs/trajectory.md#timing-a-path). One point out per point in.
+std::vector<Eigen::Vector3d> blend_corners(const std::vector<Eigen::Vector3d>& points, double radius);
+
 }  // namespace sfrida::sim

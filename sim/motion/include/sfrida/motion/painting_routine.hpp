@@ -87,6 +87,9 @@ struct PaintingRoutineOptions {
   double rag_wipe{0.03};             ///< wipe length along W x [m]
   double tool_approach{0.02};        ///< tip above a well's surface, the water or the rag before going in [m]
   double free_spacing{0.002};        ///< sample spacing of Cartesian paths out of contact [m]
+  /// Motion::joint_otg: the paint piece's corners (the press profile's knees)
+  /// are blended over this distance either side (blend_corners) [m]; 0 = none.
+  double paint_blend_radius{0.0015};
   BrushPathOptions path{};           ///< stroke path heights and contact sampling
   DragLead drag{};                   ///< lead the tip against the bristles' drag
   MinJerkTiming min_jerk{};          ///< Motion::cartesian_min_jerk only
