@@ -231,7 +231,9 @@ TEST(ExecuteCli, VideoDecodesWithTheExpectedFramesAndSize) {
   const auto report = nlohmann::json::parse(slurp(out / "report.json"));
   const long frames = report["video"]["frames"].get<long>();
   const double sim = report["sim_time_s"].get<double>();
-  EXPECT_NEAR(static_cast<double>(frames), sim / (8.0 / 10.0), 1.5);
+  // One frame at each multiple of 0.8 s of sim time from 0 to the end, each
+  // once (a segment ending on a multiple showed it twice before).
+  EXPECT_EQ(frames, std::lround(std::floor(sim / 0.8 + 1e-9)) + 1) << "sim " << sim << " s";
   const std::string cmd = "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
                           "stream=nb_read_frames,width,height -of csv=p=0 '" + (out / "video.mp4").string() + "'";
   FILE* p = ::popen(cmd.c_str(), "r");

@@ -131,10 +131,14 @@ TEST_F(SweepSlurm, FailedTaskIsReportedAndTheOthersComplete) {
 
 TEST_F(SweepSlurm, ResubmitAfterACancelledTaskRunsOnlyItsJobs) {
   const fs::path dir = fresh_dir("slurm_cancel");
-  // Longer jobs (48 strokes, 120 fit iterations: about 30 s each, where the
-  // 8 iterations of the other tests take 3 s since the planner's thread pool)
-  // so that task 1 is still running when scancel reaches it on a loaded machine.
-  const fs::path grid = write_grid(dir, write_truth(dir), false, "4x3x4", "grid.json", 120);
+  // Longer jobs, so that task 1 is still running when scancel reaches it on
+  // a loaded machine: the 48 strokes painted on the twin (10-30 s a job). The
+  // model painter's jobs converge in about 2 s whatever their iterations, and
+  // were over before scancel on a loaded machine.
+  const fs::path grid = write_grid(dir, write_truth(dir), false, "4x3x4");
+  nlohmann::json g = parse_json_file(grid);
+  g["calibrate_args"] = {"--painter", "twin", "--grid-size", "4x3x4", "--width", "256", "--iters", "8"};
+  write_text(grid, g.dump(2));
   const fs::path out = dir / "out";
   const CliResult sub = run_sfrida({"sweep", "--grid", grid.string(), "--out", out.string(), "--backend", "slurm",
                                     "--max-running", "2"});

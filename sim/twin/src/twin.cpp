@@ -409,8 +409,16 @@ TwinRunResult Twin::run_segments(const TwinTrajectory& traj, std::size_t first, 
                                 std::to_string(arm_qpos_.size()));
   last = std::min(last, traj.segments.size());
   const double h = m_->opt.timestep;
-  // The next video frame is due at the next multiple of the period.
-  double next_frame = cb.video_period > 0 ? std::ceil(d_->time / cb.video_period - 1e-9) * cb.video_period : 0.0;
+  // Video frames are due at the multiples of their period, counted like the
+  // samples. A step at time t has shown every multiple up to t (within 1e-9 s),
+  // so a run that starts where the last one stopped starts at the next one;
+  // only before the first step is the multiple at t itself still due. (Taking
+  // the next multiple from t alone showed a frame twice when a segment ended
+  // on a multiple.)
+  long next_frame = 0;
+  if (cb.video_period > 0)
+    next_frame = stats_.steps == 0 ? std::lround(std::ceil(d_->time / cb.video_period - 1e-9))
+                                   : std::lround(std::floor((d_->time + 1e-9) / cb.video_period)) + 1;
   // Samples are due at the multiples of their period after now; counted, so that their times do not drift.
   long next_sample = cb.sample_period > 0 ? std::lround(std::floor((d_->time + 1e-9) / cb.sample_period)) + 1 : 0;
   int warn_before[mjNWARNING];
@@ -453,10 +461,10 @@ TwinRunResult Twin::run_segments(const TwinTrajectory& traj, std::size_t first, 
       if (const auto arm = gather_contacts()) return fail(TwinStatus::arm_contact, *arm);
       lap(t, times_.contacts);
       deposit(h, rec.t_start, painted);
-      if (cb.video_period > 0 && video_pipeline_ && d_->time + 1e-9 >= next_frame) {
+      if (cb.video_period > 0 && video_pipeline_ && d_->time + 1e-9 >= next_frame * cb.video_period) {
         settle_paint(painted);  // the frame shows the paint and the tips' load
         submit_video_frame(cb);
-        next_frame += cb.video_period;
+        ++next_frame;
       }
       if (cb.sample_period > 0 && cb.sample && d_->time + 1e-9 >= next_sample * cb.sample_period) {
         if (cb.sample_reads_paint) settle_paint(painted);
