@@ -446,7 +446,8 @@ nlohmann::json TwinRun::breakdown() const {
   // thread's (paint_thread) and the checkpoint writer's overlap the
   // simulation's: "other" is what the simulation thread spent elsewhere.
   const double counted = t.physics + t.control + t.contacts + t.paint + t.paint_handoff + t.texture_copy +
-                         t.video_wait + t.video_scene + t.photo.upload + t.photo.draw + t.photo.readback + sample_seconds_ + checkpoint_seconds_;
+                         t.video_wait + t.video_scene + t.photo.upload + t.photo.draw + t.photo.readback +
+                         sample_seconds_ + checkpoint_seconds_;
   b["other"] = std::max(0.0, wall_seconds_ - counted);
   return b;
 }

@@ -95,7 +95,9 @@ TEST(PathTiming, ParabolicEndsLeaveTheSpeedToTheLimits) {
     s.push_back(h * i);
     q.push_back(Eigen::VectorXd::Constant(1, 30.0 * h * i * h * i));
   }
-  PathTimingLimits lim{{10.0}, {100.0}, {500.0}, 0.05, 1.0, 50.0};
+  // A jerk limit at which natural ends hold the speed below the 0.05 m/s
+  // path limit (0.034 m/s, measured with the natural ends put back).
+  PathTimingLimits lim{{10.0}, {100.0}, {20.0}, 0.05, 1.0, 50.0};
   const TimedPath path(s, q, lim);
   EXPECT_EQ(path.path_speed_limit(), 0.05);
   for (double x : {0.25 * h, 17.5 * h, 99.5 * h}) EXPECT_NEAR(path.at_path(x)[0], 30.0 * x * x, 1e-15) << x;
