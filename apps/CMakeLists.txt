@@ -4,15 +4,33 @@
 # (python/), so both read options through the same code.
 add_library(sfrida_app_plan OBJECT
   common/cli_common.cpp common/stop_signal.cpp
-  plan/guidance_options.cpp plan/plugin_models.cpp plan/plan_setup.cpp)
+  plan/guidance_options.cpp plan/plugin_models.cpp plan/torch_plugin_loader.cpp plan/plan_setup.cpp)
 target_include_directories(sfrida_app_plan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sfrida_app_plan PUBLIC sfrida::planner sfrida::capture CLI11::CLI11 PRIVATE sfrida_warnings)
+target_link_libraries(sfrida_app_plan PUBLIC sfrida::planner sfrida::capture CLI11::CLI11 ${CMAKE_DL_LIBS}
+  PRIVATE sfrida_warnings)
 if(SFRIDA_WITH_PYTHON)
   set_target_properties(sfrida_app_plan PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endif()
+
+# The TorchScript plug-ins as a module the program opens only when a model is
+# given: libtorch costs about half a second to load (apps/plan/torch_plugin.hpp,
+# docs/plugins.md#the-plug-in-module). Built beside the program; installed in
+# lib/sfrida/, found from bin/ as ../lib/sfrida.
+file(RELATIVE_PATH sfrida_plugin_relative_dir ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR}/sfrida)
+target_compile_definitions(sfrida_app_plan PRIVATE SFRIDA_TORCH_PLUGIN_RELATIVE_DIR="${sfrida_plugin_relative_dir}")
 if(SFRIDA_WITH_TORCH)
-  target_link_libraries(sfrida_app_plan PUBLIC sfrida::torch)
-  target_compile_definitions(sfrida_app_plan PUBLIC SFRIDA_HAS_TORCH)
+  add_library(sfrida_torch_plugin MODULE plan/torch_plugin_module.cpp)
+  target_include_directories(sfrida_torch_plugin PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(sfrida_torch_plugin PRIVATE sfrida::torch CLI11::CLI11 sfrida_warnings)
+  # Only the two entry points are exported; the module's copies of the
+  # sfrida libraries stay its own.
+  set_target_properties(sfrida_torch_plugin PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden
+                        VISIBILITY_INLINES_HIDDEN ON LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  install(TARGETS sfrida_torch_plugin LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/sfrida)
+  target_compile_definitions(sfrida_app_plan PRIVATE SFRIDA_TORCH_PLUGIN_BUILT=1
+                             SFRIDA_TORCH_PLUGIN_BUILD_PATH="$<TARGET_FILE:sfrida_torch_plugin>")
+else()
+  target_compile_definitions(sfrida_app_plan PRIVATE SFRIDA_TORCH_PLUGIN_BUILT=0 SFRIDA_TORCH_PLUGIN_BUILD_PATH="")
 endif()
 
 # The git commit the program is built from (docs/reliability.md#provenance):
@@ -49,3 +67,6 @@ endif()
 
 add_executable(sfrida main.cpp)
 target_link_libraries(sfrida PRIVATE sfrida_app_commands sfrida_app_plan sfrida_warnings)
+if(SFRIDA_WITH_TORCH)
+  add_dependencies(sfrida sfrida_torch_plugin)  # a build of the program can use its plug-ins
+endif()

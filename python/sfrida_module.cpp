@@ -33,9 +33,7 @@
 #include "sfrida/guidance/sound_encoder.hpp"
 #include "sfrida/stroke/plan.hpp"
 #include "sfrida/stroke/render.hpp"
-#ifdef SFRIDA_HAS_TORCH
-#include "sfrida/torch_guidance/torch_models.hpp"
-#endif
+#include "plan/plugin_models.hpp"
 
 namespace py = pybind11;
 namespace fs = std::filesystem;
@@ -177,15 +175,15 @@ py::dict encode_audio(const std::string& path, const std::string& model) {
     d["embedding"] = enc.encode(clip);
     return d;
   }
-#ifdef SFRIDA_HAS_TORCH
-  const planner::TorchAudioEncoder enc(model);
-  d["encoder"] = enc.sidecar().name;
-  d["axes"] = enc.axes();
-  d["embedding"] = enc.encode(clip);
+  // Through the plug-in module, as the program loads it (libtorch is opened
+  // only now: docs/plugins.md#the-plug-in-module).
+  app::PluginOptions options;
+  options.audio_encoder = model;
+  const app::PluginModels m = app::load_plugin_models(options, 0);
+  d["encoder"] = m.audio_encoder_name;
+  d["axes"] = m.audio_encoder->axes();
+  d["embedding"] = m.audio_encoder->encode(clip);
   return d;
-#else
-  throw InputError("model", model, "this sfrida was built without libtorch (cmake -DSFRIDA_WITH_TORCH=ON)");
-#endif
 }
 
 py::dict encode_emotion(const py::array& image, const std::string& model) {
@@ -194,11 +192,9 @@ py::dict encode_emotion(const py::array& image, const std::string& model) {
   if (model.empty()) {
     e = planner::ColorEmotionModel().predict(img);
   } else {
-#ifdef SFRIDA_HAS_TORCH
-    e = planner::TorchEmotionModel(model).predict(img);
-#else
-    throw InputError("model", model, "this sfrida was built without libtorch (cmake -DSFRIDA_WITH_TORCH=ON)");
-#endif
+    app::PluginOptions options;
+    options.emotion_model = model;
+    e = app::load_plugin_models(options, 0).emotion->predict(img);
   }
   py::dict d;
   for (int i = 0; i < planner::kEmotionCount; ++i)
@@ -209,11 +205,9 @@ py::dict encode_emotion(const py::array& image, const std::string& model) {
 std::vector<double> encode_image(const py::array& image, const std::string& model) {
   const Image img = from_numpy(image, "sfrida.encode_image(image)");
   if (model.empty()) return planner::CrossModalImageEncoder().encode(img);
-#ifdef SFRIDA_HAS_TORCH
-  return planner::TorchImageEncoder(model).encode(img);
-#else
-  throw InputError("model", model, "this sfrida was built without libtorch (cmake -DSFRIDA_WITH_TORCH=ON)");
-#endif
+  app::PluginOptions options;
+  options.image_encoder = model;
+  return app::load_plugin_models(options, 0).image_encoder->encode(img);
 }
 
 // Runs `sfrida ARGS` through the program's own command line

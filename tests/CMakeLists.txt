@@ -145,6 +145,13 @@ if(SFRIDA_WITH_TORCH)
     LIBS sfrida::torch sfrida::optimize LABELS torch)
   add_dependencies(torch_plugins_test sfrida_torch_test_models)
   target_compile_definitions(torch_plugins_test PRIVATE SFRIDA_TORCH_MODELS="${torch_models_dir}")
+  # The program opens the plug-in module only when a model is given.
+  sfrida_add_test(torch_plugin_cli_test SOURCES apps/torch_plugin_cli_test.cpp apps/cli_test_util.cpp
+    LIBS sfrida::core LABELS torch RUNS_CLI)
+  add_dependencies(torch_plugin_cli_test sfrida_torch_test_models)
+  target_compile_definitions(torch_plugin_cli_test PRIVATE SFRIDA_TORCH_MODELS="${torch_models_dir}")
+  target_compile_definitions(install_cli_test PRIVATE SFRIDA_TORCH_MODELS="${torch_models_dir}")
+  add_dependencies(install_cli_test sfrida_torch_test_models)
 endif()
 
 # The Python module under Debian's python3-pytest.

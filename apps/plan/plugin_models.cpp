@@ -4,18 +4,22 @@
 #include "sfrida/core/error.hpp"
 #include "sfrida/core/range.hpp"
 #include "sfrida/objective/objective.hpp"
-#ifdef SFRIDA_HAS_TORCH
-#include "sfrida/torch_guidance/torch_models.hpp"
-#endif
+#include "plan/torch_plugin_loader.hpp"
 
 namespace sfrida::app {
 namespace {
 
-#ifdef SFRIDA_HAS_TORCH
-constexpr Range kAugs = planner::AugmentationLimits::views;
-#else
-constexpr Range kAugs{0, 64};  // planner::AugmentationLimits::views, whose library this build lacks
-#endif
+// planner::AugmentationLimits::views, whose library the program does not
+// link (the plug-in module checks that the two agree).
+constexpr Range kAugs{0, 64};
+
+/// The first model option given, for the messages of the plug-in module.
+std::string first_model_option(const PluginOptions& o) {
+  if (!o.image_encoder.empty()) return "--image-encoder";
+  if (!o.audio_encoder.empty()) return "--audio-encoder";
+  if (!o.emotion_model.empty()) return "--emotion-model";
+  return {};
+}
 
 }  // namespace
 
@@ -51,14 +55,9 @@ void add_plugin_options(CLI::App* cmd, PluginOptions& options) {
 void check_plugin_combination(const PluginOptions& options, bool has_audio, const std::string& who) {
   require_integer_in_range(options.augs, kAugs, who, "--augs");
   require_in_range(options.w_style_embedding, planner::ObjectiveLimits::weight, who, "--w-style-embedding");
-#ifndef SFRIDA_HAS_TORCH
-  const std::pair<const std::string&, const char*> models[] = {{options.image_encoder, "--image-encoder"},
-                                                               {options.audio_encoder, "--audio-encoder"},
-                                                               {options.emotion_model, "--emotion-model"}};
-  for (const auto& [path, option] : models)
-    if (!path.empty())
-      throw InputError(option, "", "this sfrida was built without libtorch (cmake -DSFRIDA_WITH_TORCH=ON)");
-#endif
+  // The module is found (and opened) before any input is read, so a missing
+  // one is reported as the options are.
+  if (const std::string option = first_model_option(options); !option.empty()) (void)torch_plugin(option);
   if (has_audio && !options.audio_embedding.empty())
     throw InputError("--audio-embedding", "", "give --audio or --audio-embedding, not both");
   if (!options.audio_encoder.empty() && !has_audio)
@@ -72,16 +71,10 @@ void check_plugin_combination(const PluginOptions& options, bool has_audio, cons
                      "with --audio needs --audio-encoder (or --audio-embedding): the analytic audio axes are not in the model's space");
 }
 
-PluginModels load_plugin_models([[maybe_unused]] const PluginOptions& options, [[maybe_unused]] std::uint64_t seed) {
-  PluginModels m;
-#ifdef SFRIDA_HAS_TORCH
-  const planner::ImageAugmentation augmentation{.views = static_cast<int>(options.augs), .seed = seed};
-  if (!options.image_encoder.empty())
-    m.image_encoder = std::make_shared<planner::TorchImageEncoder>(options.image_encoder, augmentation);
-  if (!options.audio_encoder.empty()) m.audio_encoder = std::make_shared<planner::TorchAudioEncoder>(options.audio_encoder);
-  if (!options.emotion_model.empty()) m.emotion = std::make_shared<planner::TorchEmotionModel>(options.emotion_model);
-#endif
-  return m;
+PluginModels load_plugin_models(const PluginOptions& options, std::uint64_t seed) {
+  const std::string option = first_model_option(options);
+  if (option.empty()) return {};
+  return torch_plugin(option)(options, seed);
 }
 
 void check_embedding_size(const std::string& source, const std::string& field, std::size_t size,

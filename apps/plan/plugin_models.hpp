@@ -25,6 +25,7 @@ struct PluginModels {
   std::shared_ptr<const planner::ImageEncoder> image_encoder;
   std::shared_ptr<const planner::AudioEncoder> audio_encoder;
   std::shared_ptr<const planner::ImageEmotionModel> emotion;
+  std::string audio_encoder_name;  ///< its sidecar's name
 };
 
 void add_plugin_options(CLI::App* cmd, PluginOptions& options);

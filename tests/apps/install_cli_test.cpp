@@ -43,5 +43,26 @@ TEST(InstallCli, TheInstalledProgramPlansAndReadsItsInstalledModels) {
   EXPECT_NE(r.err.find((share / "models" / "scene.json").string()), std::string::npos) << r.err;
 }
 
+#ifdef SFRIDA_TORCH_MODELS
+// The installed program opens the installed plug-in module, PREFIX/lib/sfrida/
+// (glibc's LD_DEBUG=files names each object a process opens).
+TEST(InstallCli, TheInstalledProgramOpensTheInstalledPluginModule) {
+  const fs::path prefix = fresh_dir("install_plugin_prefix");
+  const CliResult install = run_program(SFRIDA_CMAKE, {"--install", SFRIDA_BUILD_DIR, "--prefix", prefix.string()});
+  ASSERT_EQ(install.status, 0) << install.out << install.err;
+  const fs::path exe = prefix / "bin" / "sfrida";
+  const fs::path share = prefix / "share" / "sfrida";
+  const fs::path run = fresh_dir("install_plugin_run") / "plan";
+  const CliResult r = run_program(
+      "env", {"LD_DEBUG=files", exe.string(), "plan", "--target", (share / "assets" / "targets" / "shapes.png").string(),
+              "--emotion", "awe", "--emotion-model", SFRIDA_TORCH_MODELS "/emotion.pt", "--strokes", "4", "--iters",
+              "2", "--width", "64", "--quiet", "--out", run.string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string installed = (fs::canonical(prefix) / "lib" / "sfrida" / "libsfrida_torch_plugin.so").string();
+  EXPECT_NE(r.err.find("file=" + installed), std::string::npos) << "expected " << installed << " to be opened";
+  EXPECT_TRUE(fs::is_regular_file(run / "plan.json"));
+}
+#endif
+
 }  // namespace
 }  // namespace sfrida::test
