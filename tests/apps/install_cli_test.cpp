@@ -15,12 +15,20 @@ namespace {
 
 namespace fs = std::filesystem;
 
-TEST(InstallCli, TheInstalledProgramPlansAndReadsItsInstalledModels) {
-  const fs::path prefix = fresh_dir("install_prefix");
+/// This build, `cmake --install`ed into a fresh prefix.
+struct Installed {
+  fs::path prefix, exe, share;
+};
+
+Installed install_fresh(const std::string& name) {
+  const fs::path prefix = fresh_dir(name);
   const CliResult install = run_program(SFRIDA_CMAKE, {"--install", SFRIDA_BUILD_DIR, "--prefix", prefix.string()});
-  ASSERT_EQ(install.status, 0) << install.out << install.err;
-  const fs::path exe = prefix / "bin" / "sfrida";
-  const fs::path share = prefix / "share" / "sfrida";
+  EXPECT_EQ(install.status, 0) << install.out << install.err;
+  return {prefix, prefix / "bin" / "sfrida", prefix / "share" / "sfrida"};
+}
+
+TEST(InstallCli, TheInstalledProgramPlansAndReadsItsInstalledModels) {
+  const auto [prefix, exe, share] = install_fresh("install_prefix");
   ASSERT_TRUE(fs::is_regular_file(exe));
   ASSERT_TRUE(fs::is_regular_file(share / "models" / "xarm7.urdf"));
   ASSERT_TRUE(fs::is_regular_file(share / "assets" / "targets" / "shapes.png"));
@@ -47,11 +55,8 @@ TEST(InstallCli, TheInstalledProgramPlansAndReadsItsInstalledModels) {
 // The installed program opens the installed plug-in module, PREFIX/lib/sfrida/
 // (glibc's LD_DEBUG=files names each object a process opens).
 TEST(InstallCli, TheInstalledProgramOpensTheInstalledPluginModule) {
-  const fs::path prefix = fresh_dir("install_plugin_prefix");
-  const CliResult install = run_program(SFRIDA_CMAKE, {"--install", SFRIDA_BUILD_DIR, "--prefix", prefix.string()});
-  ASSERT_EQ(install.status, 0) << install.out << install.err;
-  const fs::path exe = prefix / "bin" / "sfrida";
-  const fs::path share = prefix / "share" / "sfrida";
+  const auto [prefix, exe, share] = install_fresh("install_plugin_prefix");
+  ASSERT_TRUE(fs::is_regular_file(exe));
   const fs::path run = fresh_dir("install_plugin_run") / "plan";
   const CliResult r = run_program(
       "env", {"LD_DEBUG=files", exe.string(), "plan", "--target", (share / "assets" / "targets" / "shapes.png").string(),
