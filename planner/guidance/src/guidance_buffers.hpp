@@ -6,6 +6,7 @@
 // backward pass reads it.
 #include <array>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include <Eigen/Core>
@@ -98,6 +99,9 @@ struct GuidanceBuffers {
   std::uint64_t descriptors_frame{0};  // the frame build `descriptors` were computed from (0: none)
   std::vector<double> frame_row;    // one frame row, building the frame and spreading its gradient
   LabMaps lab_grad;                 // d(loss)/d(L*, a*, b*) of the frame: what frame_backward spreads
+  bool defer_frame_gradients{false};  // GuidanceWorkspace::set_deferred_gradients
+  bool frame_gradient_pending{false}; // `pending` holds a sum not spread yet
+  LabMaps pending;                  // the terms' scaled frame gradients, summed, for GuidanceWorkspace::finish
   LabMaps descriptor_grad;          // the descriptors' share, when a term adds it to another share
   std::vector<double> row_weights;  // color goals: the region weight of each frame row
   DescriptorPass descriptors;
@@ -109,6 +113,12 @@ struct GuidanceBuffers {
 /// The analysis frame of `painting` in `buffers.frame`: built unless it is
 /// already the frame of the same pixels.
 const AnalysisFrame& analysis_frame(const Image& painting, GuidanceBuffers& buffers);
+
+/// Adds `scale` * (dL, da, db) (frame gradients; da and db may be empty) to
+/// the painting's gradient: at once through frame_backward, or, with
+/// deferred gradients, into `buffers.pending`, for GuidanceWorkspace::finish.
+void spread_frame_gradient(GuidanceBuffers& buffers, std::span<const double> dL, std::span<const double> da,
+                           std::span<const double> db, double scale, std::span<double> grad_image);
 
 /// The descriptors' forward pass of the current frame in `buffers.descriptors`:
 /// run unless it already is that frame's.

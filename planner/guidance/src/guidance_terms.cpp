@@ -144,7 +144,7 @@ double text_and_tone_loss(const TextMeaning& meaning, const EmotionVector* tone,
     targets.clear();
   }
   if (scale != 0.0)
-    detail::frame_backward(b.frame, b.lab_grad.L, b.lab_grad.a, b.lab_grad.b, scale, grad_image, b.frame_row);
+    detail::spread_frame_gradient(b, b.lab_grad.L, b.lab_grad.a, b.lab_grad.b, scale, grad_image);
   // Another emotion model: through its own interface.
   for (const EmotionVector* t : targets) loss += emotion_loss(model, *t, painting, scale, grad_image, workspace);
   return loss;
@@ -161,7 +161,7 @@ double color_goal_loss(const std::vector<ColorGoal>& goals, const Image& paintin
   b.lab_grad.zeroed(lab.pixels());
   const double loss = color_goals_on(goals, lab, b.lab_grad, b.row_weights);
   if (scale != 0.0)
-    detail::frame_backward(b.frame, b.lab_grad.L, b.lab_grad.a, b.lab_grad.b, scale, grad_image, b.frame_row);
+    detail::spread_frame_gradient(b, b.lab_grad.L, b.lab_grad.a, b.lab_grad.b, scale, grad_image);
   return loss;
 }
 

@@ -1,6 +1,7 @@
 #include "sfrida/guidance/guidance_workspace.hpp"
 
 #include <cstring>
+#include <stdexcept>
 
 #include "guidance_buffers.hpp"
 
@@ -11,6 +12,15 @@ GuidanceWorkspace::~GuidanceWorkspace() = default;
 GuidanceWorkspace::GuidanceWorkspace(GuidanceWorkspace&&) noexcept = default;
 GuidanceWorkspace& GuidanceWorkspace::operator=(GuidanceWorkspace&&) noexcept = default;
 
+void GuidanceWorkspace::set_deferred_gradients(bool on) { buffers_->defer_frame_gradients = on; }
+
+void GuidanceWorkspace::finish(std::span<double> grad_image) {
+  detail::GuidanceBuffers& b = *buffers_;
+  if (!b.frame_gradient_pending) return;
+  b.frame_gradient_pending = false;
+  detail::frame_backward(b.frame, b.pending.L, b.pending.a, b.pending.b, 1.0, grad_image, b.frame_row);
+}
+
 namespace detail {
 
 const AnalysisFrame& analysis_frame(const Image& painting, GuidanceBuffers& b) {
@@ -18,6 +28,9 @@ const AnalysisFrame& analysis_frame(const Image& painting, GuidanceBuffers& b) {
       b.frame_key.size() == painting.rgb.size() &&
       std::memcmp(b.frame_key.data(), painting.rgb.data(), b.frame_key.size() * sizeof(double)) == 0)
     return b.frame;
+  // A pending sum belongs to the frame it was taken on.
+  if (b.frame_gradient_pending)
+    throw std::logic_error("guidance: a new painting while the last one's gradient is not spread (call finish())");
   b.frame_valid = false;
   b.frame_key = painting.rgb;
   b.key_width = painting.width;
@@ -26,6 +39,24 @@ const AnalysisFrame& analysis_frame(const Image& painting, GuidanceBuffers& b) {
   ++b.frame_builds;
   b.frame_valid = true;
   return b.frame;
+}
+
+void spread_frame_gradient(GuidanceBuffers& b, std::span<const double> dL, std::span<const double> da,
+                           std::span<const double> db, double scale, std::span<double> grad_image) {
+  if (!b.defer_frame_gradients) {
+    frame_backward(b.frame, dL, da, db, scale, grad_image, b.frame_row);
+    return;
+  }
+  const std::size_t n = b.frame.lab.pixels();
+  if (!b.frame_gradient_pending) {
+    b.pending.zeroed(n);
+    b.frame_gradient_pending = true;
+  }
+  for (std::size_t i = 0; i < n; ++i) b.pending.L[i] += scale * dL[i];
+  if (!da.empty())
+    for (std::size_t i = 0; i < n; ++i) b.pending.a[i] += scale * da[i];
+  if (!db.empty())
+    for (std::size_t i = 0; i < n; ++i) b.pending.b[i] += scale * db[i];
 }
 
 const DescriptorPass& frame_descriptors(GuidanceBuffers& b) {

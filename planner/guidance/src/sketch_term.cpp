@@ -132,7 +132,7 @@ double SketchTerm::image_loss(const Image& painting, double scale, std::span<dou
     }
   detail::blur_sigma1(p.b, p.y, w, h, true, buffers.blur);
   for (double& v : p.y) v /= 100.0;
-  detail::frame_backward(buffers.frame, p.y, {}, {}, scale, grad_image, buffers.frame_row);
+  detail::spread_frame_gradient(buffers, p.y, {}, {}, scale, grad_image);
   return loss / static_cast<double>(n);
 }
 

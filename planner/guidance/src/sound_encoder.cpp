@@ -105,7 +105,7 @@ std::vector<double> CrossModalImageEncoder::encode_backward(const Image& image, 
   // Written in full by descriptors_lab_gradient: no need to zero them.
   b.lab_grad.sized(lab.pixels());
   detail::descriptors_lab_gradient(lab, b.descriptors, ddesc, b.lab_grad.L, b.lab_grad.a, b.lab_grad.b);
-  detail::frame_backward(b.frame, b.lab_grad.L, b.lab_grad.a, b.lab_grad.b, scale, grad_image, b.frame_row);
+  detail::spread_frame_gradient(b, b.lab_grad.L, b.lab_grad.a, b.lab_grad.b, scale, grad_image);
   return value;
 }
 

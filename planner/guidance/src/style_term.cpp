@@ -253,7 +253,7 @@ double StyleTerm::image_loss(const Image& painting, double scale, std::span<doub
   }
   const std::vector<double>& dy0 = p.scales[0].dy;
   for (std::size_t i = 0; i < n; ++i) (*dlab[0])[i] += dy0[i] / 100.0;
-  detail::frame_backward(buffers.frame, grad.L, grad.a, grad.b, scale, grad_image, buffers.frame_row);
+  detail::spread_frame_gradient(buffers, grad.L, grad.a, grad.b, scale, grad_image);
   return loss;
 }
 

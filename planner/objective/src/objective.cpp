@@ -28,7 +28,10 @@ ObjectiveWorkspace Objective::make_workspace(int threads) const {
     if (made && made->shareable())
       for (const auto& earlier : workspace.terms)
         if (earlier && typeid(*earlier) == typeid(*made)) made = earlier;
-    if (made) made->set_pool(pool);
+    if (made) {
+      made->set_pool(pool);
+      made->set_deferred_gradients(true);  // evaluate() calls finish()
+    }
     workspace.terms.push_back(std::move(made));
   }
   return workspace;
@@ -51,6 +54,14 @@ double Objective::evaluate(const Image& painting, std::span<const Stroke> stroke
                         e.term->stroke_loss(strokes, e.weight, grad_strokes);
     if (per_term) (*per_term)[i] = loss;
     total += e.weight * loss;
+  }
+  // Each shared workspace once, in the order of its first term.
+  for (std::size_t i = 0; i < workspace.terms.size(); ++i) {
+    TermWorkspace* w = workspace.terms[i].get();
+    if (!w) continue;
+    bool first = true;
+    for (std::size_t j = 0; j < i && first; ++j) first = workspace.terms[j].get() != w;
+    if (first) w->finish(grad_image);
   }
   return total;
 }

@@ -233,6 +233,40 @@ TEST(GuidanceWorkspace, OneForAllGuidanceTermsAndItsContentsNeverChangeAResult) 
   EXPECT_THROW((void)o.evaluate(a, {}, g, {}, other), std::logic_error);
 }
 
+// Objective::evaluate lets the guidance terms that share a workspace sum
+// their frame gradients and spread the sum once (TermWorkspace::finish):
+// the same gradient as each term's own, up to rounding.
+TEST(GuidanceWorkspace, OneSpreadOfTheSummedFrameGradientsIsEachTermsOwn) {
+  const int w = 200, h = 150;
+  const auto model = std::make_shared<ColorEmotionModel>();
+  EmotionVector tone{};
+  tone[5] = 1.0;
+  Objective o;
+  o.add(std::make_shared<SoundTerm>(std::vector<double>{0.7, -0.5, 0.3, -0.9, 0.6, 0.2, -0.4, 0.5, -0.1},
+                                    std::make_shared<CrossModalImageEncoder>()),
+        1.0);
+  o.add(std::make_shared<EmotionTerm>(parse_emotion_name("awe"), model), 0.7);
+  o.add(std::make_shared<SpeechTerm>("a calm blue lake", tone, model), 0.9);
+  o.add(std::make_shared<SketchTerm>(random_image(w, h, 42)), 2.0);
+  o.add(std::make_shared<StyleTerm>(random_image(w, h, 43)), 1.3);
+  const Image img = random_image(w, h, 44);
+  std::vector<double> together(img.size(), 0.0);
+  ObjectiveWorkspace ws = o.make_workspace();
+  const double loss = o.evaluate(img, {}, together, {}, ws);
+  std::vector<double> separate(img.size(), 0.0);
+  double separate_loss = 0.0;
+  for (const auto& e : o.entries()) separate_loss += e.weight * e.term->image_loss_once(img, e.weight, separate);
+  EXPECT_DOUBLE_EQ(loss, separate_loss);
+  double largest = 0.0, worst = 0.0;
+  for (std::size_t i = 0; i < img.size(); ++i) {
+    largest = std::max(largest, std::abs(separate[i]));
+    worst = std::max(worst, std::abs(together[i] - separate[i]));
+  }
+  ASSERT_GT(largest, 1e-6);  // the terms do move the painting
+  EXPECT_LT(worst, 1e-12 * largest) << "largest " << largest;
+  EXPECT_NE(together, separate) << "the spread was not done once for all (the sums round alike everywhere)";
+}
+
 Image flat(const Rgb& c) { return Image(48, 40, c); }
 
 TEST(ImageEmotion, OrdersImagesOfKnownColorStatistics) {

@@ -30,6 +30,11 @@ class GuidanceWorkspace final : public TermWorkspace {
   GuidanceWorkspace(GuidanceWorkspace&&) noexcept;
   GuidanceWorkspace& operator=(GuidanceWorkspace&&) noexcept;
 
+  /// On: the terms add their d(loss)/d(L*, a*, b*) of the analysis frame into
+  /// one sum, spread over the painting's pixels once, by finish().
+  void set_deferred_gradients(bool on) override;
+  void finish(std::span<double> grad_image) override;
+
   /// For the guidance sources: the buffers themselves.
   detail::GuidanceBuffers& buffers() { return *buffers_; }
 

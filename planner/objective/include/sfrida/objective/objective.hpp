@@ -37,6 +37,16 @@ class TermWorkspace {
   ThreadPool* pool() const { return pool_.get(); }
   void set_pool(std::shared_ptr<ThreadPool> pool) { pool_ = std::move(pool); }
 
+  /// Objective::make_workspace turns this on for the workspaces it makes:
+  /// the terms may then gather their image gradients in the workspace's own
+  /// space and leave them to finish(), which Objective::evaluate calls once
+  /// after every term (one spread for several terms instead of one each).
+  /// Off, image_loss adds its whole gradient itself, as its contract says.
+  virtual void set_deferred_gradients(bool /*on*/) {}
+  /// Adds what the terms left gathered into `grad_image`; a no-op when
+  /// nothing is pending (the default).
+  virtual void finish(std::span<double> /*grad_image*/) {}
+
  private:
   std::shared_ptr<ThreadPool> pool_;
 };
