@@ -114,8 +114,15 @@ std::optional<ImageHeaderSize> tiff_size(std::string_view b) {
                                           : *tag == 323 ? &tile_h
                                                         : nullptr;
     if (field == nullptr) continue;
-    if (*type == 3) *field = uint_at(b, entry + 8, 2, big);
-    if (*type == 4) *field = uint_at(b, entry + 8, 4, big);
+    std::optional<std::uint32_t> value;
+    if (*type == 3) value = uint_at(b, entry + 8, 2, big);
+    if (*type == 4) value = uint_at(b, entry + 8, 4, big);
+    // A tag given twice (malformed: TIFF 6.0 orders the tags): the decoder
+    // may take either value, so the caps are checked against the larger
+    // (fuzz_image found a second, small ImageWidth that hid the strip buffer
+    // of the first from this reader, while OpenCV took the first).
+    if (field->has_value() && value) value = std::max(**field, *value);
+    if (value || !field->has_value()) *field = value;
   }
   auto size = from(w, h);
   if (!size) return std::nullopt;

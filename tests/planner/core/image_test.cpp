@@ -97,6 +97,15 @@ TEST(Image, RefusesAnAbsurdSizeFromTheHeaderBeforeDecoding) {
                           entry(278, 1507759) + le32(0));
   EXPECT_NE(input_error_of(strips).find("TIFF strips or tiles of 284966451 px"), std::string::npos)
       << input_error_of(strips);
+  // The same with a second ImageWidth of 2 after the others: this reader took
+  // the last (2 x 4, strips of 3 Mpx, within the caps), OpenCV the first, and
+  // allocated the 1.1 GB (fuzz_image found it). A tag given twice is checked
+  // at its larger value.
+  const auto twice = temp_file("twice.tiff");
+  write_bytes(twice, std::string("II*\0", 4) + le32(8) + le16(4) + entry(256, 189) + entry(257, 4) +
+                         entry(278, 1507759) + entry(256, 2) + le32(0));
+  EXPECT_NE(input_error_of(twice).find("TIFF strips or tiles of 284966451 px"), std::string::npos)
+      << input_error_of(twice);
   const auto other = temp_file("other.gif");
   write_bytes(other, "GIF89a");
   EXPECT_NE(input_error_of(other).find("not a readable image"), std::string::npos) << input_error_of(other);
