@@ -121,8 +121,7 @@ std::optional<ImageHeaderSize> tiff_size(std::string_view b) {
     // may take either value, so the caps are checked against the larger
     // (fuzz_image found a second, small ImageWidth that hid the strip buffer
     // of the first from this reader, while OpenCV took the first).
-    if (field->has_value() && value) value = std::max(**field, *value);
-    if (value || !field->has_value()) *field = value;
+    if (value) *field = field->has_value() ? std::max(**field, *value) : *value;
   }
   auto size = from(w, h);
   if (!size) return std::nullopt;

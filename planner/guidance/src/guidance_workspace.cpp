@@ -2,6 +2,7 @@
 
 #include <cstring>
 #include <stdexcept>
+#include <vector>
 
 #include "guidance_buffers.hpp"
 
@@ -52,11 +53,13 @@ void spread_frame_gradient(GuidanceBuffers& b, std::span<const double> dL, std::
     b.pending.zeroed(n);
     b.frame_gradient_pending = true;
   }
-  for (std::size_t i = 0; i < n; ++i) b.pending.L[i] += scale * dL[i];
-  if (!da.empty())
-    for (std::size_t i = 0; i < n; ++i) b.pending.a[i] += scale * da[i];
-  if (!db.empty())
-    for (std::size_t i = 0; i < n; ++i) b.pending.b[i] += scale * db[i];
+  const auto add = [&](std::vector<double>& sum, std::span<const double> d) {
+    if (!d.empty())  // an empty map is zero, as frame_backward reads it
+      for (std::size_t i = 0; i < n; ++i) sum[i] += scale * d[i];
+  };
+  add(b.pending.L, dL);
+  add(b.pending.a, da);
+  add(b.pending.b, db);
 }
 
 const DescriptorPass& frame_descriptors(GuidanceBuffers& b) {

@@ -55,14 +55,9 @@ double Objective::evaluate(const Image& painting, std::span<const Stroke> stroke
     if (per_term) (*per_term)[i] = loss;
     total += e.weight * loss;
   }
-  // Each shared workspace once, in the order of its first term.
-  for (std::size_t i = 0; i < workspace.terms.size(); ++i) {
-    TermWorkspace* w = workspace.terms[i].get();
-    if (!w) continue;
-    bool first = true;
-    for (std::size_t j = 0; j < i && first; ++j) first = workspace.terms[j].get() != w;
-    if (first) w->finish(grad_image);
-  }
+  // A shared workspace is met once per term; after its first finish() nothing is pending.
+  for (const auto& w : workspace.terms)
+    if (w) w->finish(grad_image);
   return total;
 }
 
