@@ -90,7 +90,7 @@ gbench() {  # NAME [FILTER]: a Google Benchmark program, JSON into DIR/NAME.json
 }
 gbench otg_bench 'BM_Otg(Baseline)?/7'
 gbench render_bench
-gbench guidance_bench 'BM_PlannerIteration'
+gbench guidance_bench 'BM_PlannerIteration|BM_GuidanceOverheadPaired'
 gbench robot_bench
 gbench twin_bench 'BM_TwinPressingStroke|BM_TwinCheckpoint'
 

@@ -96,11 +96,16 @@ def main():
         row("renderer forward+backward, 400 strokes, 256 px, 1 / 2 threads (wall)",
             f"{fmt(fb1[0])} / {fmt(fb2[0])} {fb1[1]}")
     for n, goal in ((100, 1.5), (400, 1.3)):
+        # Paired in one benchmark (the two iterations alternate), so the
+        # machine's drift falls on both; the separate benchmarks are shown
+        # for their absolute times.
+        paired = gbench_mean(d, "guidance_bench", f"BM_GuidanceOverheadPaired/{n}", "ratio")
         img = gbench_mean(d, "guidance_bench", f"BM_PlannerIterationImageOnly/{n}")
         alls = gbench_mean(d, "guidance_bench", f"BM_PlannerIterationAllGuidance/{n}")
-        if img and alls:
-            r = alls[0] / img[0]
-            row(f"iteration with all guidance / image only, {n} strokes", fmt(r), f"<= {goal}", r <= goal)
+        if paired:
+            times = f" ({fmt(img[0])} / {fmt(alls[0])} {img[1]} run apart)" if img and alls else ""
+            row(f"iteration with all guidance / image only, {n} strokes, paired CPU time",
+                fmt(paired[0]) + times, f"<= {goal}", paired[0] <= goal)
     # The reference runs, round by round (bench.sh --rounds: current and
     # baseline alternately); a ratio is given per round and as their mean.
     rounds = range(1, a.rounds + 1)

@@ -3,6 +3,8 @@
 // term against an image-only objective.
 #include <benchmark/benchmark.h>
 
+#include <ctime>
+
 #include "sfrida/guidance/audio_clip.hpp"
 #include "sfrida/guidance/audio_features.hpp"
 #include "sfrida/guidance/emotion_model.hpp"
@@ -95,6 +97,59 @@ void BM_PlannerIterationAllGuidance(benchmark::State& state) {
   run_iterations(state, o, s);
 }
 BENCHMARK(BM_PlannerIterationAllGuidance)->Arg(100)->Arg(400)->Unit(benchmark::kMillisecond);
+
+// The ratio of the two iterations above, measured in pairs: each timing
+// loop runs one image-only and one all-guidance iteration on the same
+// strokes, in alternating order, and times each on the thread's CPU clock
+// (everything runs on this thread: the renderer with one thread, the
+// objective serial). Run one after the other, the two benchmarks above see
+// the machine at different speeds (it drifts by up to 1.6x within minutes);
+// paired, the drift falls on both alike. `ratio` is all-guidance CPU time
+// over image-only CPU time, summed over the pairs.
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+void BM_GuidanceOverheadPaired(benchmark::State& state) {
+  const IterationSetup s(static_cast<int>(state.range(0)));
+  planner::Objective image_only, all_guidance;
+  add_image_terms(image_only, s);
+  add_image_terms(all_guidance, s);
+  add_guidance_terms(all_guidance, s);
+  planner::RenderOptions ro;
+  ro.threads = 1;
+  planner::StrokeRenderer renderer(s.raster, planner::BrushModel{}, ro);
+  std::vector<double> grad_image(3 * static_cast<std::size_t>(s.raster.width_px) * s.raster.height_px);
+  std::vector<planner::StrokeGradient> grad_strokes(s.strokes.size());
+  std::vector<planner::Stroke> strokes = s.strokes;
+  planner::ObjectiveWorkspace ws_image = image_only.make_workspace(), ws_all = all_guidance.make_workspace();
+  const auto iteration = [&](const planner::Objective& o, planner::ObjectiveWorkspace& ws) {
+    const double t0 = thread_cpu_seconds();
+    const Image& painted = renderer.forward(strokes, s.background);
+    benchmark::DoNotOptimize(o.evaluate(painted, strokes, grad_image, grad_strokes, ws));
+    benchmark::DoNotOptimize(renderer.backward(grad_image));
+    return thread_cpu_seconds() - t0;
+  };
+  double image_s = 0.0, all_s = 0.0;
+  int k = 0;
+  for (auto _ : state) {
+    strokes[0].color.r = 0.3 + 0.001 * (++k % 100);  // a new painting each pair
+    if (k % 2) {
+      image_s += iteration(image_only, ws_image);
+      all_s += iteration(all_guidance, ws_all);
+    } else {
+      all_s += iteration(all_guidance, ws_all);
+      image_s += iteration(image_only, ws_image);
+    }
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["image_only_ms"] = 1e3 * image_s / n;
+  state.counters["all_guidance_ms"] = 1e3 * all_s / n;
+  state.counters["ratio"] = all_s / image_s;
+}
+BENCHMARK(BM_GuidanceOverheadPaired)->Arg(100)->Arg(400)->Unit(benchmark::kMillisecond);
 
 // The guidance terms alone, without rendering, to see where the time goes.
 void BM_GuidanceTermsOnly(benchmark::State& state) {
