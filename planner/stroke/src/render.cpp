@@ -10,6 +10,7 @@
 #include <string>
 #include <thread>
 
+#include "render_exp.hpp"
 #include "render_footprint.hpp"
 #include "sfrida/core/thread_pool.hpp"
 
@@ -82,12 +83,17 @@ constexpr int kScanPad = 3;
 
 struct RowScratch {
   std::vector<double> best, f, k;
+  /// What shade_row computes per column for the compositing and the tape.
+  std::vector<double> alpha, dadx, frac, nx, ny;
+  std::vector<std::int32_t> jcode;  ///< the record's j: arc segment, -(j + 1) where t is clamped
   void ensure(int width) {
     const auto w = static_cast<std::size_t>(width + kScanPad);
     if (best.size() >= w) return;
     best.assign(w, -std::numeric_limits<double>::infinity());
     f.assign(w, 0.0);
     k.assign(w, 0.0);
+    for (auto* m : {&alpha, &dadx, &frac, &nx, &ny}) m->assign(w, 0.0);
+    jcode.assign(w, 0);
   }
 };
 
@@ -170,9 +176,9 @@ void scan_scalar(const SegmentScan& s, double wy, int a, int b, double* best, do
 }
 
 /// The vector scan where the CPU has AVX2 (the same bits either way).
-void scan_segment(const SegmentScan& s, double wy, int a, int b, RowScratch& rs) {
+void scan_segment(const SegmentScan& s, double wy, int a, int b, RowScratch& rs, bool simd) {
   static const bool avx2 = __builtin_cpu_supports("avx2");
-  if (avx2)
+  if (simd && avx2)
     scan_avx2(s, wy, a, b, rs.best.data(), rs.f.data(), rs.k.data());
   else
     scan_scalar(s, wy, a, b, rs.best.data(), rs.f.data(), rs.k.data());
@@ -180,7 +186,7 @@ void scan_segment(const SegmentScan& s, double wy, int a, int b, RowScratch& rs)
 
 /// Scatters the segments of `g` over row v: best[u] = max_k X_k(q) (eq. X).
 /// Returns the touched column range in ulo..uhi (empty if ulo > uhi).
-void raster_row(const Footprint& g, int v, RowScratch& rs, int& ulo, int& uhi) {
+void raster_row(const Footprint& g, int v, RowScratch& rs, int& ulo, int& uhi, bool simd) {
   const double qv = v + 0.5;
   ulo = std::numeric_limits<int>::max();
   uhi = std::numeric_limits<int>::min();
@@ -200,17 +206,151 @@ void raster_row(const Footprint& g, int v, RowScratch& rs, int& ulo, int& uhi) {
     const SegmentScan s{g.P[k].x,   g.P[k].y, g.D[k].x, g.D[k].y,         g.inv_d2[k],
                         g.inv_len[k], g.taper[k], g.r[k], g.dr[k], static_cast<double>(k),
                         g.dominated[k] != 0, g.dominated[k] > 0 ? 1.0 : 0.0};
-    scan_segment(s, qv - s.py, a, b, rs);
+    scan_segment(s, qv - s.py, a, b, rs, simd);
   }
+}
+
+/// The stroke's paint at each column [a, b] of row v from the scan's winner
+/// there (rs.best, rs.f, rs.k): the soft edge, the stroke coordinate, the
+/// paint load, alpha and what the tape keeps. Columns the scan did not reach
+/// (best = -inf) get finite values the caller ignores.
+void shade_row_scalar(const Footprint& g, const ModelConstants& mc, int v, int a, int b, RowScratch& rs) {
+  const double inv_e = 1.0 / mc.edge_px;
+  const double qv = v + 0.5;
+  const double dmin = std::numeric_limits<double>::min();
+  for (int u = a; u <= b; ++u) {
+    const double X = rs.best[u];
+    // Soft edge: the logistic in X / e, cut at -kEdgeCut and renormalised.
+    const double sig = 1.0 / (1.0 + detail::exp_reproducible(-X * inv_e));
+    const double edge = (sig - mc.sig0) * mc.inv_one_minus_sig0;
+    // Stroke coordinate t: the pixel centre projected on the chord (eq. t).
+    const double w0x = (u + 0.5) - g.P[0].x, w0y = qv - g.P[0].y;
+    const double traw = (w0x * g.E.x + w0y * g.E.y) * g.inv_e2;
+    const bool interior = traw > 0.0 && traw < 1.0;
+    const double t = std::clamp(traw, 0.0, 1.0);
+    const double tau = t * kSegments;
+    const int j = std::min(static_cast<int>(tau), kSegments - 1);
+    const double frac = tau - j;
+    // Paint load after arc length s (eq. load).
+    const double s = g.cum[j] + frac * g.len[j];
+    const double ol = mc.opacity * detail::exp_reproducible(-mc.depletion_px * s);
+    rs.alpha[u] = ol * edge;
+    rs.dadx[u] = ol * sig * (1.0 - sig) * mc.inv_one_minus_sig0 * inv_e;
+    rs.frac[u] = frac;
+    rs.jcode[u] = interior ? j : -(j + 1);
+    // The winner's offset and distance, as the scan computed them; the
+    // division by max(d, DBL_MIN) as the vector code does it (d > 0 implies
+    // d >= DBL_MIN, so the max changes nothing).
+    const int k = static_cast<int>(rs.k[u]);
+    const double f = rs.f[u];
+    const double ex = ((u + 0.5) - g.P[k].x) - f * g.D[k].x, ey = (qv - g.P[k].y) - f * g.D[k].y;
+    const double d = std::sqrt(ex * ex + ey * ey);
+    const double inv_d = 1.0 / (d < dmin ? dmin : d);
+    rs.nx[u] = d > 0.0 ? ex * inv_d : 0.0;
+    rs.ny[u] = d > 0.0 ? ey * inv_d : 0.0;
+  }
+}
+
+/// exp_reproducible on four lanes, operation for operation.
+[[gnu::target("avx2")]] inline __m256d exp_avx2(__m256d x) {
+  const __m256d lo = _mm256_set1_pd(-700.0), hi = _mm256_set1_pd(700.0);
+  x = _mm256_blendv_pd(x, lo, _mm256_cmp_pd(x, lo, _CMP_LT_OQ));
+  x = _mm256_blendv_pd(x, hi, _mm256_cmp_pd(hi, x, _CMP_LT_OQ));
+  const __m256d shift = _mm256_set1_pd(6755399441055744.0);
+  const __m256d shifted = _mm256_add_pd(_mm256_mul_pd(x, _mm256_set1_pd(1.4426950408889634)), shift);
+  const __m256d n = _mm256_sub_pd(shifted, shift);
+  const __m256d r = _mm256_sub_pd(_mm256_sub_pd(x, _mm256_mul_pd(n, _mm256_set1_pd(6.93147180369123816490e-01))),
+                                  _mm256_mul_pd(n, _mm256_set1_pd(1.90821492927058770002e-10)));
+  __m256d p = _mm256_set1_pd(detail::kExpTaylor[0]);
+  for (std::size_t i = 1; i < detail::kExpTaylor.size(); ++i)
+    p = _mm256_add_pd(_mm256_mul_pd(p, r), _mm256_set1_pd(detail::kExpTaylor[i]));
+  const __m256i bits = _mm256_slli_epi64(_mm256_add_epi64(_mm256_castpd_si256(shifted), _mm256_set1_epi64x(1023)), 52);
+  return _mm256_mul_pd(p, _mm256_castsi256_pd(bits));
+}
+
+/// base[idx] on four lanes. The masked form with an explicit source: the
+/// plain one's undefined source trips GCC 12's maybe-uninitialized warning.
+[[gnu::target("avx2")]] inline __m256d gather(const double* base, __m128i idx) {
+  const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+  return _mm256_mask_i32gather_pd(_mm256_setzero_pd(), base, idx, all, 8);
+}
+
+/// shade_row_scalar four columns at a time, with the same operations in the
+/// same order (no FMA; clamps and selections as ordered compares and
+/// blends; the tables read with gathers), so the bits are the same. The last
+/// step's lanes past b compute on the row buffers' spare columns.
+[[gnu::target("avx2")]] void shade_row_avx2(const Footprint& g, const ModelConstants& mc, int v, int a, int b,
+                                             RowScratch& rs) {
+  const double inv_e_s = 1.0 / mc.edge_px;
+  const double qv_s = v + 0.5;
+  const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), half = _mm256_set1_pd(0.5);
+  const __m256d sign = _mm256_set1_pd(-0.0);
+  const __m256d lanes = _mm256_set_pd(3.0, 2.0, 1.0, 0.0);
+  const __m256d inv_e = _mm256_set1_pd(inv_e_s), sig0 = _mm256_set1_pd(mc.sig0);
+  const __m256d inv1ms0 = _mm256_set1_pd(mc.inv_one_minus_sig0);
+  const __m256d p0x = _mm256_set1_pd(g.P[0].x), w0y = _mm256_set1_pd(qv_s - g.P[0].y);
+  const __m256d Ex = _mm256_set1_pd(g.E.x), Ey = _mm256_set1_pd(g.E.y), inv_e2 = _mm256_set1_pd(g.inv_e2);
+  const __m256d segs = _mm256_set1_pd(static_cast<double>(kSegments));
+  const __m128i last_seg = _mm_set1_epi32(kSegments - 1);
+  const __m256d opacity = _mm256_set1_pd(mc.opacity), neg_dep = _mm256_set1_pd(-mc.depletion_px);
+  const __m256d qv = _mm256_set1_pd(qv_s), dmin = _mm256_set1_pd(std::numeric_limits<double>::min());
+  const __m256d minus_one = _mm256_set1_pd(-1.0);
+  const double* px = &g.P[0].x;  // P[k].x at 2 k, P[k].y at 2 k + 1
+  const double* dx = &g.D[0].x;
+  for (int u = a; u <= b; u += 4) {
+    const __m256d uc = _mm256_add_pd(_mm256_add_pd(_mm256_set1_pd(static_cast<double>(u)), lanes), half);
+    const __m256d X = _mm256_loadu_pd(rs.best.data() + u);
+    const __m256d e1 = exp_avx2(_mm256_mul_pd(_mm256_xor_pd(X, sign), inv_e));
+    const __m256d sig = _mm256_div_pd(one, _mm256_add_pd(one, e1));
+    const __m256d edge = _mm256_mul_pd(_mm256_sub_pd(sig, sig0), inv1ms0);
+    const __m256d w0x = _mm256_sub_pd(uc, p0x);
+    const __m256d traw = _mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(w0x, Ex), _mm256_mul_pd(w0y, Ey)), inv_e2);
+    const __m256d interior = _mm256_and_pd(_mm256_cmp_pd(traw, zero, _CMP_GT_OQ), _mm256_cmp_pd(traw, one, _CMP_LT_OQ));
+    // std::clamp(traw, 0, 1): traw < 0 ? 0 : (1 < traw ? 1 : traw)
+    __m256d t = _mm256_blendv_pd(traw, one, _mm256_cmp_pd(one, traw, _CMP_LT_OQ));
+    t = _mm256_blendv_pd(t, zero, _mm256_cmp_pd(traw, zero, _CMP_LT_OQ));
+    const __m256d tau = _mm256_mul_pd(t, segs);
+    const __m128i j = _mm_min_epi32(_mm256_cvttpd_epi32(tau), last_seg);
+    const __m256d jd = _mm256_cvtepi32_pd(j);
+    const __m256d frac = _mm256_sub_pd(tau, jd);
+    const __m256d cum = gather(g.cum.data(), j), len = gather(g.len.data(), j);
+    const __m256d s = _mm256_add_pd(cum, _mm256_mul_pd(frac, len));
+    const __m256d ol = _mm256_mul_pd(opacity, exp_avx2(_mm256_mul_pd(neg_dep, s)));
+    _mm256_storeu_pd(rs.alpha.data() + u, _mm256_mul_pd(ol, edge));
+    const __m256d dadx = _mm256_mul_pd(
+        _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(ol, sig), _mm256_sub_pd(one, sig)), inv1ms0), inv_e);
+    _mm256_storeu_pd(rs.dadx.data() + u, dadx);
+    _mm256_storeu_pd(rs.frac.data() + u, frac);
+    // interior ? j : -(j + 1), exact in doubles
+    const __m256d jcode = _mm256_blendv_pd(_mm256_sub_pd(minus_one, jd), jd, interior);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(rs.jcode.data() + u), _mm256_cvttpd_epi32(jcode));
+    const __m128i k2 = _mm_slli_epi32(_mm256_cvttpd_epi32(_mm256_loadu_pd(rs.k.data() + u)), 1);
+    const __m256d f = _mm256_loadu_pd(rs.f.data() + u);
+    const __m256d pkx = gather(px, k2), pky = gather(px + 1, k2);
+    const __m256d dkx = gather(dx, k2), dky = gather(dx + 1, k2);
+    const __m256d ex = _mm256_sub_pd(_mm256_sub_pd(uc, pkx), _mm256_mul_pd(f, dkx));
+    const __m256d ey = _mm256_sub_pd(_mm256_sub_pd(qv, pky), _mm256_mul_pd(f, dky));
+    const __m256d d = _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(ex, ex), _mm256_mul_pd(ey, ey)));
+    const __m256d inv_d = _mm256_div_pd(one, _mm256_blendv_pd(d, dmin, _mm256_cmp_pd(d, dmin, _CMP_LT_OQ)));
+    const __m256d pos = _mm256_cmp_pd(d, zero, _CMP_GT_OQ);
+    _mm256_storeu_pd(rs.nx.data() + u, _mm256_and_pd(pos, _mm256_mul_pd(ex, inv_d)));
+    _mm256_storeu_pd(rs.ny.data() + u, _mm256_and_pd(pos, _mm256_mul_pd(ey, inv_d)));
+  }
+}
+
+void shade_row(const Footprint& g, const ModelConstants& mc, int v, int a, int b, RowScratch& rs, bool simd) {
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (simd && avx2)
+    shade_row_avx2(g, mc, v, a, b, rs);
+  else
+    shade_row_scalar(g, mc, v, a, b, rs);
 }
 
 /// Composites, in plan order, every stroke touching rows [v0, v1) into `rgb`
 /// (already holding the background there). Records the pass when `band` is given.
 void raster_band(std::span<const Footprint> geo, const ModelConstants& mc, int width, int v0, int v1,
-                 std::vector<double>& rgb, RowScratch& rs, Band* band) {
+                 std::vector<double>& rgb, RowScratch& rs, Band* band, bool simd) {
   const double inf = std::numeric_limits<double>::infinity();
-  const double e = mc.edge_px;
-  const double inv_e = 1.0 / e;
   if (band) {
     band->records.clear();
     band->spans.clear();
@@ -222,49 +362,31 @@ void raster_band(std::span<const Footprint> geo, const ModelConstants& mc, int w
     const double cr = g.color.r, cg = g.color.g, cb = g.color.b;
     for (int v = std::max(v0, g.v0); v <= std::min(v1 - 1, g.v1); ++v) {
       int ulo = 0, uhi = -1;
-      raster_row(g, v, rs, ulo, uhi);
-      const double qv = v + 0.5;
+      raster_row(g, v, rs, ulo, uhi, simd);
+      if (ulo > uhi) continue;
+      shade_row(g, mc, v, ulo, uhi, rs, simd);
       for (int u = ulo; u <= uhi; ++u) {
         const double X = rs.best[u];
         rs.best[u] = -inf;
         if (!(X > -mc.cut_px)) continue;
-        // Soft edge: the logistic in X / e, cut at -kEdgeCut and renormalised.
-        const double sig = 1.0 / (1.0 + std::exp(-X * inv_e));
-        const double edge = (sig - mc.sig0) * mc.inv_one_minus_sig0;
-        // Stroke coordinate t: the pixel centre projected on the chord (eq. t).
-        const double w0x = (u + 0.5) - g.P[0].x, w0y = qv - g.P[0].y;
-        const double traw = (w0x * g.E.x + w0y * g.E.y) * g.inv_e2;
-        const bool interior = traw > 0.0 && traw < 1.0;
-        const double t = std::clamp(traw, 0.0, 1.0);
-        const double tau = t * kSegments;
-        const int j = std::min(static_cast<int>(tau), kSegments - 1);
-        const double frac = tau - j;
-        // Paint load after arc length s (eq. load).
-        const double s = g.cum[j] + frac * g.len[j];
-        const double ol = mc.opacity * std::exp(-mc.depletion_px * s);
-        const double alpha = ol * edge;
+        const double alpha = rs.alpha[u];
         const std::size_t p = static_cast<std::size_t>(v) * width + u;
         double* c = &rgb[3 * p];
         if (band) {
           PixelRecord rec;
-          const int k = static_cast<int>(rs.k[u]);
-          const double f = rs.f[u];
-          // The winner's offset and distance, as scan_free computed them.
-          const double ex = ((u + 0.5) - g.P[k].x) - f * g.D[k].x, ey = (qv - g.P[k].y) - f * g.D[k].y;
-          const double d = std::sqrt(ex * ex + ey * ey);
-          rec.f = f;
-          rec.nx = d > 0.0 ? ex / d : 0.0;
-          rec.ny = d > 0.0 ? ey / d : 0.0;
-          rec.frac = frac;
+          rec.f = rs.f[u];
+          rec.nx = rs.nx[u];
+          rec.ny = rs.ny[u];
+          rec.frac = rs.frac[u];
           rec.alpha = alpha;
-          rec.dadx = ol * sig * (1.0 - sig) * mc.inv_one_minus_sig0 * inv_e;
+          rec.dadx = rs.dadx[u];
           rec.pre[0] = c[0];
           rec.pre[1] = c[1];
           rec.pre[2] = c[2];
           rec.u = static_cast<std::uint16_t>(u);
           rec.v = static_cast<std::uint16_t>(v);
-          rec.k = static_cast<std::int16_t>(k);
-          rec.j = static_cast<std::int16_t>(interior ? j : -(j + 1));
+          rec.k = static_cast<std::int16_t>(rs.k[u]);
+          rec.j = static_cast<std::int16_t>(rs.jcode[u]);
           band->records.push_back(rec);
         }
         const double keep = 1.0 - alpha;
@@ -449,7 +571,7 @@ const Image& StrokeRenderer::forward(std::span<const Stroke> strokes, const Imag
     std::copy(background.rgb.begin() + static_cast<std::ptrdiff_t>(begin),
               background.rgb.begin() + static_cast<std::ptrdiff_t>(end),
               tp.image.rgb.begin() + static_cast<std::ptrdiff_t>(begin));
-    raster_band(tp.geo, tp.mc, W, band.v0, band.v1, tp.image.rgb, rs, &band);
+    raster_band(tp.geo, tp.mc, W, band.v0, band.v1, tp.image.rgb, rs, &band, options_.simd);
   });
   tp.valid = true;
   return tp.image;
@@ -494,7 +616,8 @@ Image StrokeRenderer::render(std::span<const Stroke> strokes, const Image& backg
   pool.run(nb, [&](int b, int worker) {
     RowScratch& rs = scratch[static_cast<std::size_t>(worker)];
     rs.ensure(W);
-    raster_band(geo, mc, W, b * kBandRows, std::min(raster_.height_px, (b + 1) * kBandRows), image.rgb, rs, nullptr);
+    raster_band(geo, mc, W, b * kBandRows, std::min(raster_.height_px, (b + 1) * kBandRows), image.rgb, rs, nullptr,
+                options_.simd);
   });
   return image;
 }

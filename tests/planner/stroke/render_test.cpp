@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "render_exp.hpp"  // private to the renderer (planner/stroke/src)
+
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -218,6 +220,54 @@ TEST(Render, ImageAndGradientsDoNotDependOnTheThreadCount) {
   (void)r.backward(w);
   EXPECT_TRUE(r.forward(strokes, bg).rgb == images[0].rgb);
   EXPECT_TRUE(r.backward(w) == grads[0]);
+}
+
+TEST(Render, TheVectorAndTheScalarFormsGiveTheSameBits) {
+  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "this CPU has no AVX2: only the scalar form runs";
+  std::mt19937_64 rng(7);
+  std::vector<Stroke> strokes;
+  for (int i = 0; i < 150; ++i) strokes.push_back(random_stroke(rng));
+  Image bg(kRaster.width_px, kRaster.height_px);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (double& v : bg.rgb) v = 0.5 + 0.5 * U(rng);
+  std::vector<double> w(bg.rgb.size());
+  for (double& v : w) v = U(rng);
+  // The default model and one with every width-profile term on.
+  BrushModel shaped;
+  shaped.depletion = 9.0;
+  shaped.start_offset = 0.001;
+  shaped.start_depth = 0.3;
+  shaped.end_depth = 0.5;
+  shaped.depth_lead = 0.002;
+  shaped.touchdown_width = 0.6;
+  shaped.liftoff_width = 1.2;
+  shaped.trail_length = 0.004;
+  for (const BrushModel& model : {BrushModel{}, shaped}) {
+    StrokeRenderer vec(kRaster, model, RenderOptions{.threads = 1, .simd = true});
+    StrokeRenderer sca(kRaster, model, RenderOptions{.threads = 1, .simd = false});
+    const Image a = vec.forward(strokes, bg), b = sca.forward(strokes, bg);
+    EXPECT_TRUE(a.rgb == b.rgb);  // exact doubles
+    EXPECT_FALSE(a.rgb == bg.rgb);  // and the strokes did paint
+    EXPECT_TRUE(vec.backward(w) == sca.backward(w));
+    EXPECT_TRUE(vec.render(strokes, bg).rgb == a.rgb);
+  }
+}
+
+TEST(RenderExp, IsWithinTwoUlpOfTheLibraryExp) {
+  // Over the arguments the renderer passes (the edge's -X / e down to a few
+  // hundred, the load's -depletion s near 0) and the whole clamped range.
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> wide(-700.0, 700.0), near(-40.0, 9.0);
+  double worst = 0.0;
+  for (int i = 0; i < 200000; ++i) {
+    const double x = i % 2 ? wide(rng) : near(rng);
+    const double e = detail::exp_reproducible(x), r = std::exp(x);
+    worst = std::max(worst, std::abs(e - r) / (std::nextafter(r, INFINITY) - r));
+  }
+  EXPECT_LE(worst, 2.0);
+  EXPECT_EQ(detail::exp_reproducible(0.0), 1.0);
+  EXPECT_EQ(detail::exp_reproducible(-1e6), detail::exp_reproducible(-700.0));  // clamped, a normal number
+  EXPECT_GT(detail::exp_reproducible(-1e6), 0.0);
 }
 
 TEST(Render, RejectsMismatchedSizes) {

@@ -23,6 +23,10 @@ struct StrokeGradient {
 
 struct RenderOptions {
   int threads{0};  ///< 0: all hardware threads; the output does not depend on it
+  /// The AVX2 forms of the per-pixel loops where the CPU has AVX2; off, the
+  /// scalar forms. The output does not depend on it either (same operations,
+  /// same order; render_test checks).
+  bool simd{true};
 };
 
 /// Keeps what the forward pass needs for the backward pass (warm state);
