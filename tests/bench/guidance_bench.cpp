@@ -3,8 +3,6 @@
 // term against an image-only objective.
 #include <benchmark/benchmark.h>
 
-#include <ctime>
-
 #include "sfrida/guidance/audio_clip.hpp"
 #include "sfrida/guidance/audio_features.hpp"
 #include "sfrida/guidance/emotion_model.hpp"
@@ -12,6 +10,7 @@
 #include "sfrida/objective/image_losses.hpp"
 #include "sfrida/stroke/render.hpp"
 #include "bench_strokes.hpp"
+#include "thread_cpu_clock.hpp"
 #include "sfrida/guidance/sketch_term.hpp"
 #include "sfrida/guidance/sound_encoder.hpp"
 #include "sfrida/guidance/style_term.hpp"
@@ -106,12 +105,6 @@ BENCHMARK(BM_PlannerIterationAllGuidance)->Arg(100)->Arg(400)->Unit(benchmark::k
 // the machine at different speeds (it drifts by up to 1.6x within minutes);
 // paired, the drift falls on both alike. `ratio` is all-guidance CPU time
 // over image-only CPU time, summed over the pairs.
-double thread_cpu_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
 void BM_GuidanceOverheadPaired(benchmark::State& state) {
   const IterationSetup s(static_cast<int>(state.range(0)));
   planner::Objective image_only, all_guidance;
@@ -126,11 +119,11 @@ void BM_GuidanceOverheadPaired(benchmark::State& state) {
   std::vector<planner::Stroke> strokes = s.strokes;
   planner::ObjectiveWorkspace ws_image = image_only.make_workspace(), ws_all = all_guidance.make_workspace();
   const auto iteration = [&](const planner::Objective& o, planner::ObjectiveWorkspace& ws) {
-    const double t0 = thread_cpu_seconds();
+    const double t0 = test::thread_cpu_seconds();
     const Image& painted = renderer.forward(strokes, s.background);
     benchmark::DoNotOptimize(o.evaluate(painted, strokes, grad_image, grad_strokes, ws));
     benchmark::DoNotOptimize(renderer.backward(grad_image));
-    return thread_cpu_seconds() - t0;
+    return test::thread_cpu_seconds() - t0;
   };
   double image_s = 0.0, all_s = 0.0;
   int k = 0;

@@ -9,6 +9,7 @@
 
 #include "sfrida/objective/image_losses.hpp"
 #include "sfrida/stroke/render.hpp"
+#include "thread_cpu_clock.hpp"
 
 namespace sfrida {
 namespace {
@@ -59,6 +60,42 @@ void BM_RenderForwardBackward400(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_RenderForwardBackward400)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+
+// The renderer's AVX2 forms (segment scan, per-pixel edge and load) against
+// its scalar forms, which give the same bits: forward + backward of the same
+// 400 strokes on one thread, the two renderers alternating in each timing
+// loop (thread CPU time). `ratio` is vector / scalar.
+void BM_RenderVectorVsScalar400(benchmark::State& state) {
+  const CanvasRaster raster = CanvasRaster::with_width(CanvasSize{}, 256);
+  planner::StrokeRenderer vec(raster, planner::BrushModel{}, planner::RenderOptions{.threads = 1, .simd = true});
+  planner::StrokeRenderer sca(raster, planner::BrushModel{}, planner::RenderOptions{.threads = 1, .simd = false});
+  const auto strokes = realistic_strokes(400, 1);
+  const Image background(raster.width_px, raster.height_px);
+  std::vector<double> dloss(background.rgb.size(), 1e-3);
+  const auto pass = [&](planner::StrokeRenderer& r) {
+    const double t0 = test::thread_cpu_seconds();
+    benchmark::DoNotOptimize(r.forward(strokes, background).rgb.data());
+    benchmark::DoNotOptimize(r.backward(dloss).data());
+    return test::thread_cpu_seconds() - t0;
+  };
+  double vec_s = 0.0, sca_s = 0.0;
+  bool vector_first = true;
+  for (auto _ : state) {
+    if (vector_first) {
+      vec_s += pass(vec);
+      sca_s += pass(sca);
+    } else {
+      sca_s += pass(sca);
+      vec_s += pass(vec);
+    }
+    vector_first = !vector_first;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["vector_ms"] = 1e3 * vec_s / n;
+  state.counters["scalar_ms"] = 1e3 * sca_s / n;
+  state.counters["ratio"] = vec_s / sca_s;
+}
+BENCHMARK(BM_RenderVectorVsScalar400)->Unit(benchmark::kMillisecond);
 
 void BM_TargetStructureTerm256(benchmark::State& state) {
   const CanvasRaster raster = CanvasRaster::with_width(CanvasSize{}, 256);

@@ -261,9 +261,16 @@ void shade_row_scalar(const Footprint& g, const ModelConstants& mc, int v, int a
   const __m256d n = _mm256_sub_pd(shifted, shift);
   const __m256d r = _mm256_sub_pd(_mm256_sub_pd(x, _mm256_mul_pd(n, _mm256_set1_pd(6.93147180369123816490e-01))),
                                   _mm256_mul_pd(n, _mm256_set1_pd(1.90821492927058770002e-10)));
-  __m256d p = _mm256_set1_pd(detail::kExpTaylor[0]);
-  for (std::size_t i = 1; i < detail::kExpTaylor.size(); ++i)
-    p = _mm256_add_pd(_mm256_mul_pd(p, r), _mm256_set1_pd(detail::kExpTaylor[i]));
+  // detail::exp_taylor_estrin, step for step.
+  const auto& k = detail::kExpTaylor;
+  const __m256d r2 = _mm256_mul_pd(r, r), r4 = _mm256_mul_pd(r2, r2), r8 = _mm256_mul_pd(r4, r4);
+  __m256d q[7];
+  for (int i = 0; i < 7; ++i)
+    q[i] = _mm256_add_pd(_mm256_set1_pd(k[2 * i]), _mm256_mul_pd(_mm256_set1_pd(k[2 * i + 1]), r));
+  const __m256d s0 = _mm256_add_pd(q[0], _mm256_mul_pd(q[1], r2)), s1 = _mm256_add_pd(q[2], _mm256_mul_pd(q[3], r2));
+  const __m256d s2 = _mm256_add_pd(q[4], _mm256_mul_pd(q[5], r2));
+  const __m256d t0 = _mm256_add_pd(s0, _mm256_mul_pd(s1, r4)), t1 = _mm256_add_pd(s2, _mm256_mul_pd(q[6], r4));
+  const __m256d p = _mm256_add_pd(t0, _mm256_mul_pd(t1, r8));
   const __m256i bits = _mm256_slli_epi64(_mm256_add_epi64(_mm256_castpd_si256(shifted), _mm256_set1_epi64x(1023)), 52);
   return _mm256_mul_pd(p, _mm256_castsi256_pd(bits));
 }
