@@ -62,21 +62,33 @@ void add_guidance_terms(planner::Objective& o, const IterationSetup& s) {
   o.add(std::make_shared<planner::StyleTerm>(s.target), 1.0);
 }
 
-void run_iterations(benchmark::State& state, const planner::Objective& objective, const IterationSetup& s) {
-  planner::RenderOptions ro;
-  ro.threads = 1;  // the same work in both variants, independent of the machine's load
-  planner::StrokeRenderer renderer(s.raster, planner::BrushModel{}, ro);
-  std::vector<double> grad_image(3 * static_cast<std::size_t>(s.raster.width_px) * s.raster.height_px);
-  std::vector<planner::StrokeGradient> grad_strokes(s.strokes.size());
+// What one planner iteration needs besides the objective: the renderer (one
+// thread: the same work in every variant, independent of the machine's
+// load), the gradient buffers and the strokes, of which the first changes
+// color every iteration so that each is a new painting, as in the optimizer.
+struct IterationRig {
+  const IterationSetup& s;
+  planner::StrokeRenderer renderer{s.raster, planner::BrushModel{}, planner::RenderOptions{.threads = 1}};
+  std::vector<double> grad_image = std::vector<double>(3 * static_cast<std::size_t>(s.raster.width_px) * s.raster.height_px);
+  std::vector<planner::StrokeGradient> grad_strokes = std::vector<planner::StrokeGradient>(s.strokes.size());
   std::vector<planner::Stroke> strokes = s.strokes;
-  planner::ObjectiveWorkspace workspace = objective.make_workspace();  // kept, as the optimizer keeps it
   int k = 0;
-  for (auto _ : state) {
-    // A new painting every iteration, as in the optimizer.
-    strokes[0].color.r = 0.3 + 0.001 * (++k % 100);
+
+  void next_painting() { strokes[0].color.r = 0.3 + 0.001 * (++k % 100); }
+  // Render, evaluate, backward; the workspace is kept, as the optimizer keeps it.
+  void iterate(const planner::Objective& objective, planner::ObjectiveWorkspace& workspace) {
     const Image& painted = renderer.forward(strokes, s.background);
     benchmark::DoNotOptimize(objective.evaluate(painted, strokes, grad_image, grad_strokes, workspace));
     benchmark::DoNotOptimize(renderer.backward(grad_image));
+  }
+};
+
+void run_iterations(benchmark::State& state, const planner::Objective& objective, const IterationSetup& s) {
+  IterationRig rig{s};
+  planner::ObjectiveWorkspace workspace = objective.make_workspace();
+  for (auto _ : state) {
+    rig.next_painting();
+    rig.iterate(objective, workspace);
   }
 }
 
@@ -111,25 +123,17 @@ void BM_GuidanceOverheadPaired(benchmark::State& state) {
   add_image_terms(image_only, s);
   add_image_terms(all_guidance, s);
   add_guidance_terms(all_guidance, s);
-  planner::RenderOptions ro;
-  ro.threads = 1;
-  planner::StrokeRenderer renderer(s.raster, planner::BrushModel{}, ro);
-  std::vector<double> grad_image(3 * static_cast<std::size_t>(s.raster.width_px) * s.raster.height_px);
-  std::vector<planner::StrokeGradient> grad_strokes(s.strokes.size());
-  std::vector<planner::Stroke> strokes = s.strokes;
+  IterationRig rig{s};
   planner::ObjectiveWorkspace ws_image = image_only.make_workspace(), ws_all = all_guidance.make_workspace();
   const auto iteration = [&](const planner::Objective& o, planner::ObjectiveWorkspace& ws) {
     const double t0 = test::thread_cpu_seconds();
-    const Image& painted = renderer.forward(strokes, s.background);
-    benchmark::DoNotOptimize(o.evaluate(painted, strokes, grad_image, grad_strokes, ws));
-    benchmark::DoNotOptimize(renderer.backward(grad_image));
+    rig.iterate(o, ws);
     return test::thread_cpu_seconds() - t0;
   };
   double image_s = 0.0, all_s = 0.0;
-  int k = 0;
   for (auto _ : state) {
-    strokes[0].color.r = 0.3 + 0.001 * (++k % 100);  // a new painting each pair
-    if (k % 2) {
+    rig.next_painting();  // a new painting each pair
+    if (rig.k % 2) {
       image_s += iteration(image_only, ws_image);
       all_s += iteration(all_guidance, ws_all);
     } else {
