@@ -106,7 +106,7 @@ plan_args=(plan --target "$root/assets/targets/sunset.png" --strokes 400 --iters
 paint_args=(paint --target "$root/assets/targets/sunset.png" --strokes "$strokes" --iters 400
   --video-fps 25 --video-speed 16 --quiet)
 cal_args=(calibrate --brush "$root/models/brushes/round_8mm.json" --quiet)
-rm -rf "$out"/{plan,calibrate,paint}_{current,baseline}_r*
+rm -rf "$out"/{plan,calibrate,paint}_{current,baseline}_r* "$out"/plan_calibrated_current_r*
 for ((r = 1; r <= rounds; r++)); do
   for who in current baseline; do
     bin="$sfrida"
@@ -116,6 +116,13 @@ for ((r = 1; r <= rounds; r++)); do
     fi
     timed "plan_${who}_r$r" "$bin" "${plan_args[@]}"
     timed "calibrate_${who}_r$r" "$bin" "${cal_args[@]}"
+    # Issue 15's second planner goal: the same plan with the stroke model
+    # that calibration just fitted (the current program only: the baseline
+    # reads no version 2 model), against the baseline's default-model plan.
+    if [ "$who" = current ]; then
+      timed "plan_calibrated_current_r$r" "$bin" "${plan_args[@]}" \
+        --brush-model "$out/calibrate_current_r$r/brush_model.json"
+    fi
     if [ "$paint" = 1 ]; then timed "paint_${who}_r$r" "$bin" "${paint_args[@]}"; fi
   done
 done

@@ -128,6 +128,12 @@ def main():
         row("plan 400 strokes x 400 iterations, 256 px: wall, peak RSS",
             ", ".join(f"{t['wall']:.1f} s" for t in plan_now if t) + f", {plan_now[0]['rss_mb']:.0f} MB")
     ratio_row("plan 400 x 400: wall, current / baseline", plan_now, plan_old, "wall", 0.4)
+    plan_cal = [time_v(d, f"plan_calibrated_current_r{r}") for r in rounds]
+    if plan_cal[0]:
+        row("plan 400 x 400 with the model calibrate fitted: wall",
+            ", ".join(f"{t['wall']:.1f} s" for t in plan_cal if t))
+    ratio_row("plan 400 x 400 with the model calibrate fitted: wall, current / baseline's default-model plan",
+              plan_cal, plan_old, "wall", 0.8)
 
     # 3. The painting run
     def paint_figures(who, r):
