@@ -253,14 +253,14 @@ void shade_row_scalar(const Footprint& g, const ModelConstants& mc, int v, int a
 
 /// exp_reproducible on four lanes, operation for operation.
 [[gnu::target("avx2")]] inline __m256d exp_avx2(__m256d x) {
-  const __m256d lo = _mm256_set1_pd(-700.0), hi = _mm256_set1_pd(700.0);
+  const __m256d lo = _mm256_set1_pd(-detail::kExpLimit), hi = _mm256_set1_pd(detail::kExpLimit);
   x = _mm256_blendv_pd(x, lo, _mm256_cmp_pd(x, lo, _CMP_LT_OQ));
   x = _mm256_blendv_pd(x, hi, _mm256_cmp_pd(hi, x, _CMP_LT_OQ));
-  const __m256d shift = _mm256_set1_pd(6755399441055744.0);
-  const __m256d shifted = _mm256_add_pd(_mm256_mul_pd(x, _mm256_set1_pd(1.4426950408889634)), shift);
+  const __m256d shift = _mm256_set1_pd(detail::kExpShift);
+  const __m256d shifted = _mm256_add_pd(_mm256_mul_pd(x, _mm256_set1_pd(detail::kExpLog2e)), shift);
   const __m256d n = _mm256_sub_pd(shifted, shift);
-  const __m256d r = _mm256_sub_pd(_mm256_sub_pd(x, _mm256_mul_pd(n, _mm256_set1_pd(6.93147180369123816490e-01))),
-                                  _mm256_mul_pd(n, _mm256_set1_pd(1.90821492927058770002e-10)));
+  const __m256d r = _mm256_sub_pd(_mm256_sub_pd(x, _mm256_mul_pd(n, _mm256_set1_pd(detail::kExpLn2Hi))),
+                                  _mm256_mul_pd(n, _mm256_set1_pd(detail::kExpLn2Lo)));
   // detail::exp_taylor_estrin, step for step.
   const auto& k = detail::kExpTaylor;
   const __m256d r2 = _mm256_mul_pd(r, r), r4 = _mm256_mul_pd(r2, r2), r8 = _mm256_mul_pd(r4, r4);

@@ -11,6 +11,15 @@
 
 namespace sfrida::planner::detail {
 
+/// The constants of exp_reproducible, shared with its vector form (render.cpp, exp_avx2).
+inline constexpr double kExpLimit = 700.0;                 ///< |x| is clamped to this
+inline constexpr double kExpLog2e = 1.4426950408889634;    ///< 1 / ln 2
+inline constexpr double kExpLn2Hi = 6.93147180369123816490e-01;  ///< 0x3fe62e42fee00000: n kExpLn2Hi is exact
+inline constexpr double kExpLn2Lo = 1.90821492927058770002e-10;  ///< ln 2 - kExpLn2Hi
+/// Adding 1.5 * 2^52 rounds a double of magnitude below 2^51 to an integer,
+/// which then sits in the low bits of the sum.
+inline constexpr double kExpShift = 6755399441055744.0;
+
 /// Taylor coefficients of e^r: kExpTaylor[k] = 1 / k!, k = 0..13.
 inline constexpr std::array<double, 14> kExpTaylor = {
     1.0,
@@ -49,19 +58,14 @@ inline double exp_taylor_estrin(double r) {
 /// std::exp). Cody & Waite's reduction x = n ln2 + r, |r| <= ln2 / 2, with
 /// ln 2 split into a high part whose products with n are exact and a low
 /// part (the split of fdlibm's e_exp.c); e^r by its Taylor series to degree
-/// 13 (remainder below 1e-17), by Estrin's scheme; 2^n built in the exponent bits. No fused
-/// multiply-add: each operation rounds as IEEE 754 says, in every form.
+/// 13 (remainder below 1e-17), by Estrin's scheme; 2^n built in the exponent
+/// bits. No fused multiply-add: each operation rounds as IEEE 754 says, in
+/// every form.
 inline double exp_reproducible(double x) {
-  constexpr double kLog2e = 1.4426950408889634;     // 1 / ln 2
-  constexpr double kLn2Hi = 6.93147180369123816490e-01;  // 0x3fe62e42fee00000
-  constexpr double kLn2Lo = 1.90821492927058770002e-10;  // ln 2 - kLn2Hi
-  // Adding 1.5 * 2^52 rounds a double of magnitude below 2^51 to an integer,
-  // which then sits in the low bits of the sum.
-  constexpr double kShift = 6755399441055744.0;
-  x = x < -700.0 ? -700.0 : (700.0 < x ? 700.0 : x);  // std::clamp on values (if-converts; its references may not)
-  const double shifted = x * kLog2e + kShift;
-  const double n = shifted - kShift;
-  const double r = (x - n * kLn2Hi) - n * kLn2Lo;
+  x = x < -kExpLimit ? -kExpLimit : (kExpLimit < x ? kExpLimit : x);  // std::clamp's order of tests
+  const double shifted = x * kExpLog2e + kExpShift;
+  const double n = shifted - kExpShift;
+  const double r = (x - n * kExpLn2Hi) - n * kExpLn2Lo;
   const double p = exp_taylor_estrin(r);
   // 2^n: n + 1023 in the exponent field. The low 52 bits of `shifted` are
   // 2^51 + n; the shift drops everything above the exponent field.
