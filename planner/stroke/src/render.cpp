@@ -47,6 +47,7 @@ struct PixelRecord {
   std::int16_t k;    ///< segment of the maximum in X
   std::int16_t j;    ///< arc segment; negative (-(j + 1)) where t is clamped to [0, 1]
 };
+static_assert(sizeof(PixelRecord) == 80, "docs/stroke_model.md gives the tape's bytes per painted pixel");
 
 /// Gradient accumulators of one stroke on the intermediate variables, flat so
 /// that zeroing and summing are simple loops.
