@@ -10,7 +10,7 @@
 #include "sfrida/objective/image_losses.hpp"
 #include "sfrida/stroke/render.hpp"
 #include "bench_strokes.hpp"
-#include "thread_cpu_clock.hpp"
+#include "paired_timing.hpp"
 #include "sfrida/guidance/sketch_term.hpp"
 #include "sfrida/guidance/sound_encoder.hpp"
 #include "sfrida/guidance/style_term.hpp"
@@ -125,26 +125,9 @@ void BM_GuidanceOverheadPaired(benchmark::State& state) {
   add_guidance_terms(all_guidance, s);
   IterationRig rig{s};
   planner::ObjectiveWorkspace ws_image = image_only.make_workspace(), ws_all = all_guidance.make_workspace();
-  const auto iteration = [&](const planner::Objective& o, planner::ObjectiveWorkspace& ws) {
-    const double t0 = test::thread_cpu_seconds();
-    rig.iterate(o, ws);
-    return test::thread_cpu_seconds() - t0;
-  };
-  double image_s = 0.0, all_s = 0.0;
-  for (auto _ : state) {
-    rig.next_painting();  // a new painting each pair
-    if (rig.k % 2) {
-      image_s += iteration(image_only, ws_image);
-      all_s += iteration(all_guidance, ws_all);
-    } else {
-      all_s += iteration(all_guidance, ws_all);
-      image_s += iteration(image_only, ws_image);
-    }
-  }
-  const double n = static_cast<double>(state.iterations());
-  state.counters["image_only_ms"] = 1e3 * image_s / n;
-  state.counters["all_guidance_ms"] = 1e3 * all_s / n;
-  state.counters["ratio"] = all_s / image_s;
+  test::time_in_pairs(
+      state, "image_only", "all_guidance", [&] { rig.next_painting(); },  // a new painting each pair
+      [&] { rig.iterate(image_only, ws_image); }, [&] { rig.iterate(all_guidance, ws_all); });
 }
 BENCHMARK(BM_GuidanceOverheadPaired)->Arg(100)->Arg(400)->Unit(benchmark::kMillisecond);
 

@@ -9,7 +9,7 @@
 
 #include "sfrida/objective/image_losses.hpp"
 #include "sfrida/stroke/render.hpp"
-#include "thread_cpu_clock.hpp"
+#include "paired_timing.hpp"
 
 namespace sfrida {
 namespace {
@@ -73,27 +73,11 @@ void BM_RenderVectorVsScalar400(benchmark::State& state) {
   const Image background(raster.width_px, raster.height_px);
   std::vector<double> dloss(background.rgb.size(), 1e-3);
   const auto pass = [&](planner::StrokeRenderer& r) {
-    const double t0 = test::thread_cpu_seconds();
     benchmark::DoNotOptimize(r.forward(strokes, background).rgb.data());
     benchmark::DoNotOptimize(r.backward(dloss).data());
-    return test::thread_cpu_seconds() - t0;
   };
-  double vec_s = 0.0, sca_s = 0.0;
-  bool vector_first = true;
-  for (auto _ : state) {
-    if (vector_first) {
-      vec_s += pass(vec);
-      sca_s += pass(sca);
-    } else {
-      sca_s += pass(sca);
-      vec_s += pass(vec);
-    }
-    vector_first = !vector_first;
-  }
-  const double n = static_cast<double>(state.iterations());
-  state.counters["vector_ms"] = 1e3 * vec_s / n;
-  state.counters["scalar_ms"] = 1e3 * sca_s / n;
-  state.counters["ratio"] = vec_s / sca_s;
+  test::time_in_pairs(
+      state, "scalar", "vector", [] {}, [&] { pass(sca); }, [&] { pass(vec); });
 }
 BENCHMARK(BM_RenderVectorVsScalar400)->Unit(benchmark::kMillisecond);
 

@@ -176,10 +176,16 @@ void scan_scalar(const SegmentScan& s, double wy, int a, int b, double* best, do
   }
 }
 
-/// The vector scan where the CPU has AVX2 (the same bits either way).
-void scan_segment(const SegmentScan& s, double wy, int a, int b, RowScratch& rs, bool simd) {
+/// Whether to run the AVX2 forms: asked for (RenderOptions::simd) and the
+/// CPU has AVX2. Either way the bits are the same.
+bool use_avx2(bool simd) {
   static const bool avx2 = __builtin_cpu_supports("avx2");
-  if (simd && avx2)
+  return simd && avx2;
+}
+
+/// The vector scan where use_avx2 says so.
+void scan_segment(const SegmentScan& s, double wy, int a, int b, RowScratch& rs, bool simd) {
+  if (use_avx2(simd))
     scan_avx2(s, wy, a, b, rs.best.data(), rs.f.data(), rs.k.data());
   else
     scan_scalar(s, wy, a, b, rs.best.data(), rs.f.data(), rs.k.data());
@@ -347,8 +353,7 @@ void shade_row_scalar(const Footprint& g, const ModelConstants& mc, int v, int a
 }
 
 void shade_row(const Footprint& g, const ModelConstants& mc, int v, int a, int b, RowScratch& rs, bool simd) {
-  static const bool avx2 = __builtin_cpu_supports("avx2");
-  if (simd && avx2)
+  if (use_avx2(simd))
     shade_row_avx2(g, mc, v, a, b, rs);
   else
     shade_row_scalar(g, mc, v, a, b, rs);

@@ -54,13 +54,12 @@ inline double exp_taylor_estrin(double r) {
 
 /// e^x for x in [-700, 700] (clamped there: the renderer's arguments lie
 /// well inside, and the clamp keeps every result a normal number), within
-/// 2 ulp of the correctly rounded value (render_test checks against
-/// std::exp). Cody & Waite's reduction x = n ln2 + r, |r| <= ln2 / 2, with
-/// ln 2 split into a high part whose products with n are exact and a low
-/// part (the split of fdlibm's e_exp.c); e^r by its Taylor series to degree
-/// 13 (remainder below 1e-17), by Estrin's scheme; 2^n built in the exponent
-/// bits. No fused multiply-add: each operation rounds as IEEE 754 says, in
-/// every form.
+/// 2 ulp of glibc's exp (render_test checks). Cody & Waite's reduction
+/// x = n ln2 + r, |r| <= ln2 / 2, with ln 2 split into a high part whose
+/// products with n are exact and a low part (the split of fdlibm's
+/// e_exp.c); e^r by its Taylor series to degree 13 (remainder below 1e-17),
+/// by Estrin's scheme; 2^n built in the exponent bits. No fused
+/// multiply-add: each operation rounds as IEEE 754 says, in every form.
 inline double exp_reproducible(double x) {
   x = x < -kExpLimit ? -kExpLimit : (kExpLimit < x ? kExpLimit : x);  // std::clamp's order of tests
   const double shifted = x * kExpLog2e + kExpShift;

@@ -4,12 +4,12 @@
 
 #include <gtest/gtest.h>
 
-#include "render_exp.hpp"  // private to the renderer (planner/stroke/src)
-
 #include <cmath>
 #include <numbers>
 #include <random>
 #include <vector>
+
+#include "render_exp.hpp"  // private to the renderer (planner/stroke/src)
 
 namespace sfrida::planner {
 namespace {
