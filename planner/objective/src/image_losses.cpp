@@ -1,6 +1,7 @@
 #include "sfrida/objective/image_losses.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <span>
 #include <stdexcept>
@@ -58,54 +59,28 @@ const cv::Mat& gauss_kernel() {
   return k;
 }
 
-/// An Image's pixels as a 3-channel matrix (a view, no copy).
-cv::Mat as_mat(const Image& img) {
-  return cv::Mat(img.height, img.width, CV_64FC3, const_cast<double*>(img.rgb.data()));
-}
+constexpr int kChannels = 3;
 
-/// Rows per strip of the windowing: strips are the unit of parallel work. A
-/// strip also reads the 5 rows either side of it: tall strips keep that small.
-/// A strip is filtered as a region of the whole image (OpenCV reads the rows
-/// around it from the image and applies the border only at the image's
-/// edges), so every output pixel is the same sum in the same order as
-/// filtering the whole image at once, whatever the strips and the threads.
-constexpr int kStripRows = 128;
-
-int strip_count(int rows) { return (rows + kStripRows - 1) / kStripRows; }
-
-/// outs[i] = separable window of ins[i] (the 11-tap Gaussian both ways),
-/// strip by strip over the pool (serially without one).
-void window_strips(ThreadPool* pool, std::span<const cv::Mat* const> ins, std::span<cv::Mat* const> outs,
-                   int border) {
-  const cv::Mat& k = gauss_kernel();
-  const int rows = ins[0]->rows, strips = strip_count(rows);
-  for (std::size_t i = 0; i < ins.size(); ++i) outs[i]->create(ins[i]->rows, ins[i]->cols, CV_64FC3);
-  auto task = [&](int t, int) {
-    const std::size_t i = static_cast<std::size_t>(t / strips);
-    const int r0 = (t % strips) * kStripRows, r1 = std::min(rows, r0 + kStripRows);
-    cv::Mat dst = outs[i]->rowRange(r0, r1);
-    cv::sepFilter2D(ins[i]->rowRange(r0, r1), dst, CV_64F, k, k, cv::Point(-1, -1), 0.0, border);
-  };
-  const int tasks = static_cast<int>(ins.size()) * strips;
-  if (pool)
-    pool->run(tasks, task);
-  else
-    for (int t = 0; t < tasks; ++t) task(t, 0);
+/// Channel c of an image as a plane (CV_64F).
+void channel_plane(const Image& img, int c, cv::Mat& out) {
+  out.create(img.height, img.width, CV_64F);
+  double* o = out.ptr<double>();
+  const std::size_t n = static_cast<std::size_t>(img.width) * img.height;
+  for (std::size_t i = 0; i < n; ++i) o[i] = img.rgb[kChannels * i + static_cast<std::size_t>(c)];
 }
 
 /// out = G in: the window over every pixel, mirrored border.
-void window(const cv::Mat& in, cv::Mat& out, ThreadPool* pool = nullptr) {
-  const cv::Mat* ins[] = {&in};
-  cv::Mat* outs[] = {&out};
-  window_strips(pool, ins, outs, cv::BORDER_REFLECT_101);
+void window(const cv::Mat& in, cv::Mat& out) {
+  const cv::Mat& k = gauss_kernel();
+  cv::sepFilter2D(in, out, CV_64F, k, k, cv::Point(-1, -1), 0.0, cv::BORDER_REFLECT_101);
 }
 
-/// Buffers of one pyramid level, kept in the term's workspace between calls:
-/// the matrices are large and fresh allocations cost more than the arithmetic.
+/// Buffers of one plane (one channel at one pyramid level), kept in the
+/// term's workspace between calls: fresh allocations cost more than the
+/// arithmetic.
 struct LevelWork {
   cv::Mat x, xx, xy, mx, exx, exy, t1, t2, t3, g;
   cv::Mat padded, full;
-  std::vector<double> s;  ///< the SSIM map
 };
 
 /// Folds the zero-padded, filtered `full` back onto `out` = G^T g (see window_transpose).
@@ -116,38 +91,31 @@ void fold_padding(const cv::Mat& full, cv::Mat& out, int w, int h) {
     col[c] = cv::borderInterpolate(c - kRadius, w, cv::BORDER_REFLECT_101);
     col[kRadius + c] = cv::borderInterpolate(w + c, w, cv::BORDER_REFLECT_101);
   }
-  out.create(h, w, CV_64FC3);
+  out.create(h, w, CV_64F);
   out.setTo(cv::Scalar::all(0.0));
   for (int r = 0; r < H; ++r) {
     const double* src = full.ptr<double>(r);
     double* dst = out.ptr<double>(cv::borderInterpolate(r - kRadius, h, cv::BORDER_REFLECT_101));
     // The middle columns map one to one, the padding folds back.
-    for (int c = 0; c < 3 * w; ++c) dst[c] += src[3 * kRadius + c];
-    for (int c = 0; c < kRadius; ++c)
-      for (int ch = 0; ch < 3; ++ch) {
-        dst[3 * col[c] + ch] += src[3 * c + ch];
-        dst[3 * col[kRadius + c] + ch] += src[3 * (kRadius + w + c) + ch];
-      }
+    for (int c = 0; c < w; ++c) dst[c] += src[kRadius + c];
+    for (int c = 0; c < kRadius; ++c) {
+      dst[col[c]] += src[c];
+      dst[col[kRadius + c]] += src[kRadius + w + c];
+    }
   }
 }
 
-/// outs[i] = G^T gs[i]. G is "mirror-pad by 5, then correlate with the
-/// symmetric kernel"; its transpose is "zero-pad by 5, correlate, then fold
-/// the padding back onto the pixels it mirrors".
-void window_transpose(std::span<const cv::Mat* const> gs, std::span<cv::Mat* const> outs, LevelWork& wk,
-                      ThreadPool* pool) {
-  // One at a time through the same two buffers: they stay in cache.
-  for (std::size_t i = 0; i < gs.size(); ++i) {
-    cv::copyMakeBorder(*gs[i], wk.padded, kRadius, kRadius, kRadius, kRadius, cv::BORDER_CONSTANT,
-                       cv::Scalar::all(0.0));
-    const cv::Mat* in[] = {&wk.padded};
-    cv::Mat* out[] = {&wk.full};
-    window_strips(pool, in, out, cv::BORDER_CONSTANT);
-    fold_padding(wk.full, *outs[i], gs[i]->cols, gs[i]->rows);
-  }
+/// out = G^T g. G is "mirror-pad by 5, then correlate with the symmetric
+/// kernel"; its transpose is "zero-pad by 5, correlate, then fold the padding
+/// back onto the pixels it mirrors".
+void window_transpose(const cv::Mat& g, cv::Mat& out, LevelWork& wk) {
+  cv::copyMakeBorder(g, wk.padded, kRadius, kRadius, kRadius, kRadius, cv::BORDER_CONSTANT, cv::Scalar::all(0.0));
+  const cv::Mat& k = gauss_kernel();
+  cv::sepFilter2D(wk.padded, wk.full, CV_64F, k, k, cv::Point(-1, -1), 0.0, cv::BORDER_CONSTANT);
+  fold_padding(wk.full, out, g.cols, g.rows);
 }
 
-/// The target side of SSIM at one scale: y, G y and G y^2 - (G y)^2.
+/// The target side of SSIM in one plane: y, G y and G y^2 - (G y)^2.
 struct WindowStats {
   cv::Mat y, my, syy;
 };
@@ -162,17 +130,18 @@ WindowStats window_stats(const cv::Mat& y) {
   return s;
 }
 
-/// The SSIM map over elements [i0, i1) into wk.s; with kGrad, `w` times its
+/// The SSIM map of a plane, summed in index order; with kGrad, `w` times its
 /// derivatives with respect to G x, G x^2 and G x y replace those statistics.
 template <bool kGrad>
-void ssim_map(LevelWork& wk, const WindowStats& T, double w, std::size_t i0, std::size_t i1) {
+double ssim_map(LevelWork& wk, const WindowStats& T, double w) {
   const double* __restrict my = T.my.ptr<double>();
   const double* __restrict syy = T.syy.ptr<double>();
   double* __restrict pm = wk.mx.ptr<double>();
   double* __restrict pe = wk.exx.ptr<double>();
   double* __restrict pxy = wk.exy.ptr<double>();
-  double* __restrict ps = wk.s.data();
-  for (std::size_t i = i0; i < i1; ++i) {
+  const std::size_t n = wk.x.total();
+  double sum = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
     const double m = pm[i];
     const double sxx = pe[i] - m * m;
     const double sxy = pxy[i] - m * my[i];
@@ -180,7 +149,7 @@ void ssim_map(LevelWork& wk, const WindowStats& T, double w, std::size_t i0, std
     const double B1 = m * m + my[i] * my[i] + kC1, B2 = sxx + syy[i] + kC2;
     const double inv_b = 1.0 / (B1 * B2);
     const double S = A1 * A2 * inv_b;
-    ps[i] = S;
+    sum += S;
     if constexpr (kGrad) {
       // dS/d(G x), dS/d(G x^2), dS/d(G x y), written over the statistics.
       pm[i] = w * (2.0 * my[i] * (A2 - A1) * inv_b - 2.0 * m * S * (1.0 / B1 - 1.0 / B2));
@@ -188,64 +157,54 @@ void ssim_map(LevelWork& wk, const WindowStats& T, double w, std::size_t i0, std
       pxy[i] = w * (2.0 * A1 * inv_b);
     }
   }
+  return sum;
 }
 
-/// Mean SSIM of wk.x against the target statistics, over pixels and channels.
-/// With want_grad, wk.g receives `scale` * d(mean SSIM)/dx.
-double ssim_level(LevelWork& wk, const WindowStats& T, double scale, bool want_grad, ThreadPool* pool) {
+/// The sum of the SSIM map of the plane wk.x against the target statistics.
+/// With want_grad, wk.g receives `w` * d(sum)/dx.
+double ssim_plane(LevelWork& wk, const WindowStats& T, double w, bool want_grad) {
   const cv::Mat& x = wk.x;
   cv::multiply(x, x, wk.xx);
   cv::multiply(x, T.y, wk.xy);
-  {
-    const cv::Mat* ins[] = {&x, &wk.xx, &wk.xy};
-    cv::Mat* outs[] = {&wk.mx, &wk.exx, &wk.exy};
-    window_strips(pool, ins, outs, cv::BORDER_REFLECT_101);
-  }
-  const std::size_t n = x.total() * 3;
-  wk.s.resize(n);
-  const double w = scale / static_cast<double>(n);
-  // The SSIM map (and its gradient in place of the statistics) strip by
-  // strip, vectorisable; the sum afterwards in index order.
-  const std::size_t row = 3 * static_cast<std::size_t>(x.cols);
-  const int strips = strip_count(x.rows);
-  auto task = [&](int t, int) {
-    const std::size_t i0 = static_cast<std::size_t>(t) * kStripRows * row;
-    const std::size_t i1 = std::min(n, i0 + kStripRows * row);
-    if (want_grad)
-      ssim_map<true>(wk, T, w, i0, i1);
-    else
-      ssim_map<false>(wk, T, w, i0, i1);
-  };
-  if (pool)
-    pool->run(strips, task);
-  else
-    for (int t = 0; t < strips; ++t) task(t, 0);
-  double sum = 0.0;
-  for (std::size_t i = 0; i < n; ++i) sum += wk.s[i];
-  if (want_grad) {
-    const cv::Mat* gs[] = {&wk.mx, &wk.exx, &wk.exy};
-    cv::Mat* outs[] = {&wk.t1, &wk.t2, &wk.t3};
-    window_transpose(gs, outs, wk, pool);
-    wk.g.create(x.rows, x.cols, CV_64FC3);
-    const double* px = x.ptr<double>();
-    const double* py = T.y.ptr<double>();
-    const double *a = wk.t1.ptr<double>(), *b = wk.t2.ptr<double>(), *c = wk.t3.ptr<double>();
-    double* g = wk.g.ptr<double>();
-    for (std::size_t i = 0; i < n; ++i) g[i] = a[i] + 2.0 * px[i] * b[i] + py[i] * c[i];
-  }
-  return sum / static_cast<double>(n);
+  window(x, wk.mx);
+  window(wk.xx, wk.exx);
+  window(wk.xy, wk.exy);
+  if (!want_grad) return ssim_map<false>(wk, T, w);
+  const double sum = ssim_map<true>(wk, T, w);
+  window_transpose(wk.mx, wk.t1, wk);
+  window_transpose(wk.exx, wk.t2, wk);
+  window_transpose(wk.exy, wk.t3, wk);
+  wk.g.create(x.rows, x.cols, CV_64F);
+  const double* px = x.ptr<double>();
+  const double* py = T.y.ptr<double>();
+  const double *a = wk.t1.ptr<double>(), *b = wk.t2.ptr<double>(), *c = wk.t3.ptr<double>();
+  double* g = wk.g.ptr<double>();
+  const std::size_t n = x.total();
+  for (std::size_t i = 0; i < n; ++i) g[i] = a[i] + 2.0 * px[i] * b[i] + py[i] * c[i];
+  return sum;
 }
 
-/// 2x2 box average (an odd last row or column is dropped).
+/// 2x2 box average of a plane (an odd last row or column is dropped).
 void half(const cv::Mat& img, cv::Mat& out) {
-  out.create(img.rows / 2, img.cols / 2, CV_64FC3);
+  out.create(img.rows / 2, img.cols / 2, CV_64F);
   for (int v = 0; v < out.rows; ++v) {
     const double* a = img.ptr<double>(2 * v);
     const double* b = img.ptr<double>(2 * v + 1);
     double* o = out.ptr<double>(v);
+    for (int u = 0; u < out.cols; ++u) o[u] = 0.25 * (a[2 * u] + a[2 * u + 1] + b[2 * u] + b[2 * u + 1]);
+  }
+}
+
+/// half() of channel c of an image, read from the image itself.
+void half_of_channel(const Image& img, int c, cv::Mat& out) {
+  out.create(img.height / 2, img.width / 2, CV_64F);
+  const auto at = [&](int u, int v) {
+    return img.rgb[kChannels * (static_cast<std::size_t>(v) * img.width + u) + static_cast<std::size_t>(c)];
+  };
+  for (int v = 0; v < out.rows; ++v) {
+    double* o = out.ptr<double>(v);
     for (int u = 0; u < out.cols; ++u)
-      for (int c = 0; c < 3; ++c)
-        o[3 * u + c] = 0.25 * (a[6 * u + c] + a[6 * u + 3 + c] + b[6 * u + c] + b[6 * u + 3 + c]);
+      o[u] = 0.25 * (at(2 * u, 2 * v) + at(2 * u + 1, 2 * v) + at(2 * u, 2 * v + 1) + at(2 * u + 1, 2 * v + 1));
   }
 }
 
@@ -255,14 +214,13 @@ void half_transpose(const cv::Mat& g_half, cv::Mat& g_full) {
     const double* g = g_half.ptr<double>(v);
     double* a = g_full.ptr<double>(2 * v);
     double* b = g_full.ptr<double>(2 * v + 1);
-    for (int u = 0; u < g_half.cols; ++u)
-      for (int c = 0; c < 3; ++c) {
-        const double q = 0.25 * g[3 * u + c];
-        a[6 * u + c] += q;
-        a[6 * u + 3 + c] += q;
-        b[6 * u + c] += q;
-        b[6 * u + 3 + c] += q;
-      }
+    for (int u = 0; u < g_half.cols; ++u) {
+      const double q = 0.25 * g[u];
+      a[2 * u] += q;
+      a[2 * u + 1] += q;
+      b[2 * u] += q;
+      b[2 * u + 1] += q;
+    }
   }
 }
 
@@ -272,19 +230,6 @@ int pyramid_levels(int width, int height, int scales) {
   for (int w = width, h = height; levels < scales && w / 2 >= 2 && h / 2 >= 2; w /= 2, h /= 2) ++levels;
   return levels;
 }
-
-}  // namespace
-
-struct TargetStructureTerm::Cache {
-  std::vector<WindowStats> levels;
-};
-
-namespace {
-
-/// The pyramid of the painting being evaluated, level by level.
-struct StructureWorkspace final : TermWorkspace {
-  std::vector<LevelWork> levels;
-};
 
 }  // namespace
 
@@ -305,21 +250,39 @@ double TargetL2Term::image_loss(const Image& painting, double scale, std::span<d
   return sum * inv_n;
 }
 
+struct TargetStructureTerm::Cache {
+  /// [level][channel]
+  std::vector<std::array<WindowStats, kChannels>> levels;
+};
+
+namespace {
+
+/// The pyramid of the painting being evaluated, one plane per level and channel.
+struct StructureWorkspace final : TermWorkspace {
+  std::vector<std::array<LevelWork, kChannels>> levels;
+};
+
+}  // namespace
+
 TargetStructureTerm::TargetStructureTerm(Image target, int scales) : target_(std::move(target)), scales_(scales) {
   if (scales_ < 1) throw std::invalid_argument("target_structure: scales must be at least 1");
   if (target_.width < 1 || target_.height < 1 ||
       target_.rgb.size() != 3 * static_cast<std::size_t>(target_.width) * target_.height)
     throw std::invalid_argument("target_structure: empty or malformed target image");
   auto cache = std::make_shared<Cache>();
-  cv::Mat y = as_mat(target_).clone();
   const int levels = pyramid_levels(target_.width, target_.height, scales_);
-  for (int l = 0; l < levels; ++l) {
-    if (l > 0) {
-      cv::Mat h;
-      half(y, h);
-      y = h;
+  cache->levels.resize(static_cast<std::size_t>(levels));
+  for (int c = 0; c < kChannels; ++c) {
+    cv::Mat y;
+    channel_plane(target_, c, y);
+    for (int l = 0; l < levels; ++l) {
+      if (l > 0) {
+        cv::Mat h;
+        half(y, h);
+        y = h;
+      }
+      cache->levels[static_cast<std::size_t>(l)][static_cast<std::size_t>(c)] = window_stats(y);
     }
-    cache->levels.push_back(window_stats(y));
   }
   cache_ = std::move(cache);
 }
@@ -328,6 +291,12 @@ std::unique_ptr<TermWorkspace> TargetStructureTerm::make_workspace() const {
   return std::make_unique<StructureWorkspace>();
 }
 
+// The work is split by channel (SSIM is computed per channel) and by scale:
+// a task is the finest level of one channel, or all the coarser levels of
+// one channel (together about a third of the finest's work). The six tasks
+// share nothing but the painting, each is one thread's from start to end,
+// and the sums are combined in a fixed order afterwards, so the result does
+// not depend on the threads.
 double TargetStructureTerm::image_loss(const Image& painting, double scale, std::span<double> grad_image,
                                        TermWorkspace* workspace) const {
   check_same_size(painting, target_, "target_structure");
@@ -335,29 +304,72 @@ double TargetStructureTerm::image_loss(const Image& painting, double scale, std:
   const auto& T = cache_->levels;
   const int levels = static_cast<int>(T.size());
   const bool want_grad = !grad_image.empty();
-  std::vector<LevelWork>& work = workspace_as<StructureWorkspace>(workspace, "target_structure").levels;
+  auto& work = workspace_as<StructureWorkspace>(workspace, "target_structure").levels;
   if (work.size() < T.size()) work.resize(T.size());
-  work[0].x = as_mat(painting);  // a view
-  for (int l = 1; l < levels; ++l) half(work[l - 1].x, work[l].x);
+  // sums[l][c]: the SSIM map of level l, channel c, summed.
+  std::vector<std::array<double, kChannels>> sums(T.size());
+  // d(loss)/d(S) at one element of level l: -1 / levels for the level's
+  // mean, over its pixels and channels.
+  auto weight = [&](int l) {
+    const cv::Mat& y = T[static_cast<std::size_t>(l)][0].y;
+    return -scale / levels / static_cast<double>(kChannels * y.total());
+  };
+  auto task = [&](int t, int) {
+    const int c = t % kChannels;
+    const auto ci = static_cast<std::size_t>(c);
+    const bool finest = t < kChannels;
+    const int l0 = finest ? 0 : 1, l1 = finest ? 1 : levels;
+    for (int l = l0; l < l1; ++l) {
+      LevelWork& wk = work[static_cast<std::size_t>(l)][ci];
+      if (l == 0)
+        channel_plane(painting, c, wk.x);
+      else if (l == 1)
+        half_of_channel(painting, c, wk.x);  // not from level 0: its task may be running
+      else
+        half(work[static_cast<std::size_t>(l - 1)][ci].x, wk.x);
+      sums[static_cast<std::size_t>(l)][ci] = ssim_plane(wk, T[static_cast<std::size_t>(l)][ci], weight(l), want_grad);
+    }
+    // Down this task's part of the pyramid: each coarser level's gradient
+    // goes back through half().
+    if (want_grad)
+      for (int l = l1 - 1; l > l0; --l)
+        half_transpose(work[static_cast<std::size_t>(l)][ci].g, work[static_cast<std::size_t>(l - 1)][ci].g);
+  };
+  const int tasks = levels > 1 ? 2 * kChannels : kChannels;
+  if (ThreadPool* pool = workspace->pool())
+    pool->run(tasks, task);
+  else
+    for (int t = 0; t < tasks; ++t) task(t, 0);
   double mean = 0.0;
-  for (int l = 0; l < levels; ++l)  // d(loss)/d(ssim_l) = -1 / levels
-    mean += ssim_level(work[l], T[l], -scale / levels, want_grad, workspace->pool());
-  mean /= levels;
-  work[0].x = cv::Mat();  // do not keep a view of the caller's image
-  if (want_grad) {
-    // Down the pyramid: each coarser level's gradient goes back through half().
-    for (int l = levels - 1; l > 0; --l) half_transpose(work[l].g, work[l - 1].g);
-    const double* src = work[0].g.ptr<double>();
-    for (std::size_t i = 0; i < grad_image.size(); ++i) grad_image[i] += src[i];
+  for (int l = 0; l < levels; ++l) {
+    double level_sum = 0.0;
+    for (int c = 0; c < kChannels; ++c) level_sum += sums[static_cast<std::size_t>(l)][static_cast<std::size_t>(c)];
+    mean += level_sum / static_cast<double>(kChannels * T[static_cast<std::size_t>(l)][0].y.total());
   }
+  mean /= levels;
+  if (want_grad)
+    for (int c = 0; c < kChannels; ++c) {
+      const auto ci = static_cast<std::size_t>(c);
+      cv::Mat& g0 = work[0][ci].g;
+      if (levels > 1) half_transpose(work[1][ci].g, g0);
+      const double* src = g0.ptr<double>();
+      const std::size_t n = g0.total();
+      for (std::size_t i = 0; i < n; ++i) grad_image[kChannels * i + ci] += src[i];
+    }
   return 1.0 - mean;
 }
 
 double ssim(const Image& a, const Image& b) {
   check_same_size(a, b, "ssim");
   LevelWork wk;
-  wk.x = as_mat(a);
-  return ssim_level(wk, window_stats(as_mat(b)), 0.0, false, nullptr);
+  double sum = 0.0;
+  for (int c = 0; c < kChannels; ++c) {
+    cv::Mat y;
+    channel_plane(b, c, y);
+    channel_plane(a, c, wk.x);
+    sum += ssim_plane(wk, window_stats(y), 0.0, false);
+  }
+  return sum / static_cast<double>(a.rgb.size());
 }
 
 double mean_l1(const Image& a, const Image& b) {
