@@ -12,6 +12,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "gaussian_window.hpp"
+#include "sfrida/core/cpu_features.hpp"
 #include "sfrida/core/thread_pool.hpp"
 
 // SSIM as in Wang, Bovik, Sheikh & Simoncelli (2004): an 11x11 Gaussian
@@ -24,8 +26,6 @@
 namespace sfrida::planner {
 namespace {
 
-constexpr int kRadius = 5;  // 11 taps
-constexpr double kSigma = 1.5;
 constexpr double kC1 = 0.01 * 0.01;
 constexpr double kC2 = 0.03 * 0.03;
 
@@ -43,22 +43,6 @@ void check_grad_size(std::span<double> grad, const Image& img, const char* what)
                                 " values, the image " + std::to_string(img.rgb.size()));
 }
 
-/// The 11-tap Gaussian (sigma 1.5), normalised, as an 11 x 1 CV_64F column.
-const cv::Mat& gauss_kernel() {
-  static const cv::Mat k = [] {
-    cv::Mat t(2 * kRadius + 1, 1, CV_64F);
-    double sum = 0.0;
-    for (int i = 0; i < 2 * kRadius + 1; ++i) {
-      const double x = i - kRadius;
-      t.at<double>(i) = std::exp(-x * x / (2.0 * kSigma * kSigma));
-      sum += t.at<double>(i);
-    }
-    t /= sum;
-    return t;
-  }();
-  return k;
-}
-
 constexpr int kChannels = 3;
 
 /// Channel c of an image as a plane (CV_64F).
@@ -69,10 +53,20 @@ void channel_plane(const Image& img, int c, cv::Mat& out) {
   for (std::size_t i = 0; i < n; ++i) o[i] = img.rgb[kChannels * i + static_cast<std::size_t>(c)];
 }
 
+/// A plane's values (a continuous CV_64F matrix).
+std::span<const double> values(const cv::Mat& m) { return {m.ptr<double>(), m.total()}; }
+std::span<double> values(cv::Mat& m) { return {m.ptr<double>(), m.total()}; }
+
 /// out = G in: the window over every pixel, mirrored border.
-void window(const cv::Mat& in, cv::Mat& out) {
-  const cv::Mat& k = gauss_kernel();
-  cv::sepFilter2D(in, out, CV_64F, k, k, cv::Point(-1, -1), 0.0, cv::BORDER_REFLECT_101);
+void window(const detail::GaussianWindow& G, const cv::Mat& in, cv::Mat& out, std::vector<double>& scratch) {
+  out.create(in.rows, in.cols, CV_64F);
+  G.apply(values(in), values(out), scratch);
+}
+
+/// out = G^T g.
+void window_transpose(const detail::GaussianWindow& G, const cv::Mat& g, cv::Mat& out, std::vector<double>& scratch) {
+  out.create(g.rows, g.cols, CV_64F);
+  G.apply_transpose(values(g), values(out), scratch);
 }
 
 /// Buffers of one plane (one channel at one pyramid level), kept in the
@@ -80,67 +74,34 @@ void window(const cv::Mat& in, cv::Mat& out) {
 /// arithmetic.
 struct LevelWork {
   cv::Mat x, xx, xy, mx, exx, exy, t1, t2, t3, g;
-  cv::Mat padded, full;
+  std::vector<double> s;        ///< the SSIM map
+  std::vector<double> scratch;  ///< the window's pass between its axes
 };
-
-/// Folds the zero-padded, filtered `full` back onto `out` = G^T g (see window_transpose).
-void fold_padding(const cv::Mat& full, cv::Mat& out, int w, int h) {
-  const int H = h + 2 * kRadius;
-  int col[2 * kRadius];  // the padding columns, left then right
-  for (int c = 0; c < kRadius; ++c) {
-    col[c] = cv::borderInterpolate(c - kRadius, w, cv::BORDER_REFLECT_101);
-    col[kRadius + c] = cv::borderInterpolate(w + c, w, cv::BORDER_REFLECT_101);
-  }
-  out.create(h, w, CV_64F);
-  out.setTo(cv::Scalar::all(0.0));
-  for (int r = 0; r < H; ++r) {
-    const double* src = full.ptr<double>(r);
-    double* dst = out.ptr<double>(cv::borderInterpolate(r - kRadius, h, cv::BORDER_REFLECT_101));
-    // The middle columns map one to one, the padding folds back.
-    for (int c = 0; c < w; ++c) dst[c] += src[kRadius + c];
-    for (int c = 0; c < kRadius; ++c) {
-      dst[col[c]] += src[c];
-      dst[col[kRadius + c]] += src[kRadius + w + c];
-    }
-  }
-}
-
-/// out = G^T g. G is "mirror-pad by 5, then correlate with the symmetric
-/// kernel"; its transpose is "zero-pad by 5, correlate, then fold the padding
-/// back onto the pixels it mirrors".
-void window_transpose(const cv::Mat& g, cv::Mat& out, LevelWork& wk) {
-  cv::copyMakeBorder(g, wk.padded, kRadius, kRadius, kRadius, kRadius, cv::BORDER_CONSTANT, cv::Scalar::all(0.0));
-  const cv::Mat& k = gauss_kernel();
-  cv::sepFilter2D(wk.padded, wk.full, CV_64F, k, k, cv::Point(-1, -1), 0.0, cv::BORDER_CONSTANT);
-  fold_padding(wk.full, out, g.cols, g.rows);
-}
 
 /// The target side of SSIM in one plane: y, G y and G y^2 - (G y)^2.
 struct WindowStats {
   cv::Mat y, my, syy;
 };
 
-WindowStats window_stats(const cv::Mat& y) {
+WindowStats window_stats(const detail::GaussianWindow& G, const cv::Mat& y) {
   WindowStats s;
   s.y = y;
-  window(y, s.my);
+  std::vector<double> scratch;
+  window(G, y, s.my, scratch);
   cv::Mat eyy;
-  window(y.mul(y), eyy);
+  window(G, y.mul(y), eyy, scratch);
   s.syy = eyy - s.my.mul(s.my);
   return s;
 }
 
-/// The SSIM map of a plane, summed in index order; with kGrad, `w` times its
-/// derivatives with respect to G x, G x^2 and G x y replace those statistics.
+/// The SSIM map over n elements into ps; with kGrad, `w` times its
+/// derivatives with respect to G x, G x^2 and G x y replace those statistics
+/// (pm, pe, pxy). One division per element.
 template <bool kGrad>
-double ssim_map(LevelWork& wk, const WindowStats& T, double w) {
-  const double* __restrict my = T.my.ptr<double>();
-  const double* __restrict syy = T.syy.ptr<double>();
-  double* __restrict pm = wk.mx.ptr<double>();
-  double* __restrict pe = wk.exx.ptr<double>();
-  double* __restrict pxy = wk.exy.ptr<double>();
-  const std::size_t n = wk.x.total();
-  double sum = 0.0;
+[[gnu::always_inline]] inline void ssim_map_body(const double* __restrict my, const double* __restrict syy,
+                                                 double* __restrict pm, double* __restrict pe,
+                                                 double* __restrict pxy, double* __restrict ps, std::size_t n,
+                                                 double w) {
   for (std::size_t i = 0; i < n; ++i) {
     const double m = pm[i];
     const double sxx = pe[i] - m * m;
@@ -149,31 +110,68 @@ double ssim_map(LevelWork& wk, const WindowStats& T, double w) {
     const double B1 = m * m + my[i] * my[i] + kC1, B2 = sxx + syy[i] + kC2;
     const double inv_b = 1.0 / (B1 * B2);
     const double S = A1 * A2 * inv_b;
-    sum += S;
+    ps[i] = S;
     if constexpr (kGrad) {
+      const double inv_b1 = B2 * inv_b, inv_b2 = B1 * inv_b;
       // dS/d(G x), dS/d(G x^2), dS/d(G x y), written over the statistics.
-      pm[i] = w * (2.0 * my[i] * (A2 - A1) * inv_b - 2.0 * m * S * (1.0 / B1 - 1.0 / B2));
-      pe[i] = w * (-S / B2);
+      pm[i] = w * (2.0 * my[i] * (A2 - A1) * inv_b - 2.0 * m * S * (inv_b1 - inv_b2));
+      pe[i] = w * (-S * inv_b2);
       pxy[i] = w * (2.0 * A1 * inv_b);
     }
   }
+}
+
+template <bool kGrad>
+void ssim_map_plain(const double* my, const double* syy, double* pm, double* pe, double* pxy, double* ps,
+                    std::size_t n, double w) {
+  ssim_map_body<kGrad>(my, syy, pm, pe, pxy, ps, n, w);
+}
+
+template <bool kGrad>
+[[gnu::target("avx2")]] void ssim_map_avx2(const double* my, const double* syy, double* pm, double* pe, double* pxy,
+                                           double* ps, std::size_t n, double w) {
+  ssim_map_body<kGrad>(my, syy, pm, pe, pxy, ps, n, w);
+}
+
+/// Sum of v in eight interleaved partial sums, added up in a fixed order at
+/// the end: vectorisable, and the same bits with or without vectors.
+double lane_sum(std::span<const double> v) {
+  constexpr std::size_t kLanes = 8;
+  double acc[kLanes] = {};
+  std::size_t i = 0;
+  for (; i + kLanes <= v.size(); i += kLanes)
+    for (std::size_t b = 0; b < kLanes; ++b) acc[b] += v[i + b];
+  double sum = ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7]));
+  for (; i < v.size(); ++i) sum += v[i];
   return sum;
+}
+
+/// The SSIM map of a plane, summed; with kGrad, `w` times its derivatives
+/// with respect to G x, G x^2 and G x y replace those statistics in wk.
+template <bool kGrad>
+double ssim_map(LevelWork& wk, const WindowStats& T, double w) {
+  const std::size_t n = wk.x.total();
+  wk.s.resize(n);
+  auto* run = cpu_has_avx2() ? &ssim_map_avx2<kGrad> : &ssim_map_plain<kGrad>;
+  run(T.my.ptr<double>(), T.syy.ptr<double>(), wk.mx.ptr<double>(), wk.exx.ptr<double>(), wk.exy.ptr<double>(),
+      wk.s.data(), n, w);
+  return lane_sum(wk.s);
 }
 
 /// The sum of the SSIM map of the plane wk.x against the target statistics.
 /// With want_grad, wk.g receives `w` * d(sum)/dx.
-double ssim_plane(LevelWork& wk, const WindowStats& T, double w, bool want_grad) {
+double ssim_plane(const detail::GaussianWindow& G, LevelWork& wk, const WindowStats& T, double w, bool want_grad) {
   const cv::Mat& x = wk.x;
   cv::multiply(x, x, wk.xx);
   cv::multiply(x, T.y, wk.xy);
-  window(x, wk.mx);
-  window(wk.xx, wk.exx);
-  window(wk.xy, wk.exy);
+  window(G, x, wk.mx, wk.scratch);
+  window(G, wk.xx, wk.exx, wk.scratch);
+  window(G, wk.xy, wk.exy, wk.scratch);
   if (!want_grad) return ssim_map<false>(wk, T, w);
   const double sum = ssim_map<true>(wk, T, w);
-  window_transpose(wk.mx, wk.t1, wk);
-  window_transpose(wk.exx, wk.t2, wk);
-  window_transpose(wk.exy, wk.t3, wk);
+  window_transpose(G, wk.mx, wk.t1, wk.scratch);
+  window_transpose(G, wk.exx, wk.t2, wk.scratch);
+  window_transpose(G, wk.exy, wk.t3, wk.scratch);
   wk.g.create(x.rows, x.cols, CV_64F);
   const double* px = x.ptr<double>();
   const double* py = T.y.ptr<double>();
@@ -251,8 +249,11 @@ double TargetL2Term::image_loss(const Image& painting, double scale, std::span<d
 }
 
 struct TargetStructureTerm::Cache {
-  /// [level][channel]
-  std::vector<std::array<WindowStats, kChannels>> levels;
+  struct Level {
+    detail::GaussianWindow window;                ///< for the level's size
+    std::array<WindowStats, kChannels> channels;  ///< the target's
+  };
+  std::vector<Level> levels;
 };
 
 namespace {
@@ -272,6 +273,8 @@ TargetStructureTerm::TargetStructureTerm(Image target, int scales) : target_(std
   auto cache = std::make_shared<Cache>();
   const int levels = pyramid_levels(target_.width, target_.height, scales_);
   cache->levels.resize(static_cast<std::size_t>(levels));
+  for (int l = 0, w = target_.width, h = target_.height; l < levels; ++l, w /= 2, h /= 2)
+    cache->levels[static_cast<std::size_t>(l)].window = detail::GaussianWindow(w, h);
   for (int c = 0; c < kChannels; ++c) {
     cv::Mat y;
     channel_plane(target_, c, y);
@@ -281,7 +284,8 @@ TargetStructureTerm::TargetStructureTerm(Image target, int scales) : target_(std
         half(y, h);
         y = h;
       }
-      cache->levels[static_cast<std::size_t>(l)][static_cast<std::size_t>(c)] = window_stats(y);
+      auto& level = cache->levels[static_cast<std::size_t>(l)];
+      level.channels[static_cast<std::size_t>(c)] = window_stats(level.window, y);
     }
   }
   cache_ = std::move(cache);
@@ -311,7 +315,7 @@ double TargetStructureTerm::image_loss(const Image& painting, double scale, std:
   // d(loss)/d(S) at one element of level l: -1 / levels for the level's
   // mean, over its pixels and channels.
   auto weight = [&](int l) {
-    const cv::Mat& y = T[static_cast<std::size_t>(l)][0].y;
+    const cv::Mat& y = T[static_cast<std::size_t>(l)].channels[0].y;
     return -scale / levels / static_cast<double>(kChannels * y.total());
   };
   auto task = [&](int t, int) {
@@ -327,7 +331,8 @@ double TargetStructureTerm::image_loss(const Image& painting, double scale, std:
         half_of_channel(painting, c, wk.x);  // not from level 0: its task may be running
       else
         half(work[static_cast<std::size_t>(l - 1)][ci].x, wk.x);
-      sums[static_cast<std::size_t>(l)][ci] = ssim_plane(wk, T[static_cast<std::size_t>(l)][ci], weight(l), want_grad);
+      const auto& level = T[static_cast<std::size_t>(l)];
+      sums[static_cast<std::size_t>(l)][ci] = ssim_plane(level.window, wk, level.channels[ci], weight(l), want_grad);
     }
     // Down this task's part of the pyramid: each coarser level's gradient
     // goes back through half().
@@ -344,7 +349,7 @@ double TargetStructureTerm::image_loss(const Image& painting, double scale, std:
   for (int l = 0; l < levels; ++l) {
     double level_sum = 0.0;
     for (int c = 0; c < kChannels; ++c) level_sum += sums[static_cast<std::size_t>(l)][static_cast<std::size_t>(c)];
-    mean += level_sum / static_cast<double>(kChannels * T[static_cast<std::size_t>(l)][0].y.total());
+    mean += level_sum / static_cast<double>(kChannels * T[static_cast<std::size_t>(l)].channels[0].y.total());
   }
   mean /= levels;
   if (want_grad)
@@ -361,13 +366,14 @@ double TargetStructureTerm::image_loss(const Image& painting, double scale, std:
 
 double ssim(const Image& a, const Image& b) {
   check_same_size(a, b, "ssim");
+  const detail::GaussianWindow G(a.width, a.height);
   LevelWork wk;
   double sum = 0.0;
   for (int c = 0; c < kChannels; ++c) {
     cv::Mat y;
     channel_plane(b, c, y);
     channel_plane(a, c, wk.x);
-    sum += ssim_plane(wk, window_stats(y), 0.0, false);
+    sum += ssim_plane(G, wk, window_stats(G, y), 0.0, false);
   }
   return sum / static_cast<double>(a.rgb.size());
 }

@@ -12,6 +12,7 @@
 
 #include "render_exp.hpp"
 #include "render_footprint.hpp"
+#include "sfrida/core/cpu_features.hpp"
 #include "sfrida/core/thread_pool.hpp"
 
 // The stroke model and its backward pass are written out in
@@ -178,10 +179,7 @@ void scan_scalar(const SegmentScan& s, double wy, int a, int b, double* best, do
 
 /// Whether to run the AVX2 forms: asked for (RenderOptions::simd) and the
 /// CPU has AVX2. Either way the bits are the same.
-bool use_avx2(bool simd) {
-  static const bool avx2 = __builtin_cpu_supports("avx2");
-  return simd && avx2;
-}
+bool use_avx2(bool simd) { return simd && cpu_has_avx2(); }
 
 /// The vector scan where use_avx2 says so.
 void scan_segment(const SegmentScan& s, double wy, int a, int b, RowScratch& rs, bool simd) {
