@@ -41,6 +41,8 @@ sfrida_add_test(planner_render_test SOURCES planner/stroke/render_test.cpp plann
 target_include_directories(planner_render_test PRIVATE ${PROJECT_SOURCE_DIR}/planner/stroke/src)
 sfrida_add_test(planner_palette_test SOURCES planner/stroke/palette_test.cpp LIBS sfrida::stroke LABELS sanitized_ci)
 sfrida_add_test(planner_image_losses_test SOURCES planner/objective/image_losses_test.cpp LIBS sfrida::objective)
+# It checks the structure term's private window (planner/objective/src/gaussian_window.hpp).
+target_include_directories(planner_image_losses_test PRIVATE ${PROJECT_SOURCE_DIR}/planner/objective/src)
 sfrida_add_test(planner_optimize_test SOURCES planner/optimize/optimize_test.cpp LIBS sfrida::optimize)
 sfrida_add_test(guidance_terms_test SOURCES planner/guidance/guidance_terms_test.cpp LIBS sfrida::guidance)
 sfrida_add_test(guidance_audio_test SOURCES planner/guidance/guidance_audio_test.cpp LIBS sfrida::guidance LABELS sanitized_ci)

@@ -181,11 +181,12 @@ AxisWindow axis_window(int n, bool transpose) {
   return a;
 }
 
-GaussianWindow::GaussianWindow(int width, int height)
+GaussianWindow::GaussianWindow(int width, int height, bool simd)
     : cols_(axis_window(width, false)),
       rows_(axis_window(height, false)),
       cols_t_(axis_window(width, true)),
-      rows_t_(axis_window(height, true)) {}
+      rows_t_(axis_window(height, true)),
+      simd_(simd) {}
 
 void GaussianWindow::run(const AxisWindow& along_rows, const AxisWindow& along_cols, std::span<const double> in,
                          std::span<double> out, std::vector<double>& scratch) const {
@@ -196,7 +197,7 @@ void GaussianWindow::run(const AxisWindow& along_rows, const AxisWindow& along_c
                                 std::to_string(out.size()) + " values for " + std::to_string(w) + " x " +
                                 std::to_string(h));
   scratch.resize(n);
-  if (cpu_has_avx2()) {
+  if (simd_ && cpu_has_avx2()) {
     along_rows_avx2(along_rows, in.data(), scratch.data(), h);
     along_cols_avx2(along_cols, scratch.data(), out.data(), w);
   } else {

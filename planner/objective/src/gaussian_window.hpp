@@ -35,7 +35,8 @@ AxisWindow axis_window(int n, bool transpose);
 class GaussianWindow {
  public:
   GaussianWindow() = default;
-  GaussianWindow(int width, int height);
+  /// simd: run the AVX2 form where the CPU has it (the same bits either way).
+  GaussianWindow(int width, int height, bool simd = true);
   int width() const { return cols_.n; }
   int height() const { return rows_.n; }
 
@@ -49,6 +50,7 @@ class GaussianWindow {
            std::span<double> out, std::vector<double>& scratch) const;
   AxisWindow cols_, rows_;      ///< along a row (x), along a column (y)
   AxisWindow cols_t_, rows_t_;  ///< their transposes
+  bool simd_{true};
 };
 
 }  // namespace sfrida::planner::detail

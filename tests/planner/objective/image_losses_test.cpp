@@ -2,6 +2,7 @@
 #include "sfrida/objective/image_losses.hpp"
 
 #include "sfrida/core/error.hpp"
+#include "gaussian_window.hpp"
 
 #include <gtest/gtest.h>
 
@@ -169,6 +170,85 @@ TEST(ImageLosses, SsimMatchesAnOpenCvComputation) {
     EXPECT_NEAR(ssim(a, c), opencv_ssim(a, c), 1e-12) << w;
     EXPECT_GT(ssim(a, c), ssim(a, b));
   }
+}
+
+/// One channel of random values as a plane.
+std::vector<double> random_plane(int w, int h, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  std::vector<double> p(static_cast<std::size_t>(w) * h);
+  for (double& v : p) v = U(rng);
+  return p;
+}
+
+// Sizes: one sample, a border that wraps several times (under 6), just under
+// and over the 11 taps, and a plane with a long plain middle in both axes.
+const std::pair<int, int> kWindowSizes[] = {{1, 1}, {1, 7}, {4, 3}, {5, 9}, {10, 11}, {12, 13}, {40, 23}, {257, 35}};
+
+TEST(GaussianWindow, MatchesOpenCvsMirroredGaussian) {
+  for (auto [w, h] : kWindowSizes) {
+    const std::vector<double> x = random_plane(w, h, 31);
+    std::vector<double> ours(x.size()), scratch;
+    detail::GaussianWindow(w, h).apply(x, ours, scratch);
+    cv::Mat in(h, w, CV_64F, const_cast<double*>(x.data())), ref;
+    cv::GaussianBlur(in, ref, cv::Size(11, 11), 1.5, 1.5, cv::BORDER_REFLECT_101);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < x.size(); ++i) worst = std::max(worst, std::abs(ours[i] - ref.ptr<double>()[i]));
+    EXPECT_LT(worst, 1e-14) << w << " x " << h;
+  }
+}
+
+TEST(GaussianWindow, TheTransposeIsTheAdjoint) {
+  // <G x, y> = <x, G^T y> for every x, y: checked on random planes, and on
+  // the unit vectors of a small plane (every entry of G against G^T's).
+  for (auto [w, h] : kWindowSizes) {
+    const detail::GaussianWindow G(w, h);
+    const std::vector<double> x = random_plane(w, h, 41), y = random_plane(w, h, 42);
+    std::vector<double> gx(x.size()), gty(x.size()), scratch;
+    G.apply(x, gx, scratch);
+    G.apply_transpose(y, gty, scratch);
+    double lhs = 0.0, rhs = 0.0, scale = 0.0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      lhs += gx[i] * y[i];
+      rhs += x[i] * gty[i];
+      scale += std::abs(gx[i] * y[i]);
+    }
+    EXPECT_NEAR(lhs, rhs, 1e-14 * std::max(1.0, scale)) << w << " x " << h;
+  }
+  const int w = 7, h = 4, n = w * h;
+  const detail::GaussianWindow G(w, h);
+  std::vector<double> e(n), col(n), row(n), scratch;
+  for (int i = 0; i < n; ++i) {
+    std::fill(e.begin(), e.end(), 0.0);
+    e[i] = 1.0;
+    G.apply(e, col, scratch);  // column i of G
+    for (int j = 0; j < n; ++j) {
+      std::vector<double> ej(n, 0.0);
+      ej[j] = 1.0;
+      G.apply_transpose(ej, row, scratch);  // column j of G^T
+      EXPECT_NEAR(col[j], row[i], 1e-16) << i << ", " << j;
+    }
+  }
+}
+
+TEST(GaussianWindow, TheVectorAndThePlainFormsGiveTheSameBits) {
+  for (auto [w, h] : kWindowSizes) {
+    const std::vector<double> x = random_plane(w, h, 51);
+    std::vector<double> a(x.size()), b(x.size()), scratch;
+    detail::GaussianWindow(w, h, true).apply(x, a, scratch);
+    detail::GaussianWindow(w, h, false).apply(x, b, scratch);
+    EXPECT_TRUE(a == b) << w << " x " << h;
+    detail::GaussianWindow(w, h, true).apply_transpose(x, a, scratch);
+    detail::GaussianWindow(w, h, false).apply_transpose(x, b, scratch);
+    EXPECT_TRUE(a == b) << w << " x " << h;
+  }
+}
+
+TEST(GaussianWindow, RefusesPlanesOfTheWrongSize) {
+  const detail::GaussianWindow G(8, 6);
+  std::vector<double> in(48), out(47), scratch;
+  EXPECT_THROW(G.apply(in, out, scratch), std::invalid_argument);
+  EXPECT_THROW(detail::GaussianWindow(0, 6), std::invalid_argument);
 }
 
 TEST(ImageLosses, SsimOfFlatImagesHasItsClosedForm) {
