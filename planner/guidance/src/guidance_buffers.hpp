@@ -95,6 +95,12 @@ struct GuidanceBuffers {
   std::vector<double> frame_key;    // that painting's pixels (the terms of an evaluation share the frame)
   int key_width{-1}, key_height{-1};
   bool frame_valid{false};
+  // Between GuidanceWorkspace::begin_evaluation and finish(): the painting
+  // of the evaluation (its pixels' address and count) and whether the frame
+  // was built from it. Outside, frames are keyed by frame_key.
+  const double* evaluation_pixels{nullptr};
+  std::size_t evaluation_size{0};
+  bool evaluation_frame{false};
   std::uint64_t frame_builds{0};       // counts the frames built, so that what is derived from one can name it
   std::uint64_t descriptors_frame{0};  // the frame build `descriptors` were computed from (0: none)
   std::vector<double> frame_row;    // one frame row, building the frame and spreading its gradient

@@ -15,8 +15,17 @@ GuidanceWorkspace& GuidanceWorkspace::operator=(GuidanceWorkspace&&) noexcept = 
 
 void GuidanceWorkspace::set_deferred_gradients(bool on) { buffers_->defer_frame_gradients = on; }
 
+void GuidanceWorkspace::begin_evaluation(const Image& painting) {
+  detail::GuidanceBuffers& b = *buffers_;
+  b.evaluation_pixels = painting.rgb.data();
+  b.evaluation_size = painting.rgb.size();
+  b.evaluation_frame = false;
+}
+
 void GuidanceWorkspace::finish(std::span<double> grad_image) {
   detail::GuidanceBuffers& b = *buffers_;
+  b.evaluation_pixels = nullptr;  // the evaluation ends here
+  b.evaluation_frame = false;
   if (!b.frame_gradient_pending) return;
   b.frame_gradient_pending = false;
   detail::frame_backward(b.frame, b.pending.L, b.pending.a, b.pending.b, 1.0, grad_image, b.frame_row);
@@ -25,7 +34,9 @@ void GuidanceWorkspace::finish(std::span<double> grad_image) {
 namespace detail {
 
 const AnalysisFrame& analysis_frame(const Image& painting, GuidanceBuffers& b) {
-  if (b.frame_valid && b.key_width == painting.width && b.key_height == painting.height &&
+  const bool in_evaluation = b.evaluation_pixels == painting.rgb.data() && b.evaluation_size == painting.rgb.size();
+  if (in_evaluation && b.evaluation_frame && b.frame_valid) return b.frame;
+  if (!in_evaluation && b.frame_valid && b.key_width == painting.width && b.key_height == painting.height &&
       b.frame_key.size() == painting.rgb.size() &&
       std::memcmp(b.frame_key.data(), painting.rgb.data(), b.frame_key.size() * sizeof(double)) == 0)
     return b.frame;
@@ -33,9 +44,16 @@ const AnalysisFrame& analysis_frame(const Image& painting, GuidanceBuffers& b) {
   if (b.frame_gradient_pending)
     throw std::logic_error("guidance: a new painting while the last one's gradient is not spread (call finish())");
   b.frame_valid = false;
-  b.frame_key = painting.rgb;
-  b.key_width = painting.width;
-  b.key_height = painting.height;
+  if (in_evaluation) {
+    // No key: the evaluation says when the painting is the same.
+    b.frame_key.clear();
+    b.key_width = b.key_height = -1;
+    b.evaluation_frame = true;
+  } else {
+    b.frame_key = painting.rgb;
+    b.key_width = painting.width;
+    b.key_height = painting.height;
+  }
   build_analysis_frame(painting, b.frame, b.frame_row);
   ++b.frame_builds;
   b.frame_valid = true;

@@ -47,6 +47,8 @@ double Objective::evaluate(const Image& painting, std::span<const Stroke> stroke
   std::fill(grad_image.begin(), grad_image.end(), 0.0);
   std::fill(grad_strokes.begin(), grad_strokes.end(), StrokeGradient{});
   if (per_term) per_term->assign(entries_.size(), 0.0);
+  for (const auto& w : workspace.terms)
+    if (w) w->begin_evaluation(painting);
   double total = 0.0;
   for (std::size_t i = 0; i < entries_.size(); ++i) {
     const auto& e = entries_[i];

@@ -224,6 +224,26 @@ TEST(GuidanceWorkspace, OneForAllGuidanceTermsAndItsContentsNeverChangeAResult) 
     EXPECT_EQ(r.terms, fresh[k].terms) << "image " << k;
     EXPECT_TRUE(r.grad == fresh[k].grad) << "image " << k;
   }
+  // One image object whose pixels change in place between evaluations, as
+  // the renderer's painting does in the optimizer: within an evaluation the
+  // frame is not keyed by the pixels, so each evaluation must build its own.
+  Image canvas = a;
+  for (const auto& [content, k] : order) {
+    canvas.rgb = content->rgb;  // same buffer, new pixels
+    const Result r = evaluate(canvas, shared);
+    EXPECT_EQ(r.loss, fresh[k].loss) << "in place, image " << k;
+    EXPECT_TRUE(r.grad == fresh[k].grad) << "in place, image " << k;
+  }
+  // And a term called on its own after an evaluation, on changed pixels of
+  // the same object, sees them (the frame is keyed by the pixels again).
+  canvas.rgb = b.rgb;
+  std::vector<double> g_direct(b.size(), 0.0), g_fresh(b.size(), 0.0);
+  auto* shared_ws = shared.terms[1].get();
+  shared_ws->set_deferred_gradients(false);
+  const double direct = o.entries()[1].term->image_loss(canvas, 1.0, g_direct, shared_ws);
+  EXPECT_EQ(direct, o.entries()[1].term->image_loss_once(b, 1.0, g_fresh));
+  EXPECT_TRUE(g_direct == g_fresh);
+  shared_ws->set_deferred_gradients(true);
   // A workspace another term made, or one of another objective, is a caller's mistake.
   std::vector<double> g(a.size());
   const auto structure_ws = TargetStructureTerm(a).make_workspace();

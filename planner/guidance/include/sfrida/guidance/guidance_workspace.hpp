@@ -34,6 +34,9 @@ class GuidanceWorkspace final : public TermWorkspace {
   /// one sum, spread over the painting's pixels once, by finish().
   void set_deferred_gradients(bool on) override;
   void finish(std::span<double> grad_image) override;
+  /// Within an evaluation the terms share one analysis frame, built by the
+  /// first of them, without comparing the painting's pixels.
+  void begin_evaluation(const Image& painting) override;
 
   /// For the guidance sources: the buffers themselves.
   detail::GuidanceBuffers& buffers() { return *buffers_; }

@@ -44,8 +44,14 @@ class TermWorkspace {
   /// Off, image_loss adds its whole gradient itself, as its contract says.
   virtual void set_deferred_gradients(bool /*on*/) {}
   /// Adds what the terms left gathered into `grad_image`; a no-op when
-  /// nothing is pending (the default).
+  /// nothing is pending (the default). Objective::evaluate calls it once
+  /// after every term, which also ends the evaluation begun below.
   virtual void finish(std::span<double> /*grad_image*/) {}
+  /// Objective::evaluate calls this before its terms: until finish(), every
+  /// term sees the same `painting`, unchanged, so a workspace that derives
+  /// something from it may compute it once without comparing the pixels.
+  /// Default: nothing to do.
+  virtual void begin_evaluation(const Image& /*painting*/) {}
 
  private:
   std::shared_ptr<ThreadPool> pool_;
