@@ -29,4 +29,7 @@ if(SFRIDA_FUZZ)
   target_link_options(sfrida_warnings INTERFACE -fsanitize=fuzzer-no-link)
 endif()
 # Floating-point results must not depend on contraction choices: byte-identical outputs.
-target_compile_options(sfrida_warnings INTERFACE -ffp-contract=off)
+# -fno-trapping-math changes no result (the program never traps on a floating-point
+# exception); it lets the compiler turn chained selections such as a clamp into
+# vector blends (sfrida/core/exp_reproducible.hpp in a loop).
+target_compile_options(sfrida_warnings INTERFACE -ffp-contract=off -fno-trapping-math)

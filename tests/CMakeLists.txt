@@ -35,10 +35,8 @@ endfunction()
 # stage it tests (so a suite also checks that its stage stands on its own).
 
 # planner
-sfrida_add_test(planner_core_test SOURCES planner/core/color_test.cpp planner/core/thread_pool_test.cpp planner/core/image_test.cpp planner/core/csv_test.cpp planner/core/atomic_file_test.cpp planner/core/range_test.cpp planner/stroke/stroke_test.cpp planner/stroke/files_test.cpp LIBS sfrida::stroke LABELS sanitized_ci)
+sfrida_add_test(planner_core_test SOURCES planner/core/color_test.cpp planner/core/thread_pool_test.cpp planner/core/image_test.cpp planner/core/csv_test.cpp planner/core/atomic_file_test.cpp planner/core/range_test.cpp planner/core/exp_reproducible_test.cpp planner/stroke/stroke_test.cpp planner/stroke/files_test.cpp LIBS sfrida::stroke LABELS sanitized_ci)
 sfrida_add_test(planner_render_test SOURCES planner/stroke/render_test.cpp planner/stroke/render_gradient_test.cpp LIBS sfrida::stroke)
-# render_test checks the renderer's private exp (planner/stroke/src/render_exp.hpp).
-target_include_directories(planner_render_test PRIVATE ${PROJECT_SOURCE_DIR}/planner/stroke/src)
 sfrida_add_test(planner_palette_test SOURCES planner/stroke/palette_test.cpp LIBS sfrida::stroke LABELS sanitized_ci)
 sfrida_add_test(planner_image_losses_test SOURCES planner/objective/image_losses_test.cpp LIBS sfrida::objective)
 # It checks the structure term's private window (planner/objective/src/gaussian_window.hpp).

@@ -72,12 +72,12 @@ inline constexpr int kStyleFilters = kStyleChannels / 2;  ///< each gives a posi
 /// The style filter bank on one scale of the pyramid, forward and backward.
 struct StyleScale {
   using Features = Eigen::Matrix<double, Eigen::Dynamic, kStyleChannels>;
-  using Roots = Eigen::Matrix<double, Eigen::Dynamic, kStyleFilters>;
+  using Slopes = Eigen::Matrix<double, Eigen::Dynamic, kStyleFilters>;
   int w{}, h{};
   std::vector<double> y, blurred;                    // lightness at this scale and its blur
   std::array<std::vector<double>, kStyleFilters> r;  // responses
   Features F;                                        // rectified responses, n x 10
-  Roots root;                                        // q per response
+  Slopes slope;                                      // r / q per response: d(pos)/dr = (1 + r/q) / 2
   std::array<std::vector<double>, kStyleFilters> dr; // backward: d(loss)/d(response)
   std::vector<double> dblur, dy;                     // backward: d(loss)/d(blurred), d(loss)/d(y)
   Features dF;
@@ -110,6 +110,7 @@ struct GuidanceBuffers {
   LabMaps pending;                  // the terms' scaled frame gradients, summed, for GuidanceWorkspace::finish
   LabMaps descriptor_grad;          // the descriptors' share, when a term adds it to another share
   std::vector<double> row_weights;  // color goals: the region weight of each frame row
+  std::vector<double> goal_nearness;  // color goals: a row of exp(-d^2 / (2 sigma^2)) to one goal
   DescriptorPass descriptors;
   EdgePass edges;
   StylePass style;

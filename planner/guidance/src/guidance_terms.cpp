@@ -4,6 +4,8 @@
 
 #include "guidance_buffers.hpp"
 #include "sfrida/core/color.hpp"
+#include "sfrida/core/cpu_features.hpp"
+#include "sfrida/core/exp_reproducible.hpp"
 #include "sfrida/guidance/lab_image.hpp"
 
 namespace sfrida::planner {
@@ -76,10 +78,42 @@ double EmotionTerm::image_loss(const Image& painting, double scale, std::span<do
 
 namespace {
 
+/// One frame row of w pixels against the color goal c: nearness m =
+/// exp(-d^2 / (2 s^2)) into `near`, and k m (x - c) added into the gradient maps.
+// A loop without a running sum (the row's share is summed afterwards, in
+// column order) and with the exp in plain arithmetic, so that it
+// vectorises; compiled twice, plain and AVX2, the same operations per
+// column either way.
+[[gnu::always_inline]] inline void goal_row_body(const double* __restrict L, const double* __restrict A,
+                                                 const double* __restrict B, double* __restrict gL,
+                                                 double* __restrict gA, double* __restrict gB,
+                                                 double* __restrict near, int w, double cL, double ca, double cb,
+                                                 double inv_2s2, double kw) {
+  for (int u = 0; u < w; ++u) {
+    const double dl = L[u] - cL, dA = A[u] - ca, dB = B[u] - cb;
+    const double m = sfrida::detail::exp_reproducible(-(dl * dl + dA * dA + dB * dB) * inv_2s2);
+    near[u] = m;
+    const double k = kw * m;
+    gL[u] += k * dl;
+    gA[u] += k * dA;
+    gB[u] += k * dB;
+  }
+}
+
+void goal_row_plain(const double* L, const double* A, const double* B, double* gL, double* gA, double* gB,
+                    double* near, int w, double cL, double ca, double cb, double inv_2s2, double kw) {
+  goal_row_body(L, A, B, gL, gA, gB, near, w, cL, ca, cb, inv_2s2, kw);
+}
+[[gnu::target("avx2")]] void goal_row_avx2(const double* L, const double* A, const double* B, double* gL, double* gA,
+                                           double* gB, double* near, int w, double cL, double ca, double cb,
+                                           double inv_2s2, double kw) {
+  goal_row_body(L, A, B, gL, gA, gB, near, w, cL, ca, cb, inv_2s2, kw);
+}
+
 // The color-goal loss on the frame's Lab maps; adds its gradient into
-// `grad` (the frame's size); `row_w` is scratch.
+// `grad` (the frame's size); `row_w` and `near` are scratch.
 double color_goals_on(const std::vector<ColorGoal>& goals, const LabImage& lab, detail::LabMaps& grad,
-                      std::vector<double>& row_w) {
+                      std::vector<double>& row_w, std::vector<double>& near) {
   if (goals.empty()) return 0.0;
   const int w = lab.width, h = lab.height;
   const double per_goal = 1.0 / static_cast<double>(goals.size());
@@ -93,20 +127,18 @@ double color_goals_on(const std::vector<ColorGoal>& goals, const LabImage& lab, 
     double wsum = 0.0;
     for (int v = 0; v < h; ++v) wsum += w * (row_w[static_cast<std::size_t>(v)] = region_weight(goal.region, v, h));
     double share = 0.0;
+    near.resize(static_cast<std::size_t>(w));
     for (int v = 0; v < h; ++v) {
       const double wt = row_w[static_cast<std::size_t>(v)];
       // d(1 - share/wsum)/dLab = -(w/wsum) m * (-(x - c) / s^2)
       const double kw = per_goal * wt / wsum * 2.0 * inv_2s2;
-      for (int u = 0; u < w; ++u) {
-        const std::size_t i = static_cast<std::size_t>(v) * w + u;
-        const double dl = lab.L[i] - c.L, dA = lab.a[i] - c.a, dB = lab.b[i] - c.b;
-        const double m = std::exp(-(dl * dl + dA * dA + dB * dB) * inv_2s2);
-        share += wt * m;
-        const double k = kw * m;
-        dL[i] += k * dl;
-        da[i] += k * dA;
-        db[i] += k * dB;
-      }
+      const std::size_t row = static_cast<std::size_t>(v) * w;
+      auto* run = cpu_has_avx2() ? &goal_row_avx2 : &goal_row_plain;
+      run(lab.L.data() + row, lab.a.data() + row, lab.b.data() + row, dL + row, da + row, db + row, near.data(), w,
+          c.L, c.a, c.b, inv_2s2, kw);
+      double row_share = 0.0;
+      for (int u = 0; u < w; ++u) row_share += near[static_cast<std::size_t>(u)];
+      share += wt * row_share;
     }
     loss += per_goal * (1.0 - share / wsum);
   }
@@ -123,7 +155,7 @@ double text_and_tone_loss(const TextMeaning& meaning, const EmotionVector* tone,
   const LabImage& lab = detail::analysis_frame(painting, b).lab;
   const std::size_t n = lab.pixels();
   b.lab_grad.zeroed(n);
-  double loss = color_goals_on(meaning.colors, lab, b.lab_grad, b.row_weights);
+  double loss = color_goals_on(meaning.colors, lab, b.lab_grad, b.row_weights, b.goal_nearness);
   std::vector<const EmotionVector*> targets;
   if (meaning.has_emotion) targets.push_back(&meaning.emotion);
   if (tone) targets.push_back(tone);
@@ -159,7 +191,7 @@ double color_goal_loss(const std::vector<ColorGoal>& goals, const Image& paintin
   detail::GuidanceBuffers& b = workspace.buffers();
   const LabImage& lab = detail::analysis_frame(painting, b).lab;
   b.lab_grad.zeroed(lab.pixels());
-  const double loss = color_goals_on(goals, lab, b.lab_grad, b.row_weights);
+  const double loss = color_goals_on(goals, lab, b.lab_grad, b.row_weights, b.goal_nearness);
   if (scale != 0.0)
     detail::spread_frame_gradient(b, b.lab_grad.L, b.lab_grad.a, b.lab_grad.b, scale, grad_image);
   return loss;

@@ -103,8 +103,9 @@ void descriptors_forward(const LabImage& lab, DescriptorPass& p) {
     const double dCa = a * inv_c, dCb = b * inv_c;
     p.dCa[i] = dCa;
     p.dCb[i] = dCb;
-    const double sat = C / (C + kChromaHalf);
-    const double dsat = kChromaHalf / ((C + kChromaHalf) * (C + kChromaHalf));
+    const double inv_ch = 1.0 / (C + kChromaHalf);
+    const double sat = C * inv_ch;
+    const double dsat = kChromaHalf * inv_ch * inv_ch;
     for (int k = 0; k < 5; ++k) {
       const double dot = a * axis[k][0] + b * axis[k][1];
       const double cosine = dot * inv_c;
@@ -142,14 +143,14 @@ void descriptors_forward(const LabImage& lab, DescriptorPass& p) {
       J[2] += gx * gy;
       const double g2 = gx * gx + gy * gy + kGradEps;
       const double gm = std::sqrt(g2);
-      const double inv_g2 = 1.0 / g2;
+      const double inv_gm = 1.0 / gm, inv_g2 = inv_gm * inv_gm;
       tv += gm;
       const double P = 4.0 * gx * gx * gy * gy * inv_g2;
       sp += P;
       sq += g2;
       sh += gy * gy - gx * gx;
-      p.ex[i] = edge_scale * gx / gm;
-      p.ey[i] = edge_scale * gy / gm;
+      p.ex[i] = edge_scale * gx * inv_gm;
+      p.ey[i] = edge_scale * gy * inv_gm;
       // dP/dgx and dP/dgy; the quotient rule of sum P / sum Q is applied below.
       p.qx[i] = 8.0 * gx * gy * gy * inv_g2 - 8.0 * gx * gx * gx * gy * gy * inv_g2 * inv_g2;
       p.qy[i] = 8.0 * gy * gx * gx * inv_g2 - 8.0 * gy * gy * gy * gx * gx * inv_g2 * inv_g2;
@@ -159,15 +160,16 @@ void descriptors_forward(const LabImage& lab, DescriptorPass& p) {
   const double horiz = sh / sq;
   d[static_cast<int>(Descriptor::horizontality)] = horiz;
   d[static_cast<int>(Descriptor::coherence)] = finish_coherence(p.tensor);
+  const double inv_sq = 1.0 / sq, two_sp_sq2 = sp * 2.0 * inv_sq * inv_sq;
   for (int v = 0; v < h; ++v)
     for (int u = 0; u < w; ++u) {
       const std::size_t i = static_cast<std::size_t>(v) * w + u;
       const double gx = u + 1 < w ? lab.L[i + 1] - lab.L[i] : 0.0;
       const double gy = v + 1 < h ? lab.L[i + w] - lab.L[i] : 0.0;
-      p.qx[i] = p.qx[i] / sq - sp * 2.0 * gx / (sq * sq);
-      p.qy[i] = p.qy[i] / sq - sp * 2.0 * gy / (sq * sq);
-      p.hx[i] = (-2.0 * gx - horiz * 2.0 * gx) / sq;
-      p.hy[i] = (2.0 * gy - horiz * 2.0 * gy) / sq;
+      p.qx[i] = p.qx[i] * inv_sq - two_sp_sq2 * gx;
+      p.qy[i] = p.qy[i] * inv_sq - two_sp_sq2 * gy;
+      p.hx[i] = (-2.0 * gx - horiz * 2.0 * gx) * inv_sq;
+      p.hy[i] = (2.0 * gy - horiz * 2.0 * gy) * inv_sq;
       const double* D = p.tensor.data() + blocks.index(u, v);
       p.cx[i] = 2.0 * gx * D[0] + gy * D[2];
       p.cy[i] = 2.0 * gy * D[1] + gx * D[2];

@@ -46,13 +46,13 @@ void responses(Scale& s, detail::BlurBuffers& blur) {
   for (int f = 0; f < 2; ++f)
     for (double& v : s.r[f]) v *= 2.0;
   s.F.resize(static_cast<Eigen::Index>(n), kStyleChannels);
-  s.root.resize(static_cast<Eigen::Index>(n), kFilters);
+  s.slope.resize(static_cast<Eigen::Index>(n), kFilters);
   for (int k = 0; k < kFilters; ++k) {
     const double* r = s.r[k].data();
     for (std::size_t i = 0; i < n; ++i) {
       const Eigen::Index ii = static_cast<Eigen::Index>(i);
       const double q = std::sqrt(r[i] * r[i] + kRectEps * kRectEps);
-      s.root(ii, k) = q;
+      s.slope(ii, k) = r[i] / q;
       s.F(ii, 2 * k) = 0.5 * (r[i] + q);
       s.F(ii, 2 * k + 1) = 0.5 * (q - r[i]);
     }
@@ -225,9 +225,8 @@ double StyleTerm::image_loss(const Image& painting, double scale, std::span<doub
     const double k2n = 2.0 / static_cast<double>(n);
     for (int k = 0; k < kFilters; ++k) {
       sc.dr[k].resize(static_cast<std::size_t>(n));
-      const double* r = sc.r[k].data();
       for (Eigen::Index i = 0; i < n; ++i) {
-        const double rq = r[i] / sc.root(i, k);
+        const double rq = sc.slope(i, k);
         sc.dr[k][static_cast<std::size_t>(i)] =
             k2n * (sc.dF(i, 2 * k) * 0.5 * (1.0 + rq) - sc.dF(i, 2 * k + 1) * 0.5 * (1.0 - rq));
       }

@@ -10,9 +10,9 @@
 #include <string>
 #include <thread>
 
-#include "render_exp.hpp"
 #include "render_footprint.hpp"
 #include "sfrida/core/cpu_features.hpp"
+#include "sfrida/core/exp_reproducible.hpp"
 #include "sfrida/core/thread_pool.hpp"
 
 // The stroke model and its backward pass are written out in
@@ -230,7 +230,7 @@ void shade_row_scalar(const Footprint& g, const ModelConstants& mc, int v, int a
   for (int u = a; u <= b; ++u) {
     const double X = rs.best[u];
     // Soft edge: the logistic in X / e, cut at -kEdgeCut and renormalised.
-    const double sig = 1.0 / (1.0 + detail::exp_reproducible(-X * inv_e));
+    const double sig = 1.0 / (1.0 + sfrida::detail::exp_reproducible(-X * inv_e));
     const double edge = (sig - mc.sig0) * mc.inv_one_minus_sig0;
     // Stroke coordinate t: the pixel centre projected on the chord (eq. t).
     const double w0x = (u + 0.5) - g.P[0].x, w0y = qv - g.P[0].y;
@@ -242,7 +242,7 @@ void shade_row_scalar(const Footprint& g, const ModelConstants& mc, int v, int a
     const double frac = tau - j;
     // Paint load after arc length s (eq. load).
     const double s = g.cum[j] + frac * g.len[j];
-    const double ol = mc.opacity * detail::exp_reproducible(-mc.depletion_px * s);
+    const double ol = mc.opacity * sfrida::detail::exp_reproducible(-mc.depletion_px * s);
     rs.alpha[u] = ol * edge;
     rs.dadx[u] = ol * sig * (1.0 - sig) * mc.inv_one_minus_sig0 * inv_e;
     rs.frac[u] = frac;
@@ -262,16 +262,16 @@ void shade_row_scalar(const Footprint& g, const ModelConstants& mc, int v, int a
 
 /// exp_reproducible on four lanes, operation for operation.
 [[gnu::target("avx2")]] inline __m256d exp_avx2(__m256d x) {
-  const __m256d lo = _mm256_set1_pd(-detail::kExpLimit), hi = _mm256_set1_pd(detail::kExpLimit);
+  const __m256d lo = _mm256_set1_pd(-sfrida::detail::kExpLimit), hi = _mm256_set1_pd(sfrida::detail::kExpLimit);
   x = _mm256_blendv_pd(x, lo, _mm256_cmp_pd(x, lo, _CMP_LT_OQ));
   x = _mm256_blendv_pd(x, hi, _mm256_cmp_pd(hi, x, _CMP_LT_OQ));
-  const __m256d shift = _mm256_set1_pd(detail::kExpShift);
-  const __m256d shifted = _mm256_add_pd(_mm256_mul_pd(x, _mm256_set1_pd(detail::kExpLog2e)), shift);
+  const __m256d shift = _mm256_set1_pd(sfrida::detail::kExpShift);
+  const __m256d shifted = _mm256_add_pd(_mm256_mul_pd(x, _mm256_set1_pd(sfrida::detail::kExpLog2e)), shift);
   const __m256d n = _mm256_sub_pd(shifted, shift);
-  const __m256d r = _mm256_sub_pd(_mm256_sub_pd(x, _mm256_mul_pd(n, _mm256_set1_pd(detail::kExpLn2Hi))),
-                                  _mm256_mul_pd(n, _mm256_set1_pd(detail::kExpLn2Lo)));
-  // detail::exp_taylor_estrin, step for step.
-  const auto& k = detail::kExpTaylor;
+  const __m256d r = _mm256_sub_pd(_mm256_sub_pd(x, _mm256_mul_pd(n, _mm256_set1_pd(sfrida::detail::kExpLn2Hi))),
+                                  _mm256_mul_pd(n, _mm256_set1_pd(sfrida::detail::kExpLn2Lo)));
+  // sfrida::detail::exp_taylor_estrin, step for step.
+  const auto& k = sfrida::detail::kExpTaylor;
   const __m256d r2 = _mm256_mul_pd(r, r), r4 = _mm256_mul_pd(r2, r2), r8 = _mm256_mul_pd(r4, r4);
   __m256d q[7];
   for (int i = 0; i < 7; ++i)

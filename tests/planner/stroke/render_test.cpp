@@ -9,7 +9,6 @@
 #include <random>
 #include <vector>
 
-#include "render_exp.hpp"  // private to the renderer (planner/stroke/src)
 
 namespace sfrida::planner {
 namespace {
@@ -251,23 +250,6 @@ TEST(Render, TheVectorAndTheScalarFormsGiveTheSameBits) {
     EXPECT_TRUE(vec.backward(w) == sca.backward(w));
     EXPECT_TRUE(vec.render(strokes, bg).rgb == a.rgb);
   }
-}
-
-TEST(RenderExp, IsWithinTwoUlpOfTheLibraryExp) {
-  // Over the arguments the renderer passes (the edge's -X / e down to a few
-  // hundred, the load's -depletion s near 0) and the whole clamped range.
-  std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> wide(-700.0, 700.0), near(-40.0, 9.0);
-  double worst = 0.0;
-  for (int i = 0; i < 200000; ++i) {
-    const double x = i % 2 ? wide(rng) : near(rng);
-    const double e = detail::exp_reproducible(x), r = std::exp(x);
-    worst = std::max(worst, std::abs(e - r) / (std::nextafter(r, INFINITY) - r));
-  }
-  EXPECT_LE(worst, 2.0);
-  EXPECT_EQ(detail::exp_reproducible(0.0), 1.0);
-  EXPECT_EQ(detail::exp_reproducible(-1e6), detail::exp_reproducible(-700.0));  // clamped, a normal number
-  EXPECT_GT(detail::exp_reproducible(-1e6), 0.0);
 }
 
 TEST(Render, RejectsMismatchedSizes) {

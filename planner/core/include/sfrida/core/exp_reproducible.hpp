@@ -1,17 +1,20 @@
 #pragma once
-// Private to the renderer: e^x in plain arithmetic, so that a loop calling it
-// vectorises and gives the same bits in its vector and scalar forms. The
-// C library's exp is a call the compiler cannot vectorise, and its vector
-// variants (libmvec) round differently from the scalar one; the renderer
-// calls exp twice per painted pixel (the soft edge and the paint load).
+// e^x in plain arithmetic, so that a loop calling it vectorises and gives
+// the same bits in its vector and scalar forms. The C library's exp is a
+// call the compiler cannot vectorise, and its vector variants (libmvec)
+// round differently from the scalar one. The renderer calls it twice per
+// painted pixel (the soft edge and the paint load), with a hand-written
+// AVX2 form of the same operations; the colour goals of the guidance once
+// per pixel and goal, in a loop the compiler vectorises.
 #include <array>
 #include <bit>
 #include <cstddef>
 #include <cstdint>
 
-namespace sfrida::planner::detail {
+namespace sfrida::detail {
 
-/// The constants of exp_reproducible, shared with its vector form (render.cpp, exp_avx2).
+/// The constants of exp_reproducible, shared with the renderer's vector form
+/// (planner/stroke/src/render.cpp, exp_avx2).
 inline constexpr double kExpLimit = 700.0;                 ///< |x| is clamped to this
 inline constexpr double kExpLog2e = 1.4426950408889634;    ///< 1 / ln 2
 inline constexpr double kExpLn2Hi = 6.93147180369123816490e-01;  ///< 0x3fe62e42fee00000: n kExpLn2Hi is exact
@@ -52,16 +55,19 @@ inline double exp_taylor_estrin(double r) {
   return t0 + t1 * r8;
 }
 
-/// e^x for x in [-700, 700] (clamped there: the renderer's arguments lie
+/// e^x for x in [-700, 700] (clamped there: the callers' arguments lie
 /// well inside, and the clamp keeps every result a normal number), within
-/// 2 ulp of glibc's exp (render_test checks). Cody & Waite's reduction
+/// 2 ulp of glibc's exp (planner_render_test checks). Cody & Waite's reduction
 /// x = n ln2 + r, |r| <= ln2 / 2, with ln 2 split into a high part whose
 /// products with n are exact and a low part (the split of fdlibm's
 /// e_exp.c); e^r by its Taylor series to degree 13 (remainder below 1e-17),
 /// by Estrin's scheme; 2^n built in the exponent bits. No fused
 /// multiply-add: each operation rounds as IEEE 754 says, in every form.
 inline double exp_reproducible(double x) {
-  x = x < -kExpLimit ? -kExpLimit : (kExpLimit < x ? kExpLimit : x);  // std::clamp's order of tests
+  // std::clamp's tests, as two selections (which the compiler vectorises;
+  // one nested one it leaves as branches).
+  x = x < -kExpLimit ? -kExpLimit : x;
+  x = kExpLimit < x ? kExpLimit : x;
   const double shifted = x * kExpLog2e + kExpShift;
   const double n = shifted - kExpShift;
   const double r = (x - n * kExpLn2Hi) - n * kExpLn2Lo;
@@ -72,4 +78,4 @@ inline double exp_reproducible(double x) {
   return p * std::bit_cast<double>(scale_bits);
 }
 
-}  // namespace sfrida::planner::detail
+}  // namespace sfrida::detail
