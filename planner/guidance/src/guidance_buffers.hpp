@@ -43,6 +43,8 @@ struct DescriptorPass {
   ImageDescriptors d;
   std::vector<double> dCa, dCb;  // dC/da, dC/db
   std::vector<double> hda, hdb;  // d(hue membership k)/da, /db, k-major (5 n)
+  std::vector<double> chroma;    // C* per pixel, summed for the mean chroma
+  std::vector<double> hue;       // hue membership k per pixel, k-major (5 n), summed for the hue descriptors
   std::vector<double> ex, ey;    // d(edge density)/d(gx), /d(gy)
   std::vector<double> qx, qy;    // d(diagonality)/d(gx), /d(gy)
   std::vector<double> hx, hy;    // d(horizontality)/d(gx), /d(gy)

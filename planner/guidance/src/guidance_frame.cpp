@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "sfrida/core/cielab_constants.hpp"
+#include "sfrida/core/cpu_features.hpp"
 
 namespace sfrida::planner::detail {
 namespace {
@@ -178,7 +179,7 @@ void frame_backward(const AnalysisFrame& fr, std::span<const double> dL, std::sp
 namespace sfrida::planner::detail {
 namespace {
 
-constexpr int kBlurR = 3;
+constexpr int kBlurR = 3;  // conv_rows_body writes out its seven taps
 
 const std::array<double, 2 * kBlurR + 1>& blur_kernel() {
   static const auto k = [] {
@@ -203,40 +204,64 @@ void inv_norm(int n, std::vector<double>& out) {
   }
 }
 
-// out = K_rows(x), zero padded, optionally times inv_nx per column.
-void conv_rows(const double* x, double* out, int w, int h, const double* mul_col) {
+// out = K_rows(x), zero padded, optionally times inv_nx per column. The
+// columns whose taps all lie inside run without a test, so that they
+// vectorise; the three at each end count only their inside taps.
+[[gnu::always_inline]] inline void conv_rows_body(const double* x, double* out, int w, int h, const double* mul_col) {
+  static_assert(kBlurR == 3, "the seven taps below");
   const auto& k = blur_kernel();
+  const double k0 = k[0], k1 = k[1], k2 = k[2], k3 = k[3], k4 = k[4], k5 = k[5], k6 = k[6];
+  const auto border = [&](const double* src, int u) {
+    double s = 0.0;
+    for (int j = -kBlurR; j <= kBlurR; ++j)
+      if (u + j >= 0 && u + j < w) s += k[static_cast<std::size_t>(j + kBlurR)] * src[u + j];
+    return s;
+  };
   for (int v = 0; v < h; ++v) {
-    const double* src = x + static_cast<std::size_t>(v) * w;
-    double* dst = out + static_cast<std::size_t>(v) * w;
-    for (int u = 0; u < w; ++u) {
-      double s = 0.0;
-      if (u >= kBlurR && u + kBlurR < w) {
-        for (int j = -kBlurR; j <= kBlurR; ++j) s += k[static_cast<std::size_t>(j + kBlurR)] * src[u + j];
-      } else {
-        for (int j = -kBlurR; j <= kBlurR; ++j)
-          if (u + j >= 0 && u + j < w) s += k[static_cast<std::size_t>(j + kBlurR)] * src[u + j];
-      }
-      dst[u] = mul_col ? s * mul_col[u] : s;
-    }
+    const double* __restrict src = x + static_cast<std::size_t>(v) * w;
+    double* __restrict dst = out + static_cast<std::size_t>(v) * w;
+    const int lo = std::min(kBlurR, w), hi = std::max(lo, w - kBlurR);
+    for (int u = 0; u < lo; ++u) dst[u] = border(src, u);
+    for (int u = lo; u < hi; ++u)
+      dst[u] = k0 * src[u - 3] + k1 * src[u - 2] + k2 * src[u - 1] + k3 * src[u] + k4 * src[u + 1] + k5 * src[u + 2] +
+               k6 * src[u + 3];
+    for (int u = hi; u < w; ++u) dst[u] = border(src, u);
+    if (mul_col)
+      for (int u = 0; u < w; ++u) dst[u] *= mul_col[u];
   }
 }
 
 // out = K_cols(x), zero padded, optionally times inv_ny per row.
-void conv_cols(const double* x, double* out, int w, int h, const double* mul_row) {
+[[gnu::always_inline]] inline void conv_cols_body(const double* x, double* out, int w, int h, const double* mul_row) {
   const auto& k = blur_kernel();
   for (int v = 0; v < h; ++v) {
-    double* dst = out + static_cast<std::size_t>(v) * w;
+    double* __restrict dst = out + static_cast<std::size_t>(v) * w;
     std::fill(dst, dst + w, 0.0);
     for (int j = -kBlurR; j <= kBlurR; ++j) {
       if (v + j < 0 || v + j >= h) continue;
       const double kj = k[static_cast<std::size_t>(j + kBlurR)];
-      const double* src = x + static_cast<std::size_t>(v + j) * w;
+      const double* __restrict src = x + static_cast<std::size_t>(v + j) * w;
       for (int u = 0; u < w; ++u) dst[u] += kj * src[u];
     }
     if (mul_row)
       for (int u = 0; u < w; ++u) dst[u] *= mul_row[v];
   }
+}
+
+void conv_rows_plain(const double* x, double* out, int w, int h, const double* mul) { conv_rows_body(x, out, w, h, mul); }
+[[gnu::target("avx2")]] void conv_rows_avx2(const double* x, double* out, int w, int h, const double* mul) {
+  conv_rows_body(x, out, w, h, mul);
+}
+void conv_cols_plain(const double* x, double* out, int w, int h, const double* mul) { conv_cols_body(x, out, w, h, mul); }
+[[gnu::target("avx2")]] void conv_cols_avx2(const double* x, double* out, int w, int h, const double* mul) {
+  conv_cols_body(x, out, w, h, mul);
+}
+
+void conv_rows(const double* x, double* out, int w, int h, const double* mul_col) {
+  cpu_has_avx2() ? conv_rows_avx2(x, out, w, h, mul_col) : conv_rows_plain(x, out, w, h, mul_col);
+}
+void conv_cols(const double* x, double* out, int w, int h, const double* mul_row) {
+  cpu_has_avx2() ? conv_cols_avx2(x, out, w, h, mul_row) : conv_cols_plain(x, out, w, h, mul_row);
 }
 
 }  // namespace

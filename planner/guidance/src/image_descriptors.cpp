@@ -6,6 +6,9 @@
 #include <vector>
 
 #include "guidance_buffers.hpp"
+#include "sfrida/core/cpu_features.hpp"
+#include "sfrida/core/exp_reproducible.hpp"
+#include "sfrida/core/lane_sum.hpp"
 
 namespace sfrida::planner {
 namespace {
@@ -19,12 +22,73 @@ constexpr double kChromaHalf = 20.0; // chroma at which a hue counts half
 constexpr std::array<double, 5> kHueDeg = {35.0, 90.0, 145.0, 275.0, 330.0};
 constexpr int kFirstHue = static_cast<int>(Descriptor::hue_red);
 
-// The hue membership's von Mises factor exp(kappa (cos - 1)) on cos in
-// [-1, 1], tabulated (error < 1e-9; its slope is the table's own).
-const detail::CubicTable<512> kVonMises(-1.0, 1.0, [](double c, double& v, double& d) {
-  v = std::exp(kHueKappa * (c - 1.0));
-  d = kHueKappa * v;
-});
+constexpr int kHues = static_cast<int>(kHueDeg.size());
+
+/// The unit vectors of the hue angles in the a*b* plane.
+struct HueAxes {
+  double x[kHues], y[kHues];
+};
+
+HueAxes hue_axes() {
+  HueAxes h{};
+  for (int k = 0; k < kHues; ++k) {
+    h.x[k] = std::cos(kHueDeg[static_cast<std::size_t>(k)] * std::numbers::pi / 180.0);
+    h.y[k] = std::sin(kHueDeg[static_cast<std::size_t>(k)] * std::numbers::pi / 180.0);
+  }
+  return h;
+}
+
+/// Per pixel of n: chroma C* = sqrt(a^2 + b^2 + eps), its slopes, and each
+/// hue's membership sat(C*) exp(kappa (cos - 1)) (a von Mises factor on the
+/// cosine to the hue's axis) with its slopes in a* and b*; the k-major maps
+/// are 5 n long. Straight-line arithmetic (the project's exp), so that it
+/// vectorises; compiled plain and AVX2, the same operations either way.
+[[gnu::always_inline]] inline void chroma_and_hues_body(const double* __restrict A, const double* __restrict B,
+                                                        std::size_t n, const HueAxes& axes, double* __restrict chroma,
+                                                        double* __restrict dCa, double* __restrict dCb,
+                                                        double* __restrict hue, double* __restrict hda,
+                                                        double* __restrict hdb) {
+  double ax[kHues], ay[kHues];
+  for (int k = 0; k < kHues; ++k) {
+    ax[k] = axes.x[k];
+    ay[k] = axes.y[k];
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = A[i], b = B[i];
+    const double C = std::sqrt(a * a + b * b + kChromaEps);
+    const double inv_c = 1.0 / C;
+    chroma[i] = C;
+    const double ca = a * inv_c, cb = b * inv_c;
+    dCa[i] = ca;
+    dCb[i] = cb;
+    const double inv_ch = 1.0 / (C + kChromaHalf);
+    const double sat = C * inv_ch;
+    const double dsat = kChromaHalf * inv_ch * inv_ch;
+    for (int k = 0; k < kHues; ++k) {
+      const double cosine = (a * ax[k] + b * ay[k]) * inv_c;
+      const double cc = std::min(1.0, std::max(-1.0, cosine));
+      const double e = sfrida::detail::exp_reproducible(kHueKappa * (cc - 1.0));
+      const double de = kHueKappa * e;  // its slope in the cosine
+      const double dcos_a = (ax[k] - cosine * ca) * inv_c;
+      const double dcos_b = (ay[k] - cosine * cb) * inv_c;
+      const std::size_t j = static_cast<std::size_t>(k) * n + i;
+      hue[j] = sat * e;
+      hda[j] = dsat * ca * e + sat * de * dcos_a;
+      hdb[j] = dsat * cb * e + sat * de * dcos_b;
+    }
+  }
+}
+
+void chroma_and_hues_plain(const double* A, const double* B, std::size_t n, const HueAxes& axes, double* chroma,
+                           double* dCa, double* dCb, double* hue, double* hda, double* hdb) {
+  chroma_and_hues_body(A, B, n, axes, chroma, dCa, dCb, hue, hda, hdb);
+}
+
+[[gnu::target("avx2")]] void chroma_and_hues_avx2(const double* A, const double* B, std::size_t n, const HueAxes& axes,
+                                                  double* chroma, double* dCa, double* dCb, double* hue, double* hda,
+                                                  double* hdb) {
+  chroma_and_hues_body(A, B, n, axes, chroma, dCa, dCb, hue, hda, hdb);
+}
 
 int block_size(int width) { return std::max(1, static_cast<int>(std::lround(width / 16.0))); }
 
@@ -86,38 +150,17 @@ void descriptors_forward(const LabImage& lab, DescriptorPass& p) {
   p.hy.resize(n);
   p.cx.resize(n);
   p.cy.resize(n);
-  double sl = 0.0, sll = 0.0, sc = 0.0, sa = 0.0, sb = 0.0;
-  std::array<double, 5> hue{};
-  std::array<std::array<double, 2>, 5> axis{};
-  for (int k = 0; k < 5; ++k)
-    axis[k] = {std::cos(kHueDeg[k] * std::numbers::pi / 180.0), std::sin(kHueDeg[k] * std::numbers::pi / 180.0)};
-  for (std::size_t i = 0; i < n; ++i) {
-    const double L = lab.L[i], a = lab.a[i], b = lab.b[i];
-    sl += L;
-    sll += L * L;
-    const double C = std::sqrt(a * a + b * b + kChromaEps);
-    const double inv_c = 1.0 / C;
-    sc += C;
-    sa += a;
-    sb += b;
-    const double dCa = a * inv_c, dCb = b * inv_c;
-    p.dCa[i] = dCa;
-    p.dCb[i] = dCb;
-    const double inv_ch = 1.0 / (C + kChromaHalf);
-    const double sat = C * inv_ch;
-    const double dsat = kChromaHalf * inv_ch * inv_ch;
-    for (int k = 0; k < 5; ++k) {
-      const double dot = a * axis[k][0] + b * axis[k][1];
-      const double cosine = dot * inv_c;
-      double e = 0.0, de = 0.0;  // the factor and its slope in cos
-      kVonMises.eval(std::min(1.0, std::max(-1.0, cosine)), e, de);
-      hue[k] += sat * e;
-      const double dcos_a = (axis[k][0] - cosine * dCa) * inv_c;
-      const double dcos_b = (axis[k][1] - cosine * dCb) * inv_c;
-      p.hda[k * n + i] = dsat * dCa * e + sat * de * dcos_a;
-      p.hdb[k * n + i] = dsat * dCb * e + sat * de * dcos_b;
-    }
-  }
+  p.chroma.resize(n);
+  p.hue.resize(5 * n);
+  static const HueAxes axes = hue_axes();
+  auto* chroma_and_hues = cpu_has_avx2() ? &chroma_and_hues_avx2 : &chroma_and_hues_plain;
+  chroma_and_hues(lab.a.data(), lab.b.data(), n, axes, p.chroma.data(), p.dCa.data(), p.dCb.data(), p.hue.data(),
+                  p.hda.data(), p.hdb.data());
+  const double sl = lane_sum(lab.L), sll = lane_sum_of_squares(lab.L), sc = lane_sum(p.chroma);
+  const double sa = lane_sum(lab.a), sb = lane_sum(lab.b);
+  std::array<double, kHues> hue{};
+  for (int k = 0; k < kHues; ++k)
+    hue[static_cast<std::size_t>(k)] = lane_sum(std::span<const double>(p.hue).subspan(static_cast<std::size_t>(k) * n, n));
   const double mean_l = sl * inv_n;
   d[static_cast<int>(Descriptor::mean_lightness)] = mean_l;
   d[static_cast<int>(Descriptor::lightness_std)] = std::sqrt(std::max(0.0, sll * inv_n - mean_l * mean_l) + 1e-6);

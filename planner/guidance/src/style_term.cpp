@@ -5,6 +5,8 @@
 #include <Eigen/Core>
 
 #include "guidance_buffers.hpp"
+#include "sfrida/core/cpu_features.hpp"
+#include "sfrida/core/lane_sum.hpp"
 
 namespace sfrida::planner {
 namespace {
@@ -48,13 +50,15 @@ void responses(Scale& s, detail::BlurBuffers& blur) {
   s.F.resize(static_cast<Eigen::Index>(n), kStyleChannels);
   s.slope.resize(static_cast<Eigen::Index>(n), kFilters);
   for (int k = 0; k < kFilters; ++k) {
-    const double* r = s.r[k].data();
+    const double* __restrict r = s.r[k].data();
+    double* __restrict slope = s.slope.col(k).data();
+    double* __restrict pos = s.F.col(2 * k).data();
+    double* __restrict neg = s.F.col(2 * k + 1).data();
     for (std::size_t i = 0; i < n; ++i) {
-      const Eigen::Index ii = static_cast<Eigen::Index>(i);
       const double q = std::sqrt(r[i] * r[i] + kRectEps * kRectEps);
-      s.slope(ii, k) = r[i] / q;
-      s.F(ii, 2 * k) = 0.5 * (r[i] + q);
-      s.F(ii, 2 * k + 1) = 0.5 * (q - r[i]);
+      slope[i] = r[i] / q;
+      pos[i] = 0.5 * (r[i] + q);
+      neg[i] = 0.5 * (q - r[i]);
     }
   }
 }
@@ -122,6 +126,49 @@ void downsample2_backward(const std::vector<double>& g2, int w, int h, std::vect
     }
 }
 
+using Features = detail::StyleScale::Features;
+using Square = std::array<double, kStyleChannels * kStyleChannels>;  // row-major
+
+// G = F^T F / n, the Gram matrix of the channels (symmetric: the upper
+// half computed, mirrored), and dF = F M for a square M: column by column
+// over the pixels, so that the loops vectorise; compiled plain and AVX2,
+// the same operations either way.
+[[gnu::always_inline]] inline void gram_body(const Features& F, Square& G) {
+  const auto n = static_cast<std::size_t>(F.rows());
+  for (int a = 0; a < kStyleChannels; ++a)
+    for (int b = a; b < kStyleChannels; ++b) {
+      const double g = lane_dot({F.col(a).data(), n}, {F.col(b).data(), n}) / static_cast<double>(n);
+      G[a * kStyleChannels + b] = G[b * kStyleChannels + a] = g;
+    }
+}
+
+[[gnu::always_inline]] inline void times_matrix_body(const Features& F, const Square& M, Features& out) {
+  const Eigen::Index n = F.rows();
+  for (int c = 0; c < kStyleChannels; ++c) {
+    double* __restrict dst = out.col(c).data();
+    const double* src = F.col(0).data();
+    const double m0 = M[c];
+    for (Eigen::Index i = 0; i < n; ++i) dst[i] = src[i] * m0;
+    for (int a = 1; a < kStyleChannels; ++a) {
+      const double* __restrict f = F.col(a).data();
+      const double m = M[a * kStyleChannels + c];
+      for (Eigen::Index i = 0; i < n; ++i) dst[i] += f[i] * m;
+    }
+  }
+}
+
+void gram_plain(const Features& F, Square& G) { gram_body(F, G); }
+[[gnu::target("avx2")]] void gram_avx2(const Features& F, Square& G) { gram_body(F, G); }
+void times_matrix_plain(const Features& F, const Square& M, Features& out) { times_matrix_body(F, M, out); }
+[[gnu::target("avx2")]] void times_matrix_avx2(const Features& F, const Square& M, Features& out) {
+  times_matrix_body(F, M, out);
+}
+
+void gram(const Features& F, Square& G) { cpu_has_avx2() ? gram_avx2(F, G) : gram_plain(F, G); }
+void times_matrix(const Features& F, const Square& M, Features& out) {
+  cpu_has_avx2() ? times_matrix_avx2(F, M, out) : times_matrix_plain(F, M, out);
+}
+
 detail::StylePass& forward(const Image& image, detail::GuidanceBuffers& buffers) {
   detail::StylePass& p = buffers.style;
   // Texture and color statistics are global: read on the analysis frame.
@@ -141,13 +188,7 @@ detail::StylePass& forward(const Image& image, detail::GuidanceBuffers& buffers)
     sc.w = w;
     sc.h = h;
     responses(sc, buffers.blur);
-    // G = F^T F / n as a symmetric rank update (half the products).
-    Eigen::Matrix<double, kStyleChannels, kStyleChannels> G = Eigen::Matrix<double, kStyleChannels, kStyleChannels>::Zero();
-    G.selfadjointView<Eigen::Lower>().rankUpdate(sc.F.transpose());
-    G = G.selfadjointView<Eigen::Lower>();
-    G /= static_cast<double>(sc.F.rows());
-    for (int a = 0; a < kStyleChannels; ++a)
-      for (int b = 0; b < kStyleChannels; ++b) p.stats.gram[s][a * kStyleChannels + b] = G(a, b);
+    gram(sc.F, p.stats.gram[s]);
   }
   const std::size_t n = lab.pixels();
   std::array<const std::vector<double>*, 3> ch = {&lab.L, &lab.a, &lab.b};
@@ -215,21 +256,20 @@ double StyleTerm::image_loss(const Image& painting, double scale, std::span<doub
     Scale& sc = p.scales[s];
     const auto& G = p.stats.gram[s];
     // d/dG of |G - T|^2 / |T|^2 (symmetric), then dF = 2 F dG / n (G = F^T F / n).
-    Eigen::Matrix<double, kStyleChannels, kStyleChannels> dG;
-    for (int a = 0; a < kStyleChannels; ++a)
-      for (int b = 0; b < kStyleChannels; ++b)
-        dG(a, b) = 2.0 * (G[a * kStyleChannels + b] - target_.gram[s][a * kStyleChannels + b]) * inv;
+    std::array<double, kStyleChannels * kStyleChannels> dG;
+    for (int k = 0; k < kStyleChannels * kStyleChannels; ++k) dG[k] = 2.0 * (G[k] - target_.gram[s][k]) * inv;
     const Eigen::Index n = sc.F.rows();
     sc.dF.resize(n, kStyleChannels);
-    sc.dF.noalias() = sc.F * dG;
+    times_matrix(sc.F, dG, sc.dF);
     const double k2n = 2.0 / static_cast<double>(n);
     for (int k = 0; k < kFilters; ++k) {
       sc.dr[k].resize(static_cast<std::size_t>(n));
-      for (Eigen::Index i = 0; i < n; ++i) {
-        const double rq = sc.slope(i, k);
-        sc.dr[k][static_cast<std::size_t>(i)] =
-            k2n * (sc.dF(i, 2 * k) * 0.5 * (1.0 + rq) - sc.dF(i, 2 * k + 1) * 0.5 * (1.0 - rq));
-      }
+      double* __restrict dr = sc.dr[k].data();
+      const double* __restrict rq = sc.slope.col(k).data();
+      const double* __restrict dpos = sc.dF.col(2 * k).data();
+      const double* __restrict dneg = sc.dF.col(2 * k + 1).data();
+      for (Eigen::Index i = 0; i < n; ++i)
+        dr[i] = k2n * (dpos[i] * 0.5 * (1.0 + rq[i]) - dneg[i] * 0.5 * (1.0 - rq[i]));
     }
     responses_backward(sc, from_coarser, buffers.blur);
     if (s > 0) downsample2_backward(sc.dy, p.scales[s - 1].w, p.scales[s - 1].h, from_coarser);

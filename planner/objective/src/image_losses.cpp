@@ -14,6 +14,7 @@
 
 #include "gaussian_window.hpp"
 #include "sfrida/core/cpu_features.hpp"
+#include "sfrida/core/lane_sum.hpp"
 #include "sfrida/core/thread_pool.hpp"
 
 // SSIM as in Wang, Bovik, Sheikh & Simoncelli (2004): an 11x11 Gaussian
@@ -131,19 +132,6 @@ template <bool kGrad>
 [[gnu::target("avx2")]] void ssim_map_avx2(const double* my, const double* syy, double* pm, double* pe, double* pxy,
                                            double* ps, std::size_t n, double w) {
   ssim_map_body<kGrad>(my, syy, pm, pe, pxy, ps, n, w);
-}
-
-/// Sum of v in eight interleaved partial sums, added up in a fixed order at
-/// the end: vectorisable, and the same bits with or without vectors.
-double lane_sum(std::span<const double> v) {
-  constexpr std::size_t kLanes = 8;
-  double acc[kLanes] = {};
-  std::size_t i = 0;
-  for (; i + kLanes <= v.size(); i += kLanes)
-    for (std::size_t b = 0; b < kLanes; ++b) acc[b] += v[i + b];
-  double sum = ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7]));
-  for (; i < v.size(); ++i) sum += v[i];
-  return sum;
 }
 
 /// The SSIM map of a plane, summed; with kGrad, `w` times its derivatives
