@@ -298,21 +298,27 @@ void descriptors_lab_gradient(const LabImage& lab, const DescriptorPass& p, std:
   const double w_edge = at(Descriptor::edge_density), w_diag = at(Descriptor::diagonality);
   const double w_horiz = at(Descriptor::horizontality), w_coh = at(Descriptor::coherence);
   if (w_edge != 0.0 || w_diag != 0.0 || w_horiz != 0.0 || w_coh != 0.0) {
-    // Transpose of the forward differences.
-    for (int v = 0; v < h; ++v)
-      for (int u = 0; u < w; ++u) {
-        const std::size_t i = static_cast<std::size_t>(v) * w + u;
-        if (u + 1 < w) {
-          const double dgx = w_edge * p.ex[i] + w_diag * p.qx[i] + w_horiz * p.hx[i] + w_coh * p.cx[i];
-          dL[i + 1] += dgx;
-          dL[i] -= dgx;
-        }
-        if (v + 1 < h) {
-          const double dgy = w_edge * p.ey[i] + w_diag * p.qy[i] + w_horiz * p.hy[i] + w_coh * p.cy[i];
-          dL[i + w] += dgy;
-          dL[i] -= dgy;
-        }
-      }
+    // Transpose of the forward differences gx[i] = L[i + 1] - L[i] (not on
+    // the last column) and gy[i] = L[i + w] - L[i] (not on the last row):
+    // dL[i] gets d[i - 1] - d[i] from each difference's weight d, which is
+    // computed twice rather than carried, so that the loops vectorise.
+    const double *ex = p.ex.data(), *qx = p.qx.data(), *hx = p.hx.data(), *cx = p.cx.data();
+    const double *ey = p.ey.data(), *qy = p.qy.data(), *hy = p.hy.data(), *cy = p.cy.data();
+    const auto dgx = [&](std::size_t i) { return w_edge * ex[i] + w_diag * qx[i] + w_horiz * hx[i] + w_coh * cx[i]; };
+    const auto dgy = [&](std::size_t i) { return w_edge * ey[i] + w_diag * qy[i] + w_horiz * hy[i] + w_coh * cy[i]; };
+    double* g = dL.data();
+    for (int v = 0; v < h && w > 1; ++v) {
+      const std::size_t r = static_cast<std::size_t>(v) * w;
+      g[r] -= dgx(r);
+      for (std::size_t i = r + 1; i + 1 < r + w; ++i) g[i] += dgx(i - 1) - dgx(i);
+      g[r + w - 1] += dgx(r + w - 2);
+    }
+    if (h > 1) {
+      const std::size_t W = static_cast<std::size_t>(w), last = static_cast<std::size_t>(h - 1) * W;
+      for (std::size_t i = 0; i < W; ++i) g[i] -= dgy(i);
+      for (std::size_t i = W; i < last; ++i) g[i] += dgy(i - W) - dgy(i);
+      for (std::size_t i = last; i < last + W; ++i) g[i] += dgy(i - W);
+    }
   }
   const double w_coarse = at(Descriptor::coarse_contrast);
   if (w_coarse != 0.0) {

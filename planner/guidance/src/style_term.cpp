@@ -142,18 +142,31 @@ using Square = std::array<double, kStyleChannels * kStyleChannels>;  // row-majo
     }
 }
 
+/// Rows of a block of times_matrix: their sums stay in registers while the
+/// channels are added in.
+constexpr Eigen::Index kRowBlock = 16;
+
+template <Eigen::Index B>
+[[gnu::always_inline]] inline void times_matrix_block(const Features& F, const Square& M, Features& out,
+                                                      Eigen::Index i0, int c) {
+  double acc[B];
+  const double* f0 = F.col(0).data() + i0;
+  for (Eigen::Index b = 0; b < B; ++b) acc[b] = f0[b] * M[c];
+  for (int a = 1; a < kStyleChannels; ++a) {
+    const double* f = F.col(a).data() + i0;
+    const double m = M[a * kStyleChannels + c];
+    for (Eigen::Index b = 0; b < B; ++b) acc[b] += f[b] * m;
+  }
+  double* dst = out.col(c).data() + i0;
+  for (Eigen::Index b = 0; b < B; ++b) dst[b] = acc[b];
+}
+
 [[gnu::always_inline]] inline void times_matrix_body(const Features& F, const Square& M, Features& out) {
   const Eigen::Index n = F.rows();
   for (int c = 0; c < kStyleChannels; ++c) {
-    double* __restrict dst = out.col(c).data();
-    const double* src = F.col(0).data();
-    const double m0 = M[c];
-    for (Eigen::Index i = 0; i < n; ++i) dst[i] = src[i] * m0;
-    for (int a = 1; a < kStyleChannels; ++a) {
-      const double* __restrict f = F.col(a).data();
-      const double m = M[a * kStyleChannels + c];
-      for (Eigen::Index i = 0; i < n; ++i) dst[i] += f[i] * m;
-    }
+    Eigen::Index i = 0;
+    for (; i + kRowBlock <= n; i += kRowBlock) times_matrix_block<kRowBlock>(F, M, out, i, c);
+    for (; i < n; ++i) times_matrix_block<1>(F, M, out, i, c);
   }
 }
 
