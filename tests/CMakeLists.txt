@@ -43,6 +43,8 @@ sfrida_add_test(planner_image_losses_test SOURCES planner/objective/image_losses
 target_include_directories(planner_image_losses_test PRIVATE ${PROJECT_SOURCE_DIR}/planner/objective/src)
 sfrida_add_test(planner_optimize_test SOURCES planner/optimize/optimize_test.cpp LIBS sfrida::optimize)
 sfrida_add_test(guidance_terms_test SOURCES planner/guidance/guidance_terms_test.cpp LIBS sfrida::guidance)
+# It checks the analysis frame's private row conversion (planner/guidance/src/guidance_frame.hpp).
+target_include_directories(guidance_terms_test PRIVATE ${PROJECT_SOURCE_DIR}/planner/guidance/src)
 sfrida_add_test(guidance_audio_test SOURCES planner/guidance/guidance_audio_test.cpp LIBS sfrida::guidance LABELS sanitized_ci)
 sfrida_add_test(guidance_speech_test SOURCES planner/guidance/guidance_speech_test.cpp LIBS sfrida::guidance)
 sfrida_add_test(guidance_planning_test SOURCES planner/guidance/guidance_planning_test.cpp LIBS sfrida::guidance sfrida::optimize)

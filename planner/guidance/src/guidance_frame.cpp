@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <immintrin.h>
 
 #include "sfrida/core/cielab_constants.hpp"
 #include "sfrida/core/cpu_features.hpp"
@@ -34,28 +35,156 @@ const CubicTable<2048> kF(kLabBreak, 1.0625, [](double x, double& f, double& d) 
   d = 1.0 / (3.0 * f * f);
 });
 
-inline void decode(double c, double& lin, double& d) {
-  if (c <= 0.0 || c >= 1.0) {  // the clamp of lab_image.cpp: zero slope outside
-    lin = c <= 0.0 ? 0.0 : 1.0;
-    d = 0.0;
-  } else if (c <= kSrgbBreak) {
-    lin = c / 12.92;
-    d = 1.0 / 12.92;
-  } else {
-    kDecode.eval(c, lin, d);
+// Branch-free, so that a loop over pixels vectorises (the tables read by
+// index): each selection picks what the branches did, with the table read
+// at a point clamped into its range.
+[[gnu::always_inline]] inline void decode(double c, double& lin, double& d) {
+  // the clamp of lab_image.cpp: zero slope outside [0, 1]
+  double tv = 0.0, td = 0.0;
+  kDecode.eval(std::min(1.0, std::max(kSrgbBreak, c)), tv, td);
+  const bool outside = (c <= 0.0) | (c >= 1.0), linear = c <= kSrgbBreak;
+  lin = outside ? (c <= 0.0 ? 0.0 : 1.0) : (linear ? c / 12.92 : tv);
+  d = outside ? 0.0 : (linear ? 1.0 / 12.92 : td);
+}
+
+[[gnu::always_inline]] inline void lab_f(double t, double& f, double& d) {
+  double tv = 0.0, td = 0.0;
+  kF.eval(std::min(1.0625, std::max(kLabBreak, t)), tv, td);
+  const bool linear = t <= kLabBreak;
+  f = linear ? t / (3.0 * kDelta * kDelta) + 4.0 / 29.0 : tv;
+  d = linear ? 1.0 / (3.0 * kDelta * kDelta) : td;
+}
+
+/// table_lab of n pixels given as planes r, g, b; the Jacobians 9 per pixel.
+[[gnu::always_inline]] inline void table_lab_body(const double* __restrict R, const double* __restrict G,
+                                                  const double* __restrict B, int n, double* __restrict L,
+                                                  double* __restrict A, double* __restrict Bs,
+                                                  std::array<double, 9>* __restrict J) {
+  for (int u = 0; u < n; ++u) {
+    const double rgb[3] = {R[u], G[u], B[u]};
+    double lin[3], dlin[3];
+    for (int c = 0; c < 3; ++c) decode(rgb[c], lin[c], dlin[c]);
+    double f[3], df[3];
+    for (int r = 0; r < 3; ++r) {
+      const double t = kMw[r][0] * lin[0] + kMw[r][1] * lin[1] + kMw[r][2] * lin[2];
+      lab_f(t, f[r], df[r]);
+    }
+    L[u] = 116.0 * f[1] - 16.0;
+    A[u] = 500.0 * (f[0] - f[1]);
+    Bs[u] = 200.0 * (f[1] - f[2]);
+    std::array<double, 9>& Ju = J[u];
+    for (int c = 0; c < 3; ++c) {
+      const double d0 = df[0] * kMw[0][c] * dlin[c], d1 = df[1] * kMw[1][c] * dlin[c], d2 = df[2] * kMw[2][c] * dlin[c];
+      Ju[c] = 116.0 * d1;
+      Ju[3 + c] = 500.0 * (d0 - d1);
+      Ju[6 + c] = 200.0 * (d1 - d2);
+    }
   }
 }
 
-inline void lab_f(double t, double& f, double& d) {
-  if (t <= kLabBreak) {
-    f = t / (3.0 * kDelta * kDelta) + 4.0 / 29.0;
-    d = 1.0 / (3.0 * kDelta * kDelta);
-  } else {
-    kF.eval(std::min(t, 1.0625), f, d);
+void table_lab_plain(const double* R, const double* G, const double* B, int n, double* L, double* A, double* Bs,
+                     std::array<double, 9>* J) {
+  table_lab_body(R, G, B, n, L, A, Bs, J);
+}
+
+// The AVX2 form, four pixels at a time, with the operations of
+// table_lab_body in the same order (no FMA; the selections as compares and
+// blends; the tables read with gathers), so the bits are the same; the
+// last n % 4 pixels by table_lab_body.
+
+/// std::max(a, b) and std::min(a, b) on four lanes: a < b ? b : a, b < a ? b : a.
+[[gnu::target("avx2")]] inline __m256d max_std(__m256d a, __m256d b) {
+  return _mm256_blendv_pd(a, b, _mm256_cmp_pd(a, b, _CMP_LT_OQ));
+}
+[[gnu::target("avx2")]] inline __m256d min_std(__m256d a, __m256d b) {
+  return _mm256_blendv_pd(a, b, _mm256_cmp_pd(b, a, _CMP_LT_OQ));
+}
+
+/// CubicTable::eval on four lanes.
+template <int N>
+[[gnu::target("avx2")]] inline void eval_avx2(const CubicTable<N>& T, __m256d x, __m256d& v, __m256d& dv) {
+  const __m256d inv_step = _mm256_set1_pd(T.inv_step);
+  const __m256d s = _mm256_mul_pd(_mm256_sub_pd(x, _mm256_set1_pd(T.lo)), inv_step);
+  const __m128i i = _mm_min_epi32(_mm256_cvttpd_epi32(s), _mm_set1_epi32(N - 1));
+  const __m256d t = _mm256_sub_pd(s, _mm256_cvtepi32_pd(i));
+  const __m128i at = _mm_slli_epi32(i, 2);  // four coefficients per interval
+  const double* c = T.c[0].data();
+  const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+  const __m256d k0 = _mm256_mask_i32gather_pd(_mm256_setzero_pd(), c, at, all, 8);
+  const __m256d k1 = _mm256_mask_i32gather_pd(_mm256_setzero_pd(), c + 1, at, all, 8);
+  const __m256d k2 = _mm256_mask_i32gather_pd(_mm256_setzero_pd(), c + 2, at, all, 8);
+  const __m256d k3 = _mm256_mask_i32gather_pd(_mm256_setzero_pd(), c + 3, at, all, 8);
+  v = _mm256_add_pd(_mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(k3, t), k2), t), k1), t), k0);
+  const __m256d a = _mm256_add_pd(_mm256_mul_pd(_mm256_mul_pd(_mm256_set1_pd(3.0), k3), t),
+                                  _mm256_mul_pd(_mm256_set1_pd(2.0), k2));
+  dv = _mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(a, t), k1), inv_step);
+}
+
+[[gnu::target("avx2")]] inline void decode_avx2(__m256d c, __m256d& lin, __m256d& d) {
+  __m256d tv, td;
+  eval_avx2(kDecode, min_std(_mm256_set1_pd(1.0), max_std(_mm256_set1_pd(kSrgbBreak), c)), tv, td);
+  const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
+  const __m256d at_or_below_0 = _mm256_cmp_pd(c, zero, _CMP_LE_OQ);
+  const __m256d outside = _mm256_or_pd(at_or_below_0, _mm256_cmp_pd(c, one, _CMP_GE_OQ));
+  const __m256d linear = _mm256_cmp_pd(c, _mm256_set1_pd(kSrgbBreak), _CMP_LE_OQ);
+  const __m256d inside = _mm256_blendv_pd(tv, _mm256_div_pd(c, _mm256_set1_pd(12.92)), linear);
+  lin = _mm256_blendv_pd(inside, _mm256_blendv_pd(one, zero, at_or_below_0), outside);
+  d = _mm256_blendv_pd(_mm256_blendv_pd(td, _mm256_set1_pd(1.0 / 12.92), linear), zero, outside);
+}
+
+[[gnu::target("avx2")]] inline void lab_f_avx2(__m256d t, __m256d& f, __m256d& d) {
+  __m256d tv, td;
+  eval_avx2(kF, min_std(_mm256_set1_pd(1.0625), max_std(_mm256_set1_pd(kLabBreak), t)), tv, td);
+  const __m256d linear = _mm256_cmp_pd(t, _mm256_set1_pd(kLabBreak), _CMP_LE_OQ);
+  const __m256d lf = _mm256_add_pd(_mm256_div_pd(t, _mm256_set1_pd(3.0 * kDelta * kDelta)), _mm256_set1_pd(4.0 / 29.0));
+  f = _mm256_blendv_pd(tv, lf, linear);
+  d = _mm256_blendv_pd(td, _mm256_set1_pd(1.0 / (3.0 * kDelta * kDelta)), linear);
+}
+
+/// k x on four lanes.
+[[gnu::target("avx2")]] inline __m256d mul(double k, __m256d x) { return _mm256_mul_pd(_mm256_set1_pd(k), x); }
+
+[[gnu::target("avx2")]] void table_lab_avx2(const double* R, const double* G, const double* B, int n, double* L,
+                                            double* A, double* Bs, std::array<double, 9>* J) {
+  int u = 0;
+  for (; u + 4 <= n; u += 4) {
+    const __m256d rgb[3] = {_mm256_loadu_pd(R + u), _mm256_loadu_pd(G + u), _mm256_loadu_pd(B + u)};
+    __m256d lin[3], dlin[3];
+    for (int c = 0; c < 3; ++c) decode_avx2(rgb[c], lin[c], dlin[c]);
+    __m256d f[3], df[3];
+    for (int r = 0; r < 3; ++r) {
+      const __m256d t =
+          _mm256_add_pd(_mm256_add_pd(mul(kMw[r][0], lin[0]), mul(kMw[r][1], lin[1])), mul(kMw[r][2], lin[2]));
+      lab_f_avx2(t, f[r], df[r]);
+    }
+    _mm256_storeu_pd(L + u, _mm256_sub_pd(mul(116.0, f[1]), _mm256_set1_pd(16.0)));
+    _mm256_storeu_pd(A + u, mul(500.0, _mm256_sub_pd(f[0], f[1])));
+    _mm256_storeu_pd(Bs + u, mul(200.0, _mm256_sub_pd(f[1], f[2])));
+    alignas(32) double jac[9][4];
+    for (int c = 0; c < 3; ++c) {
+      // df[r] * kMw[r][c] * dlin[c], left to right as in table_lab_body
+      const __m256d d0 = _mm256_mul_pd(_mm256_mul_pd(df[0], _mm256_set1_pd(kMw[0][c])), dlin[c]);
+      const __m256d d1 = _mm256_mul_pd(_mm256_mul_pd(df[1], _mm256_set1_pd(kMw[1][c])), dlin[c]);
+      const __m256d d2 = _mm256_mul_pd(_mm256_mul_pd(df[2], _mm256_set1_pd(kMw[2][c])), dlin[c]);
+      _mm256_store_pd(jac[c], mul(116.0, d1));
+      _mm256_store_pd(jac[3 + c], mul(500.0, _mm256_sub_pd(d0, d1)));
+      _mm256_store_pd(jac[6 + c], mul(200.0, _mm256_sub_pd(d1, d2)));
+    }
+    for (int l = 0; l < 4; ++l)
+      for (int k = 0; k < 9; ++k) J[u + l][static_cast<std::size_t>(k)] = jac[k][l];
   }
+  table_lab_body(R + u, G + u, B + u, n - u, L + u, A + u, Bs + u, J + u);
 }
 
 }  // namespace
+
+void table_lab_row(const double* R, const double* G, const double* B, int n, double* L, double* A, double* Bs,
+                   std::array<double, 9>* J, bool simd) {
+  if (simd && cpu_has_avx2())
+    table_lab_avx2(R, G, B, n, L, A, Bs, J);
+  else
+    table_lab_plain(R, G, B, n, L, A, Bs, J);
+}
 
 int analysis_factor(int width) { return std::max(1, width / kAnalysisWidth); }
 
@@ -74,14 +203,15 @@ void build_analysis_frame(const Image& image, AnalysisFrame& fr, std::vector<dou
   lab.b.resize(n);
   lab.jacobian.resize(n);
   fr.inv_count.resize(n);
-  row.resize(3 * static_cast<std::size_t>(w));
+  row.resize(6 * static_cast<std::size_t>(w));  // the box sums, then the means as three planes
+  const std::span<double> planes(row.data() + 3 * static_cast<std::size_t>(w), 3 * static_cast<std::size_t>(w));
   for (int v = 0; v < h; ++v) {
     const int v0 = v * f, v1 = std::min(H, v0 + f);
     if (f == 1) {
       std::copy_n(image.rgb.data() + 3 * static_cast<std::size_t>(v) * W, 3 * W, row.data());
     } else {
       // Box sums of f x f pixels (partial boxes at the right and bottom edges).
-      std::fill(row.begin(), row.end(), 0.0);
+      std::fill_n(row.begin(), 3 * w, 0.0);
       for (int y = v0; y < v1; ++y) {
         const double* src = image.rgb.data() + 3 * static_cast<std::size_t>(y) * W;
         for (int u = 0; u < w; ++u) {
@@ -95,37 +225,25 @@ void build_analysis_frame(const Image& image, AnalysisFrame& fr, std::vector<dou
         }
       }
     }
+    // The box means as planes, then the row through the tables at once.
+    double *R = planes.data(), *G = R + w, *B = G + w;
     for (int u = 0; u < w; ++u) {
       const int cw = std::min(W, (u + 1) * f) - u * f;
       const double inv = 1.0 / (static_cast<double>(cw) * (v1 - v0));
-      const std::size_t i = static_cast<std::size_t>(v) * w + u;
-      fr.inv_count[i] = inv;
-      const double px[3] = {row[3 * u] * inv, row[3 * u + 1] * inv, row[3 * u + 2] * inv};
-      table_lab(px, lab.L[i], lab.a[i], lab.b[i], lab.jacobian[i].data());
+      fr.inv_count[static_cast<std::size_t>(v) * w + u] = inv;
+      R[u] = row[3 * u] * inv;
+      G[u] = row[3 * u + 1] * inv;
+      B[u] = row[3 * u + 2] * inv;
     }
+    const std::size_t i0 = static_cast<std::size_t>(v) * w;
+    table_lab_row(R, G, B, w, lab.L.data() + i0, lab.a.data() + i0, lab.b.data() + i0, lab.jacobian.data() + i0);
   }
 }
 
 void table_lab(const double* rgb, double& L, double& a, double& b, double* J) {
-  double lin[3], dlin[3];
-  for (int c = 0; c < 3; ++c) decode(rgb[c], lin[c], dlin[c]);
-  double f[3], df[3];
-  for (int r = 0; r < 3; ++r) {
-    const double t = kMw[r][0] * lin[0] + kMw[r][1] * lin[1] + kMw[r][2] * lin[2];
-    lab_f(t, f[r], df[r]);
-  }
-  L = 116.0 * f[1] - 16.0;
-  a = 500.0 * (f[0] - f[1]);
-  b = 200.0 * (f[1] - f[2]);
-  if (!J) return;
-  double dfd[3][3];
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) dfd[r][c] = df[r] * kMw[r][c] * dlin[c];
-  for (int c = 0; c < 3; ++c) {
-    J[c] = 116.0 * dfd[1][c];
-    J[3 + c] = 500.0 * (dfd[0][c] - dfd[1][c]);
-    J[6 + c] = 200.0 * (dfd[1][c] - dfd[2][c]);
-  }
+  std::array<double, 9> jac;
+  table_lab_row(rgb, rgb + 1, rgb + 2, 1, &L, &a, &b, &jac);
+  if (J) std::copy_n(jac.data(), 9, J);
 }
 
 void frame_backward(const AnalysisFrame& fr, std::span<const double> dL, std::span<const double> da,

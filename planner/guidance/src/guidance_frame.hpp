@@ -64,6 +64,11 @@ int analysis_factor(int width);
 /// the tables; `jacobian` (may be null) receives d(L,a,b)/d(r,g,b) row-major.
 void table_lab(const double* rgb, double& L, double& a, double& b, double* jacobian);
 
+/// table_lab of n pixels given as planes R, G, B, into L, A, Bs and the
+/// Jacobians J. simd: the AVX2 form where the CPU has it (the same bits).
+void table_lab_row(const double* R, const double* G, const double* B, int n, double* L, double* A, double* Bs,
+                   std::array<double, 9>* J, bool simd = true);
+
 /// The analysis frame of a painting.
 struct AnalysisFrame {
   int full_width{}, full_height{};

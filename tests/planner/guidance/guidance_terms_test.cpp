@@ -2,6 +2,8 @@
 // E_img on images of known color statistics, the lexicon and emotion inputs.
 #include <gtest/gtest.h>
 
+#include "guidance_frame.hpp"  // private to the guidance (planner/guidance/src)
+
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -285,6 +287,37 @@ TEST(GuidanceWorkspace, OneSpreadOfTheSummedFrameGradientsIsEachTermsOwn) {
   ASSERT_GT(largest, 1e-6);  // the terms do move the painting
   EXPECT_LT(worst, 1e-12 * largest) << "largest " << largest;
   EXPECT_NE(together, separate) << "the spread was not done once for all (the sums round alike everywhere)";
+}
+
+// The analysis frame's CIELAB conversion, four pixels at a time (AVX2) and
+// one at a time: the same bits, over values inside [0, 1], both break points
+// (sRGB 0.04045, CIELAB's t = (6/29)^3 on dark greys), the ends and beyond.
+TEST(AnalysisFrame, TheVectorAndThePlainCielabGiveTheSameBits) {
+  std::mt19937_64 rng(61);
+  std::uniform_real_distribution<double> U(-0.1, 1.1), near_break(0.03, 0.05), dark(0.0, 0.02);
+  const int n = 4003;  // a tail of 3 after the groups of four
+  std::vector<double> R(n), G(n), B(n);
+  for (int i = 0; i < n; ++i) {
+    auto& dist = i % 3 == 0 ? U : (i % 3 == 1 ? near_break : dark);
+    R[i] = dist(rng);
+    G[i] = dist(rng);
+    B[i] = i % 7 == 0 ? 0.0 : (i % 11 == 0 ? 1.0 : dist(rng));
+  }
+  std::vector<double> L1(n), A1(n), B1(n), L2(n), A2(n), B2(n);
+  std::vector<std::array<double, 9>> J1(n), J2(n);
+  detail::table_lab_row(R.data(), G.data(), B.data(), n, L1.data(), A1.data(), B1.data(), J1.data(), true);
+  detail::table_lab_row(R.data(), G.data(), B.data(), n, L2.data(), A2.data(), B2.data(), J2.data(), false);
+  EXPECT_TRUE(L1 == L2);
+  EXPECT_TRUE(A1 == A2);
+  EXPECT_TRUE(B1 == B2);
+  EXPECT_TRUE(J1 == J2);
+  // And against the exact conversion, within the tables' error (2.5e-6 measured).
+  double worst = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const Lab exact = rgb_to_lab(Rgb{std::clamp(R[i], 0.0, 1.0), std::clamp(G[i], 0.0, 1.0), std::clamp(B[i], 0.0, 1.0)});
+    worst = std::max({worst, std::abs(L1[i] - exact.L), std::abs(A1[i] - exact.a), std::abs(B1[i] - exact.b)});
+  }
+  EXPECT_LT(worst, 1e-5);
 }
 
 Image flat(const Rgb& c) { return Image(48, 40, c); }
