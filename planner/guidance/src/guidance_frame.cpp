@@ -246,8 +246,12 @@ void table_lab(const double* rgb, double& L, double& a, double& b, double* J) {
   if (J) std::copy_n(jac.data(), 9, J);
 }
 
-void frame_backward(const AnalysisFrame& fr, std::span<const double> dL, std::span<const double> da,
-                    std::span<const double> db, double scale, std::span<double> grad_rgb, std::vector<double>& g) {
+namespace {
+
+[[gnu::always_inline]] inline void frame_backward_body(const AnalysisFrame& fr, std::span<const double> dL,
+                                                       std::span<const double> da, std::span<const double> db,
+                                                       double scale, std::span<double> grad_rgb,
+                                                       std::vector<double>& g) {
   const LabImage& lab = fr.lab;
   const int w = lab.width, h = lab.height, f = fr.factor, W = fr.full_width, H = fr.full_height;
   g.resize(3 * static_cast<std::size_t>(w));
@@ -290,6 +294,26 @@ void frame_backward(const AnalysisFrame& fr, std::span<const double> dL, std::sp
       }
     }
   }
+}
+
+void frame_backward_plain(const AnalysisFrame& fr, std::span<const double> dL, std::span<const double> da,
+                          std::span<const double> db, double scale, std::span<double> grad_rgb, std::vector<double>& g) {
+  frame_backward_body(fr, dL, da, db, scale, grad_rgb, g);
+}
+
+[[gnu::target("avx2")]] void frame_backward_avx2(const AnalysisFrame& fr, std::span<const double> dL,
+                                                 std::span<const double> da, std::span<const double> db, double scale,
+                                                 std::span<double> grad_rgb, std::vector<double>& g) {
+  frame_backward_body(fr, dL, da, db, scale, grad_rgb, g);
+}
+
+}  // namespace
+
+// Compiled twice, plain and AVX2 (the same operations either way).
+void frame_backward(const AnalysisFrame& fr, std::span<const double> dL, std::span<const double> da,
+                    std::span<const double> db, double scale, std::span<double> grad_rgb, std::vector<double>& g) {
+  cpu_has_avx2() ? frame_backward_avx2(fr, dL, da, db, scale, grad_rgb, g)
+                 : frame_backward_plain(fr, dL, da, db, scale, grad_rgb, g);
 }
 
 }  // namespace sfrida::planner::detail

@@ -269,8 +269,11 @@ ImageDescriptors compute_descriptors(const LabImage& lab) {
 
 namespace detail {
 
-void descriptors_lab_gradient(const LabImage& lab, const DescriptorPass& p, std::span<const double, kDescriptorCount> dv,
-                              std::span<double> dL, std::span<double> da, std::span<double> db) {
+namespace {
+
+[[gnu::always_inline]] inline void lab_gradient_body(const LabImage& lab, const DescriptorPass& p,
+                                                     std::span<const double, kDescriptorCount> dv, std::span<double> dL,
+                                                     std::span<double> da, std::span<double> db) {
   const int w = lab.width, h = lab.height;
   const std::size_t n = lab.pixels();
   const double inv_n = 1.0 / static_cast<double>(n);
@@ -331,6 +334,25 @@ void descriptors_lab_gradient(const LabImage& lab, const DescriptorPass& p, std:
           for (int u = bx * bs; u < std::min(w, (bx + 1) * bs); ++u) dL[static_cast<std::size_t>(v) * w + u] += dm;
       }
   }
+}
+
+void lab_gradient_plain(const LabImage& lab, const DescriptorPass& p, std::span<const double, kDescriptorCount> dv,
+                        std::span<double> dL, std::span<double> da, std::span<double> db) {
+  lab_gradient_body(lab, p, dv, dL, da, db);
+}
+
+[[gnu::target("avx2")]] void lab_gradient_avx2(const LabImage& lab, const DescriptorPass& p,
+                                               std::span<const double, kDescriptorCount> dv, std::span<double> dL,
+                                               std::span<double> da, std::span<double> db) {
+  lab_gradient_body(lab, p, dv, dL, da, db);
+}
+
+}  // namespace
+
+// Compiled twice, plain and AVX2 (the same operations either way).
+void descriptors_lab_gradient(const LabImage& lab, const DescriptorPass& p, std::span<const double, kDescriptorCount> dv,
+                              std::span<double> dL, std::span<double> da, std::span<double> db) {
+  cpu_has_avx2() ? lab_gradient_avx2(lab, p, dv, dL, da, db) : lab_gradient_plain(lab, p, dv, dL, da, db);
 }
 
 }  // namespace detail

@@ -24,7 +24,7 @@ constexpr int kFilters = detail::kStyleFilters;
 // faults) cost more than the arithmetic.
 using Scale = detail::StyleScale;
 
-void responses(Scale& s, detail::BlurBuffers& blur) {
+[[gnu::always_inline]] inline void responses_body(Scale& s, detail::BlurBuffers& blur) {
   const int w = s.w, h = s.h;
   const std::size_t n = static_cast<std::size_t>(w) * h;
   s.blurred.resize(n);
@@ -62,6 +62,10 @@ void responses(Scale& s, detail::BlurBuffers& blur) {
     }
   }
 }
+
+// responses compiled twice, plain and AVX2 (the same operations either way).
+void responses_plain(Scale& s, detail::BlurBuffers& blur) { responses_body(s, blur); }
+[[gnu::target("avx2")]] void responses_avx2(Scale& s, detail::BlurBuffers& blur) { responses_body(s, blur); }
 
 // s.dr -> s.dy, adding `from_coarser` (may be empty) on the blurred map.
 void responses_backward(Scale& s, const std::vector<double>& from_coarser, detail::BlurBuffers& blur) {
@@ -200,18 +204,14 @@ detail::StylePass& forward(const Image& image, detail::GuidanceBuffers& buffers)
     }
     sc.w = w;
     sc.h = h;
-    responses(sc, buffers.blur);
+    cpu_has_avx2() ? responses_avx2(sc, buffers.blur) : responses_plain(sc, buffers.blur);
     gram(sc.F, p.stats.gram[s]);
   }
   const std::size_t n = lab.pixels();
   std::array<const std::vector<double>*, 3> ch = {&lab.L, &lab.a, &lab.b};
   for (int c = 0; c < 3; ++c) {
-    double s = 0.0, ss = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double v = (*ch[c])[i] / 100.0;
-      s += v;
-      ss += v * v;
-    }
+    // The statistics of v = x / 100: sum x / 100 and sum x^2 / 100^2.
+    const double s = lane_sum(*ch[c]) / 100.0, ss = lane_sum_of_squares(*ch[c]) / (100.0 * 100.0);
     const double m = s / n;
     p.stats.color[c] = m;
     p.stats.color[3 + c] = std::sqrt(std::max(0.0, ss / n - m * m) + 1e-8);
@@ -298,10 +298,11 @@ double StyleTerm::image_loss(const Image& painting, double scale, std::span<doub
     const double m = p.stats.color[c], sd = p.stats.color[3 + c];
     const double gm = 2.0 * (m - target_.color[c]);
     const double gs = 2.0 * (sd - target_.color[3 + c]);
-    for (std::size_t i = 0; i < n; ++i) {
-      const double v = (*ch[c])[i] / 100.0;
-      (*dlab[c])[i] = (gm / n + gs * (v - m) / (n * sd)) / 100.0;
-    }
+    // (gm / n + gs (x / 100 - m) / (n sd)) / 100, its constants taken out.
+    const double k0 = gm / n / 100.0, k1 = gs / (n * sd) / 100.0;
+    const double* __restrict x = ch[c]->data();
+    double* __restrict out = dlab[c]->data();
+    for (std::size_t i = 0; i < n; ++i) out[i] = k0 + k1 * (x[i] / 100.0 - m);
   }
   const std::vector<double>& dy0 = p.scales[0].dy;
   for (std::size_t i = 0; i < n; ++i) (*dlab[0])[i] += dy0[i] / 100.0;
