@@ -1,6 +1,6 @@
 // The emotion survey (docs/guidance.md#the-emotion-survey): one painting per
 // ArtEmis emotion (the emotion term alone, 120 strokes x 80 iterations at
-// 128 px, seed 3, white canvas, as the sound survey), then, for each emotion,
+// 128 px, seed 3 unless --seed says otherwise, white canvas, as the sound survey), then, for each emotion,
 // the painting chosen among the nine
 //   (a) by the built-in E_img (ColorEmotionModel): the highest score of that
 //       emotion, and whether the painting's own top emotion is its target;
@@ -13,14 +13,16 @@
 // arousal, and E_img's colour (P, A) against the emotion's target. A
 // reported figure, not a test.
 //
-//   build/tests/bench/emotion_survey [--place-weight W]
+//   build/tests/bench/emotion_survey [--place-weight W] [--seed N]
 //
 // --place-weight W sets the weight of the emotion term's place term
 // (default kEmotionPlaceWeight; 0 is the cosine loss alone), so the
-// variants of docs/guidance.md#the-emotion-survey can be re-run.
+// variants of docs/guidance.md#the-emotion-survey can be re-run; --seed N
+// the planner's seed (default 3), to see how the figures move with it.
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <numbers>
@@ -61,28 +63,43 @@ StrokeStats stroke_stats(const Plan& plan) {
   return s;
 }
 
-// The place weight from the command line; exits 2 on bad input.
-double place_weight_arg(int argc, char** argv) {
-  double w = kEmotionPlaceWeight;
+struct SurveyArgs {
+  double place_weight{kEmotionPlaceWeight};
+  std::uint64_t seed{3};
+};
+
+// The options from the command line; exits 2 on bad input.
+SurveyArgs survey_args(int argc, char** argv) {
+  SurveyArgs args;
+  const char* usage = "usage: emotion_survey [--place-weight W] [--seed N]";
   for (int i = 1; i < argc; ++i) {
     const std::string_view a = argv[i];
-    if (a == "--place-weight" && i + 1 == argc) {
-      std::fprintf(stderr, "emotion_survey: --place-weight needs a value\n");
+    if (a != "--place-weight" && a != "--seed") {
+      std::fprintf(stderr, "emotion_survey: unknown argument '%s' (%s)\n", argv[i], usage);
       std::exit(2);
     }
+    if (i + 1 == argc) {
+      std::fprintf(stderr, "emotion_survey: %s needs a value (%s)\n", argv[i], usage);
+      std::exit(2);
+    }
+    const std::string_view v = argv[++i];
+    const char* end = v.data() + v.size();
     if (a == "--place-weight") {
-      const std::string_view v = argv[++i];
-      const auto [ptr, ec] = std::from_chars(v.data(), v.data() + v.size(), w);
-      if (ec != std::errc() || ptr != v.data() + v.size() || !std::isfinite(w) || w < 0.0) {
+      double& w = args.place_weight;
+      const auto [ptr, ec] = std::from_chars(v.data(), end, w);
+      if (ec != std::errc() || ptr != end || !std::isfinite(w) || w < 0.0) {
         std::fprintf(stderr, "emotion_survey: --place-weight: '%s' is not a number >= 0\n", argv[i]);
         std::exit(2);
       }
     } else {
-      std::fprintf(stderr, "emotion_survey: unknown argument '%s' (usage: emotion_survey [--place-weight W])\n", argv[i]);
-      std::exit(2);
+      const auto [ptr, ec] = std::from_chars(v.data(), end, args.seed);
+      if (ec != std::errc() || ptr != end) {
+        std::fprintf(stderr, "emotion_survey: --seed: '%s' is not a whole number >= 0\n", argv[i]);
+        std::exit(2);
+      }
     }
   }
-  return w;
+  return args;
 }
 
 // What the judge would choose if every painting sat exactly on its target:
@@ -117,8 +134,9 @@ std::vector<int> judge_on_the_targets() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const double place_weight = place_weight_arg(argc, argv);
-  std::printf("place weight %.3g\n", place_weight);
+  const SurveyArgs args = survey_args(argc, argv);
+  const double place_weight = args.place_weight;
+  std::printf("place weight %.3g, planner seed %llu\n", place_weight, static_cast<unsigned long long>(args.seed));
   const auto model = std::make_shared<ColorEmotionModel>();
   const auto raster = sfrida::CanvasRaster::with_width(sfrida::CanvasSize{}, 128);
   std::vector<sfrida::Image> paintings;
@@ -132,7 +150,7 @@ int main(int argc, char** argv) {
     o.strokes = 120;
     o.iterations = 80;
     o.width_px = 128;
-    o.seed = 3;
+    o.seed = args.seed;
     o.lr_scale = 1.0;
     EmotionVector target{};
     target[e] = 1.0;
