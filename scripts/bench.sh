@@ -88,7 +88,7 @@ gbench() {  # NAME [FILTER]: a Google Benchmark program, JSON into DIR/NAME.json
   "$bench/$name" --benchmark_filter="$filter" --benchmark_repetitions="$reps" \
     --benchmark_report_aggregates_only=true --benchmark_format=json >"$out/$name.json" 2>"$out/$name.err"
 }
-gbench otg_bench 'BM_Otg(Baseline)?/7'
+gbench otg_bench 'BM_Otg(Baseline|Paired)?/7'
 gbench render_bench
 gbench guidance_bench 'BM_PlannerIteration|BM_GuidanceOverheadPaired'
 gbench robot_bench

@@ -83,10 +83,19 @@ def main():
     # 1. OTG
     new = gbench_mean(d, "otg_bench", "BM_Otg/7")
     old = gbench_mean(d, "otg_bench", "BM_OtgBaseline/7")
+    paired = gbench_mean(d, "otg_bench", "BM_OtgPaired/7", "ratio")
     if new and old:
-        r = new[0] / old[0]
         us = {"ns": 1e-3, "us": 1.0, "ms": 1e3}.get(new[1], 1.0)
         row("OTG 7-DoF solve, CPU time", f"{new[0] * us:.2f} µs (the frozen pre-issue-15 copy {old[0] * us:.2f} µs)")
+    if paired:
+        # Paired in one benchmark (the two solvers alternate on the same
+        # cases), so the machine's drift falls on both; the separate
+        # benchmarks' ratio is shown beside it.
+        r = paired[0]
+        apart = f" ({fmt(new[0] / old[0])} run apart)" if new and old else ""
+        row("OTG 7-DoF solve, current / frozen copy, paired CPU time", fmt(r) + apart, "<= 0.6", r <= 0.6)
+    elif new and old:
+        r = new[0] / old[0]
         row("OTG 7-DoF solve, current / frozen copy", fmt(r), "<= 0.6", r <= 0.6)
 
     # 2. Planner

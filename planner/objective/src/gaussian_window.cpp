@@ -54,12 +54,11 @@ void find_plain_rows(AxisWindow& a) {
 // operations in the same order per output, so the same bits). Each output
 // is its entries' products summed in order from the first.
 
-/// acc = w[0] s[0 * stride] + w[1] s[1 * stride] + ..., left to right.
+/// acc = w[0] s[0] + w[1] s[1] + ..., left to right.
 template <std::size_t... K>
-[[gnu::always_inline]] inline double taps_dot(const double* s, std::ptrdiff_t stride, const double* w,
-                                              std::index_sequence<K...>) {
+[[gnu::always_inline]] inline double taps_dot(const double* s, const double* w, std::index_sequence<K...>) {
   double acc = w[0] * s[0];
-  ((acc += w[K + 1] * s[static_cast<std::ptrdiff_t>(K + 1) * stride]), ...);
+  ((acc += w[K + 1] * s[K + 1]), ...);
   return acc;
 }
 
@@ -72,14 +71,14 @@ using RestTaps = std::make_index_sequence<kWindowTaps - 1>;
   for (int v = 0; v < rows; ++v) {
     const double* src = in + static_cast<std::ptrdiff_t>(v) * n;
     double* __restrict dst = out + static_cast<std::ptrdiff_t>(v) * n;
-    for (int j = a.plain_begin; j < a.plain_end; ++j) dst[j] = taps_dot(src + j - kWindowRadius, 1, w, RestTaps{});
-    for (int j = 0; j < n; ++j) {
-      if (j == a.plain_begin) j = std::max(j, a.plain_end);
-      if (j >= n) break;
+    const auto from_entries = [&](int j) {
       double acc = 0.0;
       for (int e = a.start[j]; e < a.start[j + 1]; ++e) acc += a.weight[e] * src[a.index[e]];
       dst[j] = acc;
-    }
+    };
+    for (int j = 0; j < a.plain_begin; ++j) from_entries(j);
+    for (int j = a.plain_begin; j < a.plain_end; ++j) dst[j] = taps_dot(src + j - kWindowRadius, w, RestTaps{});
+    for (int j = a.plain_end; j < n; ++j) from_entries(j);
   }
 }
 
