@@ -35,9 +35,9 @@ const CubicTable<2048> kF(kLabBreak, 1.0625, [](double x, double& f, double& d) 
   d = 1.0 / (3.0 * f * f);
 });
 
-// Branch-free, so that a loop over pixels vectorises (the tables read by
-// index): each selection picks what the branches did, with the table read
-// at a point clamped into its range.
+// Branch-free, in the order of operations of the AVX2 form below (four
+// pixels at a time, the tables read with gathers): each selection picks
+// what a branch would, with the table read at a point clamped into its range.
 [[gnu::always_inline]] inline void decode(double c, double& lin, double& d) {
   // the clamp of lab_image.cpp: zero slope outside [0, 1]
   double tv = 0.0, td = 0.0;
