@@ -55,7 +55,7 @@ const CubicTable<2048> kF(kLabBreak, 1.0625, [](double x, double& f, double& d) 
   d = linear ? 1.0 / (3.0 * kDelta * kDelta) : td;
 }
 
-/// table_lab of n pixels given as planes r, g, b; the Jacobians 9 per pixel.
+/// table_lab_row in plain form: n pixels given as planes R, G, B; 9 Jacobian entries per pixel.
 [[gnu::always_inline]] inline void table_lab_body(const double* __restrict R, const double* __restrict G,
                                                   const double* __restrict B, int n, double* __restrict L,
                                                   double* __restrict A, double* __restrict Bs,
@@ -238,12 +238,6 @@ void build_analysis_frame(const Image& image, AnalysisFrame& fr, std::vector<dou
     const std::size_t i0 = static_cast<std::size_t>(v) * w;
     table_lab_row(R, G, B, w, lab.L.data() + i0, lab.a.data() + i0, lab.b.data() + i0, lab.jacobian.data() + i0);
   }
-}
-
-void table_lab(const double* rgb, double& L, double& a, double& b, double* J) {
-  std::array<double, 9> jac;
-  table_lab_row(rgb, rgb + 1, rgb + 2, 1, &L, &a, &b, &jac);
-  if (J) std::copy_n(jac.data(), 9, J);
 }
 
 namespace {

@@ -60,12 +60,10 @@ inline constexpr int kAnalysisWidth = 128;
 /// Integer box factor for an image `width` px wide: max(1, width / 128).
 int analysis_factor(int width);
 
-/// CIELAB of one sRGB pixel (clamped to [0, 1], zero slope outside) through
-/// the tables; `jacobian` (may be null) receives d(L,a,b)/d(r,g,b) row-major.
-void table_lab(const double* rgb, double& L, double& a, double& b, double* jacobian);
-
-/// table_lab of n pixels given as planes R, G, B, into L, A, Bs and the
-/// Jacobians J. simd: the AVX2 form where the CPU has it (the same bits).
+/// CIELAB of n sRGB pixels given as planes R, G, B (clamped to [0, 1], zero
+/// slope outside) through the tables, into L, A, Bs, and the Jacobians
+/// d(L,a,b)/d(r,g,b) row-major into J. simd: the AVX2 form where the CPU has
+/// it (the same bits).
 void table_lab_row(const double* R, const double* G, const double* B, int n, double* L, double* A, double* Bs,
                    std::array<double, 9>* J, bool simd = true);
 

@@ -140,8 +140,8 @@ void descriptors_forward(const LabImage& lab, DescriptorPass& p) {
   const double inv_n = 1.0 / static_cast<double>(n);
   p.dCa.resize(n);
   p.dCb.resize(n);
-  p.hda.resize(5 * n);
-  p.hdb.resize(5 * n);
+  p.hda.resize(kHues * n);
+  p.hdb.resize(kHues * n);
   p.ex.resize(n);
   p.ey.resize(n);
   p.qx.resize(n);
@@ -151,7 +151,7 @@ void descriptors_forward(const LabImage& lab, DescriptorPass& p) {
   p.cx.resize(n);
   p.cy.resize(n);
   p.chroma.resize(n);
-  p.hue.resize(5 * n);
+  p.hue.resize(kHues * n);
   static const HueAxes axes = hue_axes();
   auto* chroma_and_hues = cpu_has_avx2() ? &chroma_and_hues_avx2 : &chroma_and_hues_plain;
   chroma_and_hues(lab.a.data(), lab.b.data(), n, axes, p.chroma.data(), p.dCa.data(), p.dCb.data(), p.hue.data(),

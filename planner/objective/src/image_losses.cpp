@@ -10,7 +10,6 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "gaussian_window.hpp"
 #include "sfrida/core/cpu_features.hpp"
