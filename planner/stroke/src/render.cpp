@@ -109,6 +109,17 @@ int resolve_threads(int requested) {
 /// parameters over the pool (a few microseconds each).
 constexpr std::size_t kFootprintChunk = 64;
 
+/// f(i) for every stroke i < n, in chunks of kFootprintChunk over the pool;
+/// each f(i) is stroke i's alone.
+template <class F>
+void for_each_stroke(ThreadPool& pool, std::size_t n, F f) {
+  const int chunks = static_cast<int>((n + kFootprintChunk - 1) / kFootprintChunk);
+  pool.run(chunks, [&](int c, int) {
+    const std::size_t i0 = static_cast<std::size_t>(c) * kFootprintChunk;
+    for (std::size_t i = i0; i < std::min(n, i0 + kFootprintChunk); ++i) f(i);
+  });
+}
+
 int band_count(int height) { return (height + kBandRows - 1) / kBandRows; }
 
 /// One segment's closest-point search along a row, columns [a, b]: where its
@@ -571,13 +582,8 @@ const Image& StrokeRenderer::forward(std::span<const Stroke> strokes, const Imag
   Tape& tp = *tape_;
   tp.valid = false;
   tp.geo.resize(strokes.size());
-  // Footprints in chunks over the pool: each is its stroke's alone.
-  const int chunks = static_cast<int>((strokes.size() + kFootprintChunk - 1) / kFootprintChunk);
-  tp.pool->run(chunks, [&](int c, int) {
-    const std::size_t i0 = static_cast<std::size_t>(c) * kFootprintChunk;
-    const std::size_t i1 = std::min(strokes.size(), i0 + kFootprintChunk);
-    for (std::size_t i = i0; i < i1; ++i) detail::build_footprint(strokes[i], raster_, model_, tp.mc, tp.geo[i]);
-  });
+  for_each_stroke(*tp.pool, strokes.size(),
+                  [&](std::size_t i) { detail::build_footprint(strokes[i], raster_, model_, tp.mc, tp.geo[i]); });
   tp.image.width = background.width;
   tp.image.height = background.height;
   tp.image.rgb.resize(background.rgb.size());  // same size each iteration: no reallocation
@@ -617,12 +623,8 @@ std::vector<StrokeGradient> StrokeRenderer::backward(std::span<const double> dlo
       for (int q = 0; q < Accum::kSize; ++q) dst[q] += src[q];
     }
   std::vector<StrokeGradient> out(tp.geo.size());
-  const int chunks = static_cast<int>((tp.geo.size() + kFootprintChunk - 1) / kFootprintChunk);
-  tp.pool->run(chunks, [&](int c, int) {
-    const std::size_t i0 = static_cast<std::size_t>(c) * kFootprintChunk;
-    const std::size_t i1 = std::min(tp.geo.size(), i0 + kFootprintChunk);
-    for (std::size_t i = i0; i < i1; ++i)
-      if (tp.geo[i].visible) out[i] = to_parameters(tp.geo[i], tp.stroke_acc[i]);
+  for_each_stroke(*tp.pool, tp.geo.size(), [&](std::size_t i) {
+    if (tp.geo[i].visible) out[i] = to_parameters(tp.geo[i], tp.stroke_acc[i]);
   });
   return out;
 }
